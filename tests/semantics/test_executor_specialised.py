@@ -25,7 +25,8 @@ from actgen.semantics import NominalDevices, Status, execute, sample_inputs
 from actgen.semantics import compiled as compiled_module
 from actgen.semantics import steps as steps_module
 
-MOLIZ = Path(__file__).resolve().parents[3] / "shared" / "data" / "xmi" / "moliz-testmodel.uml"
+FUML_MODELS = [Path(__file__).resolve().parents[1] / "data" / "xmi" / name
+               for name in ("papyrus-fuml-basics.uml", "eclipse-uml2v3-values.uml", "magicdraw15-relay.mdxml")]
 
 
 def _snapshot(result) -> dict:
@@ -65,7 +66,7 @@ def test_shipped_models_run_the_same(monkeypatch, shipped, devices):
 
 
 def test_fuml_reference_models_run_the_same(monkeypatch):
-    library = Library.load(MOLIZ)
+    library = Library.load(FUML_MODELS)
     specialised = 0
     for name, activity in library.activities.items():
         specialised += _assert_same(monkeypatch, library, name, sample_inputs(activity))["specialised"]

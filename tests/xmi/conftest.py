@@ -1,4 +1,4 @@
-"""Fixtures of the XMI tests: where the real third-party XMI files are, and model comparison."""
+"""Fixtures of the XMI tests: where the XMI test files are, and model comparison."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from actgen.loaders.xmi import load_xmi
 
-from xmi_paths import REAL_FILES, ROOT, XMI_DIR  # noqa: F401 - shared with the test modules
+from xmi_paths import FIXTURE_FILES, FIXTURES, ROOT  # noqa: F401 - shared with the test modules
 
 
 def _plain(value: Any) -> Any:

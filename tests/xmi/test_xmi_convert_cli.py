@@ -5,7 +5,7 @@ from __future__ import annotations
 from actgen.cli import main
 from actgen.library import Library
 
-from xmi_paths import ROOT, XMI_DIR
+from xmi_paths import FIXTURES, ROOT
 
 
 def test_convert_library_to_xmi_and_back(tmp_path, plain, capsys):
@@ -25,10 +25,10 @@ def test_convert_library_to_xmi_and_back(tmp_path, plain, capsys):
 
 def test_convert_refuses_input_with_errors_and_writes_nothing(tmp_path, capsys):
     out = tmp_path / "out.yaml"
-    source = XMI_DIR / "moliz-conversiontest-uml2v4.uml"
+    source = FIXTURES / "eclipse-uml2v4-unsupported.uml"
     assert main(["convert", str(source), "--to", "yaml", "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "StructuredActivityNode is not supported" in err and "moliz-conversiontest-uml2v4.uml:12" in err
+    assert "StructuredActivityNode is not supported" in err and "eclipse-uml2v4-unsupported.uml:13" in err
     assert not out.exists() and list(tmp_path.iterdir()) == []
     assert main(["convert", str(source), "--to", "yaml", "--out", str(out), "--force"]) == 0
     assert "unsupported:StructuredActivityNode" in out.read_text()

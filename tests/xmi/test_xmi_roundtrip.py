@@ -1,5 +1,6 @@
-"""YAML -> XMI -> load and XMI -> YAML -> load give the models we started from (locations aside),
-over the whole shipped library and every real XMI file; the XMI written is self-consistent."""
+"""YAML -> XMI -> load and XMI -> YAML -> load give the models we started from (locations aside)
+over the whole shipped library (the XMI fixtures: ``test_xmi_fixtures.py``, the real-tool corpus:
+``test_xmi_corpus.py``); the XMI written is self-consistent."""
 
 from __future__ import annotations
 
@@ -9,11 +10,10 @@ from lxml import etree
 from actgen.exporters.xmi import write_xmi
 from actgen.exporters.yaml import write_yaml
 from actgen.library import Library
-from actgen.loaders import load_file
 from actgen.loaders.xmi import load_xmi
 from actgen.loaders.yaml_loader import load_yaml
 
-from xmi_paths import REAL_FILES, ROOT
+from xmi_paths import ROOT
 
 XMI = "http://www.omg.org/spec/XMI/20131001"
 REFERENCES = ("source", "target", "incoming", "outgoing", "inPartition", "node", "partition", "parameter",
@@ -47,19 +47,6 @@ def test_the_exported_library_validates_like_the_original(shipped, tmp_path):
     assert library.ok, [d.format() for d in library.diagnostics]
     assert sorted(library.activities) == sorted(a.name for a in shipped)
     assert {a.name: a.layer for a in library.activities.values()} == {a.name: a.layer for a in shipped}
-
-
-@pytest.mark.parametrize("path", REAL_FILES, ids=lambda p: p.name)
-def test_real_files_survive_yaml_and_xmi(path, plain):
-    loaded = load_file(path)
-    original = loaded.activities
-    via_yaml = load_yaml("x.yaml", write_yaml(original))
-    assert [d for d in via_yaml.diagnostics] == []
-    assert [plain(a) for a in via_yaml.activities] == [plain(a) for a in original]
-    via_xmi = load_xmi("x.uml", write_xmi(original))
-    # an invalid file stays invalid in the same way (copier-validate's broken parameter)
-    assert {d.code for d in via_xmi.diagnostics} <= {d.code for d in loaded.diagnostics} - {"implicit-initial", "implicit-final"}
-    assert [plain(a) for a in via_xmi.activities] == [plain(a) for a in original]
 
 
 def test_ids_are_stable_and_derived_from_names(shipped):

@@ -112,10 +112,13 @@ class EdgeReader:
             self.parts.nodes[index] = with_fields(node, decision_input=text)
 
     def _valued_decisions(self, resolved: list) -> set[str]:
-        """Decisions that receive a value (an object token or a decision input flow)."""
+        """Decisions that receive a value: a decision input flow, or an object flow (from a pin or
+        parameter, or typed ``ObjectFlow``: through a merge or fork the value comes along)."""
         valued = {n.id for n in self.parts.nodes if n.kind is NodeKind.DECISION and n.decision_input}
-        for _, source, target in resolved:
-            if self.parts.node_kinds.get(target[0]) is NodeKind.DECISION and (source[1] or source[0].startswith("$")):
+        for element, source, target in resolved:
+            if self.parts.node_kinds.get(target[0]) is not NodeKind.DECISION:
+                continue
+            if source[1] or source[0].startswith("$") or self.doc.uml_type(element) == "ObjectFlow":
                 valued.add(target[0])
         return valued
 
