@@ -1,7 +1,9 @@
 """``actgen simulate PATH... [--activity NAME] [--input name=value ...] [--json] [--gantt FILE]``.
 
 Runs one activity as timed token flow. Exit 0 when it completes, 1 when it deadlocks, ends with
-tokens left or fails, 2 for bad input (unknown activity or parameter, badly typed value).
+tokens left or fails, 2 for bad input (unknown activity or parameter, badly typed value). Lines the
+model writes with fUML WriteLine are printed first (JSON: ``console``); ReadLine reads actgen's
+standard input.
 """
 
 from __future__ import annotations
@@ -68,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
         from actgen.diagrams.output import check_target
 
         check_target(args.gantt)  # bad picture paths fail before the run, not after it
-    result = execute(library, name, inputs, devices=DEVICES[args.devices](), seed=args.seed, policy=args.policy, max_steps=args.max_steps)
+    result = execute(library, name, inputs, devices=DEVICES[args.devices](), seed=args.seed, policy=args.policy,
+                     max_steps=args.max_steps, console_input=_standard_input())
     if args.gantt:
         from actgen.diagrams.gantt import write_gantt
 
@@ -80,6 +83,11 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.ok else 1
 
 
+def _standard_input():
+    """actgen's own standard input, for fUML ReadLine: read a line at a time, only when called."""
+    yield from sys.stdin
+
+
 def _value(value: object) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -88,6 +96,8 @@ def _value(value: object) -> str:
 
 def print_summary(result: ExecutionResult, stream=None) -> None:
     stream = stream or sys.stdout
+    for line in result.console:  # what the model wrote with fUML WriteLine, as it wrote it
+        print(line, file=stream)
     actions = result.actions()
     print(f"{result.activity}: {result.status.value} after {result.makespan:.3f} s ({len(actions)} actions, {result.steps} steps)", file=stream)
     if result.message and not result.ok:

@@ -324,9 +324,15 @@ class ActivityReader:
                     self.diag("extra-pin", f"pin {pin.name!r} has no matching parameter of {callee.name!r}", pin.element)
 
     def _recorded_parameter(self, pin: etree._Element, callee: Callee) -> str | None:
+        """The parameter MagicDraw records on a pin: ``<modelExtension parameter='id'/>``, or a
+        ``parameter`` child of it by ``xmi:idref`` or ``href='module#id'`` (a module's proxy)."""
         for node in pin.iter():
-            if isinstance(node.tag, str) and local(node) == "modelExtension" and node.get("parameter") in callee.by_id:
-                return callee.by_id[node.get("parameter")]
+            if not isinstance(node.tag, str) or local(node) != "modelExtension":
+                continue
+            refs = [node.get("parameter")] + [c.get(self.doc.idref_attr) or (c.get("href") or "").rpartition("#")[2] for c in node if local(c) == "parameter"]
+            for ref in refs:
+                if ref and ref in callee.by_id:
+                    return callee.by_id[ref]
         return None
 
     def _signal(self, owner: etree._Element, ref: str | None, where: etree._Element) -> str | None:

@@ -16,6 +16,7 @@ from lxml import etree
 from actgen.errors import Diagnostic, SourceLocation
 
 MAX_XMI_BYTES = 64 * 1024 * 1024
+PROXY_HOLDERS = frozenset({"proxies", "privateProxies"})  # MagicDraw: elements of used modules
 
 XMI_NAMESPACES = frozenset(
     {
@@ -52,6 +53,9 @@ class Document:
     activities: list[etree._Element] = field(default_factory=list)
     uml_prefixes: frozenset[str] = frozenset()
     duplicates: list[tuple[str, etree._Element, etree._Element]] = field(default_factory=list)
+    # MagicDraw keeps the elements a file uses from a module (a used project such as
+    # fUML_Library.xmi) as proxies in xmi:Extension (proxies / privateProxies): id -> element
+    proxies: dict[str, etree._Element] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.id_attr = f"{{{self.xmi_ns}}}id"
@@ -225,15 +229,17 @@ def _dialect(root: etree._Element, uml_ns: str) -> str:
 
 
 def _index(document: Document) -> None:
-    """Every ``xmi:id`` outside ``xmi:Extension`` blocks (diagrams, tool data), and the
-    activities (definitions, not ``href`` references), in one pass. (libxml2's XPath ``//``
-    is quadratic on wide trees, so this walks in Python.)"""
+    """Every ``xmi:id`` outside ``xmi:Extension`` blocks (diagrams, tool data), the module
+    proxies MagicDraw keeps in them, and the activities (definitions, not ``href`` references).
+    (libxml2's XPath ``//`` is quadratic on wide trees, so this walks in Python.)"""
     id_attr = document.id_attr
     type_attr = document.type_attr
     ids = document.ids
-    # the list keeps the proxies alive, so their ids cannot be reused by other elements
-    extensions = [e for ext in document.root.iter(f"{{{document.xmi_ns}}}Extension") for e in ext.iter()]
+    # the list keeps lxml's element objects alive, so their id()s cannot be reused by others
+    extension_blocks = list(document.root.iter(f"{{{document.xmi_ns}}}Extension"))
+    extensions = [e for ext in extension_blocks for e in ext.iter()]
     excluded = {id(e) for e in extensions}
+    _index_proxies(document, extension_blocks)
     for element in document.root.iter(tag=etree.Element):
         if excluded and id(element) in excluded:
             continue
@@ -247,3 +253,14 @@ def _index(document: Document) -> None:
         first = ids.setdefault(xmi_id, element)
         if first is not element:
             document.duplicates.append((xmi_id, first, element))
+
+
+def _index_proxies(document: Document, blocks: list[etree._Element]) -> None:
+    """The elements of used modules MagicDraw copies into ``xmi:Extension`` > ``proxies`` /
+    ``privateProxies`` (a proxy package with the used activities and their parameters)."""
+    for block in blocks:
+        for holder in (c for c in block if local(c) in PROXY_HOLDERS):
+            for element in holder.iter(tag=etree.Element):
+                proxy_id = element.get(document.id_attr)
+                if proxy_id is not None:
+                    document.proxies.setdefault(proxy_id, element)

@@ -20,6 +20,7 @@ from actgen.errors import InputError
 from actgen.model.elements import NodeKind
 from actgen.semantics.builtins import BuiltinError
 from actgen.semantics.compiled import CNode, CompiledActivity, compiled
+from actgen.semantics.console import CONSOLE_OPS, Console
 from actgen.semantics.devices import DefaultDevices, DeviceError, DeviceHandler, OpRequest
 from actgen.semantics.firing import FIRE, block_token, guard_holds
 from actgen.semantics.inputs import bind_inputs
@@ -74,9 +75,11 @@ class _Lane:
 class Run:
     """The state of one run: clock, ready queue, timed completions, lanes, signals, trace."""
 
-    def __init__(self, activities: Mapping[str, Any], devices: DeviceHandler, policy: str, seed: int, max_steps: int):
+    def __init__(self, activities: Mapping[str, Any], devices: DeviceHandler, policy: str, seed: int, max_steps: int,
+                 console: Console | None = None):
         self.activities = activities
         self.devices = devices
+        self.console = console or Console()
         self.pick = POLICIES[policy]
         self.chaining = policy == "ordered"  # a step may run the node it alone made ready (steps.Step)
         self.rng = random.Random(seed)
@@ -366,6 +369,12 @@ class Run:
             except BuiltinError as exc:
                 raise RunFailure(f"{path}: {node.op}: {exc}") from None
             duration = nominal
+        elif node.op in CONSOLE_OPS:  # fUML WriteLine / ReadLine: the run's own channels
+            try:
+                outputs = self.console.run(node.op, running.args)
+            except BuiltinError as exc:
+                raise RunFailure(f"{path}: {node.op}: {exc}") from None
+            duration = nominal
         else:
             model_node = execution.compiled.activity.nodes[node.index]
             request = OpRequest(node.op or "", running.args, node.lane, path, model_node, nominal, self.now)
@@ -454,11 +463,14 @@ def execute(
     seed: int = 0,
     policy: str = "ordered",
     max_steps: int = DEFAULT_MAX_STEPS,
+    console_input: Iterable[str] | None = None,
 ) -> ExecutionResult:
     """Run activity ``name`` of ``library`` to its end and return the trace and outcome.
 
-    Bad inputs (unknown activity or parameter, missing or mistyped input, unknown policy) raise
-    ``InputError``; everything that happens during the run is reported in the result's status."""
+    ``console_input`` holds the lines fUML ReadLine returns (read lazily, one per ReadLine);
+    the lines WriteLine writes are ``result.console``. Bad inputs (unknown activity or
+    parameter, missing or mistyped input, unknown policy) raise ``InputError``; everything that
+    happens during the run is reported in the result's status."""
     if policy not in POLICIES:
         raise InputError(f"unknown policy {policy!r}; known policies: {', '.join(POLICIES)}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
@@ -468,7 +480,7 @@ def execute(
     # A run allocates one event, token and record per step and frees little until it ends (cost
     # per node grew 4x from 1,000 to 100,000 nodes with the collector running).
     with paused_gc():
-        run = Run(library.activities, devices or DefaultDevices(), policy, seed, max_steps)
+        run = Run(library.activities, devices or DefaultDevices(), policy, seed, max_steps, Console(console_input))
         root = Execution(compiled(activity), activity.name, None, None, 0)
         try:
             run.start_execution(root, params, None)

@@ -115,4 +115,5 @@ def build_result(run: "Run", root: Execution, status: Status | None, message: st
         message=message,
         steps=run.steps,
         critical_events=chain,
+        console=list(run.console.output),
     )

@@ -95,6 +95,7 @@ class ExecutionResult:
     message: str = ""
     steps: int = 0
     critical_events: list[int] = field(default_factory=list)  # indices into events, same chain
+    console: list[str] = field(default_factory=list)  # lines fUML WriteLine wrote, in order
 
     @property
     def ok(self) -> bool:
@@ -115,6 +116,7 @@ class ExecutionResult:
             "stuck": [s.to_json() for s in self.stuck],
             "message": self.message,
             "steps": self.steps,
+            "console": list(self.console),
         }
 
 
