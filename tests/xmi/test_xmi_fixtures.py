@@ -9,6 +9,7 @@ import pytest
 from actgen.errors import Severity
 from actgen.library import Library
 from actgen.loaders import load_file
+from actgen.loaders.xmi_parse import parse_document
 from actgen.model.elements import NodeKind
 
 from xmi_checks import check_counts, check_diagnostics_located, check_round_trips
@@ -16,14 +17,9 @@ from xmi_paths import FIXTURE_FILES, FIXTURES
 
 
 def test_the_fixtures_cover_both_tool_families():
-    dialects = {path.name: load_dialect(path) for path in FIXTURE_FILES}
+    dialects = {path.name: parse_document(str(path), path.read_bytes()).dialect for path in FIXTURE_FILES}
     assert {"eclipse-uml2-3", "eclipse-uml2-4", "eclipse-uml2-5", "magicdraw"} <= set(dialects.values()), dialects
-
-
-def load_dialect(path) -> str:
-    from actgen.loaders.xmi_parse import parse_document
-
-    return parse_document(str(path), path.read_bytes()).dialect
+    assert len(FIXTURE_FILES) == 7, [p.name for p in FIXTURE_FILES]
 
 
 @pytest.mark.parametrize("path", FIXTURE_FILES, ids=lambda p: p.name)
