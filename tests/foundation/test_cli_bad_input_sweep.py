@@ -27,7 +27,7 @@ def test_out_path_that_is_a_directory_names_it_and_leaves_no_temp_file(tmp_path:
     target.mkdir()
     out = actgen("export", MODELS, "--activity", "assembly", "--out", target)
     assert_bad_input(out, target)
-    assert "Is a directory" in out.stderr
+    assert "is a folder; a file is needed here" in out.stderr
     assert list(tmp_path.iterdir()) == [target] and not any(target.iterdir())
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Any, Iterator
 
+from actgen.atomic import staged_file
 from actgen.errors import ActgenError, InputError
 
 STEP_MAGIC = b"ISO-10303-21"
@@ -193,20 +194,7 @@ def write_step(document: Any, path: str | Path) -> None:
     writer.SetDimTolMode(True)
     if not writer.Transfer(document, occ.STEPControl_AsIs):
         raise ActgenError(f"{path}: OpenCascade could not translate the document to STEP")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as exc:
-        raise InputError(f"{path}: cannot write the STEP file there: {exc.strerror}") from None
-    os.close(handle)
-    try:
-        status = writer.Write(temporary)
+    with staged_file(path, suffix=".step") as temporary:  # whole or not at all, the user's umask
+        status = writer.Write(str(temporary))
         if status != occ.IFSelect_ReturnStatus.IFSelect_RetDone:
             raise ActgenError(f"{path}: the STEP writer failed ({status.name})")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)  # mkstemp makes it private; a STEP file is not
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)

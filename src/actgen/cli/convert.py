@@ -4,17 +4,17 @@ Reads model files or trees (any registered format), runs the single-activity che
 all their activities to one file: Eclipse UML2 5.0.0 XMI that Papyrus opens, or actgen YAML.
 Calls to activities outside the input stay references by name. Input with errors is refused
 (exit 2, every problem listed, nothing written) unless ``--force``; the output is written to a
-temporary file and renamed, so a failed run never leaves a partial file.
+temporary file and renamed, so a failed run never leaves a partial file; an ``--out`` that is
+one of the inputs is refused.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 from pathlib import Path
 
+from actgen.atomic import write_file
 from actgen.cli.output import print_diagnostics
 from actgen.errors import Diagnostic, InputError, ModelError, Severity, SourceLocation
 from actgen.exporters import WRITERS
@@ -32,6 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    refuse_overwriting_inputs(Path(args.out), args.inputs)
     activities, diagnostics = read_models(args.inputs)
     errors = [d for d in diagnostics if d.severity is Severity.ERROR]
     if errors and not args.force:
@@ -39,9 +40,21 @@ def run(args: argparse.Namespace) -> int:
     print_diagnostics(diagnostics, stream=sys.stderr)
     if not activities:
         raise InputError("the input holds no activities; nothing to convert")
-    write_atomic(Path(args.out), WRITERS[args.to](activities))
+    write_file(Path(args.out), WRITERS[args.to](activities))
     print(f"wrote {len(activities)} activities to {args.out} ({args.to})")
     return 0
+
+
+def refuse_overwriting_inputs(out: Path, inputs: list[str]) -> None:
+    """``--out`` naming one of the input files would replace the model being read (exit 2)."""
+    if not out.exists():
+        return
+    for text in inputs:
+        path = Path(text)
+        files = model_files(path) if path.exists() else []
+        for file in files:
+            if out.samefile(file):
+                raise InputError(f"--out {out}: is the input file {file}; converting would overwrite it. Choose another --out file")
 
 
 def read_models(paths: list[str]) -> tuple[list[Activity], list[Diagnostic]]:
@@ -67,22 +80,3 @@ def read_models(paths: list[str]) -> tuple[list[Activity], list[Diagnostic]]:
                 diagnostics.extend(check_activity(activity))
                 activities.append(activity)
     return activities, diagnostics
-
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write through a temporary file in the target directory, then rename it into place."""
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise InputError(f"{path}: the directory {directory} does not exist")
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=directory)
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(temporary, 0o666 & ~mask)  # mkstemp makes 0600; give the usual permissions
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-

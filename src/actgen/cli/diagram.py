@@ -1,7 +1,7 @@
 """``actgen diagram PATH... [--activity NAME] --out FILE.svg|.png``: draw an activity.
 
 With ``--all``, ``--out`` is a directory (created if missing) and every activity of the library,
-or of one ``--layer``, is drawn there as ``NAME.svg``.
+or of one ``--layer``, is drawn there as ``NAME.svg``; the pictures appear together or not at all.
 """
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from actgen.errors import InputError
+from actgen.atomic import staged_tree
 from actgen.library import Library
 from actgen.model.elements import Layer
 
@@ -29,13 +29,12 @@ def run(args: argparse.Namespace) -> int:
     library = Library.load(args.paths)
     library.raise_for_errors()
     if args.all:
-        out = Path(args.out)
-        if out.exists() and not out.is_dir():
-            raise InputError(f"{out}: --all needs a directory for --out, and this is a file")
-        out.mkdir(parents=True, exist_ok=True)
-        for name, activity in sorted(library.activities.items()):
-            if args.layer is None or activity.layer.value == args.layer:
-                print(write_activity_diagram(activity, out / f"{name}.svg"))
+        chosen = [a for _, a in sorted(library.activities.items()) if args.layer is None or a.layer.value == args.layer]
+        with staged_tree(args.out) as tree:  # every picture or none
+            for activity in chosen:
+                write_activity_diagram(activity, tree.path(f"{activity.name}.svg"))
+        for activity in chosen:
+            print(Path(args.out) / f"{activity.name}.svg")
         return 0
     name = choose_activity(library, args.activity)
     print(write_activity_diagram(library.get(name), args.out))

@@ -1,14 +1,13 @@
-"""Write a generated file set: nothing is written unless every file was generated, and each file
-appears atomically (temporary file in the same directory, then rename)."""
+"""Write a generated file set through :mod:`actgen.atomic`: nothing appears unless every file was
+generated and written, no symbolic link inside the output folder is followed out of it."""
 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, Mapping
 
+from actgen.atomic import staged_tree
 from actgen.errors import InputError
 
 
@@ -27,24 +26,9 @@ def read_previous_table(out: Path, name: str) -> dict[str, Any] | None:
 
 
 def write_files(out: Path, files: Mapping[str, str]) -> list[Path]:
-    """Write ``files`` (relative path -> text) under ``out``; returns the paths written."""
-    root = out.resolve()
-    targets = []
-    for name in files:
-        target = (root / name).resolve()
-        if root not in target.parents:
-            raise InputError(f"generated file name {name!r} would leave {out}")
-        targets.append(target)
-    written = []
-    for target, text in zip(targets, files.values()):
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as handle:
-                handle.write(text)
-            os.replace(tmp, target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        written.append(out / Path(target).relative_to(root))
-    return written
+    """Write ``files`` (relative path -> text) under ``out`` as one staged tree: either every file
+    appears (with the user's umask) or none does; returns the paths written."""
+    with staged_tree(out) as tree:
+        for name, text in files.items():
+            tree.write(name, text)
+    return [Path(out) / name for name in files]

@@ -1,9 +1,8 @@
-"""Saving matplotlib figures: format by suffix, deterministic SVG, atomic write."""
+"""Saving matplotlib figures: format by suffix, deterministic SVG, atomic write (actgen.atomic)."""
 
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -12,6 +11,7 @@ matplotlib.use("Agg", force=False)
 
 from matplotlib.figure import Figure  # noqa: E402  (after choosing the headless backend)
 
+from actgen.atomic import staged_file  # noqa: E402
 from actgen.errors import InputError  # noqa: E402
 
 FORMATS: dict[str, dict] = {
@@ -38,16 +38,9 @@ def check_target(path: str | os.PathLike) -> Path:
 
 
 def save_figure(figure: Figure, path: str | os.PathLike) -> Path:
-    """Write ``figure`` to ``path`` (.svg or .png) via a temporary file in the same directory."""
+    """Write ``figure`` to ``path`` (.svg or .png) whole or not at all (:mod:`actgen.atomic`)."""
     target = check_target(path)
     options = FORMATS[target.suffix.lower()]
-    handle, temp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or ".")
-    os.close(handle)
-    try:
-        with matplotlib.rc_context(STYLE):
-            figure.savefig(temp, bbox_inches="tight", **options)
-        os.replace(temp, target)
-    finally:
-        if os.path.exists(temp):
-            os.unlink(temp)
+    with staged_file(target, suffix=target.suffix) as temp, matplotlib.rc_context(STYLE):
+        figure.savefig(temp, bbox_inches="tight", **options)
     return target

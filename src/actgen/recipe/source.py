@@ -8,13 +8,12 @@ the messages simply carry no line. Writing is atomic (temp file, then rename).
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, Sequence
 
 from pydantic import ValidationError
 
+from actgen.atomic import write_file
 from actgen.errors import Diagnostic, ModelError, Severity, SourceLocation, has_errors
 from actgen.loaders.documents import line_at
 from actgen.loaders.yaml_tree import YamlTreeError, load_tree, read_text
@@ -85,18 +84,8 @@ def round_floats(value: Any, decimals: int = 10) -> Any:
 
 
 def write_json_atomic(path: str | Path, payload: Any) -> None:
-    """Write JSON to ``path`` through a temp file in the same directory, so no partial file is left."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    text = json.dumps(payload, indent=2, allow_nan=False) + "\n"
-    handle, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        os.replace(temp, target)
-    except BaseException:
-        Path(temp).unlink(missing_ok=True)
-        raise
+    """Write JSON to ``path`` whole or not at all, with the user's umask (:mod:`actgen.atomic`)."""
+    write_file(path, json.dumps(payload, indent=2, allow_nan=False) + "\n")
 
 
 class Findings:

@@ -9,14 +9,13 @@ pictures, trace and Gantt chart), ``take_away`` / ``omit`` (fault injection: par
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from typing import Any
 
 from actgen.cell import load_cell
 from actgen.recipe.model import RecipeSkill
 from actgen.runtime.backends import Backend, BackendRequest
 from actgen.sim.devices import Faults, SimDevices
-from actgen.sim.record import render_views, write_json, write_record
+from actgen.sim.record import render_views, write_record
 from actgen.sim.report import cell_report
 from actgen.sim.scene import build_scene
 
@@ -80,9 +79,7 @@ class SimBackend(Backend):
     def write_record(self, folder: str) -> list[str]:
         """Pictures, the cell trace (every operation on the physics clock) and the Gantt chart."""
         report = {"task": self.task, **cell_report(self.devices), "skills": self.skills}
-        written = write_record(self.devices, folder, self.start_views, report)
-        write_json(Path(folder) / "summary.json", {**self.summary(), "files": written})
-        return [*written, "summary.json"]
+        return write_record(self.devices, folder, self.start_views, report, summary=self.summary())
 
     def close(self) -> None:
         if self._closed:

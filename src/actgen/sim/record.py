@@ -1,18 +1,18 @@
 """``--record DIR`` for cell runs: camera frames, scene views and the cell's operation trace.
 
-Images are PNG (matplotlib's Agg writer, no display needed). Every file is written to a temp name
-and renamed, so a crash never leaves half an image behind.
+Images are PNG (matplotlib's Agg writer, no display needed). The folder is staged whole and renamed
+into place (actgen.atomic), so a crash or a full disk never leaves half a record behind.
 """
 
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from actgen.atomic import staged_file, staged_tree, write_file
 from actgen.semantics.trace import Event, EventKind, ExecutionResult, Status
 from actgen.sim.bullet import CameraImage
 from actgen.sim.devices import OpRecord, SimDevices
@@ -50,16 +50,13 @@ def write_png(path: Path, pixels: np.ndarray) -> None:
     matplotlib.use("Agg")
     from matplotlib import image as mpimg
 
-    temp = path.with_suffix(".tmp.png")
     cmap = "gray" if pixels.ndim == 2 else None
-    mpimg.imsave(temp, pixels, cmap=cmap)
-    os.replace(temp, path)
+    with staged_file(path, suffix=".png") as temp:
+        mpimg.imsave(temp, pixels, cmap=cmap, format="png")
 
 
 def write_json(path: Path, payload: Any) -> None:
-    temp = path.with_suffix(".tmp")
-    temp.write_text(json.dumps(payload, indent=2, default=str) + "\n", encoding="utf-8")
-    os.replace(temp, path)
+    write_file(path, json.dumps(payload, indent=2, default=str) + "\n")
 
 
 def cell_timeline(task: str, records: list[OpRecord], skills: list[dict[str, Any]]) -> ExecutionResult:
@@ -77,23 +74,27 @@ def cell_timeline(task: str, records: list[OpRecord], skills: list[dict[str, Any
     return ExecutionResult(task, Status.FAILED if failed else Status.COMPLETED, end, events)
 
 
-def write_record(devices: SimDevices, folder: str | Path, start_views: list[tuple[str, np.ndarray]], report: dict) -> list[str]:
-    """Write the pictures, the cell trace and the Gantt chart; return the file names written."""
-    out = Path(folder)
-    out.mkdir(parents=True, exist_ok=True)
+def write_record(devices: SimDevices, folder: str | Path, start_views: list[tuple[str, np.ndarray]], report: dict,
+                 summary: dict[str, Any] | None = None) -> list[str]:
+    """Write the pictures, the cell trace, the Gantt chart (and ``summary.json`` when given) as one
+    staged folder (:mod:`actgen.atomic`); return the file names written."""
     pictures = list(start_views)
     for name, image in devices.images[:6]:
         pictures.extend(camera_pictures(name, image))
     pictures.extend(render_views(devices, "end"))
-    written = []
-    for name, pixels in pictures:
-        write_png(out / f"{name}.png", pixels)
-        written.append(f"{name}.png")
-    write_json(out / "cell_trace.json", report)
-    written.append("cell_trace.json")
     from actgen.diagrams.gantt import write_gantt
 
-    timeline = cell_timeline(report.get("task", "run"), devices.records, report.get("skills", []))
-    write_gantt(timeline, out / "gantt.svg", lanes=("task_controller", "robot", "vision"))
-    written.append("gantt.svg")
+    written = []
+    with staged_tree(folder) as tree:
+        for name, pixels in pictures:
+            write_png(tree.path(f"{name}.png"), pixels)
+            written.append(f"{name}.png")
+        write_json(tree.path("cell_trace.json"), report)
+        written.append("cell_trace.json")
+        timeline = cell_timeline(report.get("task", "run"), devices.records, report.get("skills", []))
+        write_gantt(timeline, tree.path("gantt.svg"), lanes=("task_controller", "robot", "vision"))
+        written.append("gantt.svg")
+        if summary is not None:
+            written.append("summary.json")
+            write_json(tree.path("summary.json"), {**summary, "files": written})
     return written

@@ -10,11 +10,10 @@ P/T-net form and is left out.
 
 from __future__ import annotations
 
-import os
-import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from actgen.atomic import staged_file
 from actgen.library import Library
 from actgen.verify.build import build_net
 from actgen.verify.net import Net
@@ -64,19 +63,12 @@ def net_to_pnml(net: Net) -> ET.ElementTree:
 
 
 def export_pnml(library: Library, activity_name: str, out: Path | str) -> Path:
-    """Write the PNML of ``activity_name`` to ``out`` atomically (a temp file, then rename)."""
+    """Write the PNML of ``activity_name`` to ``out`` whole or not at all (:mod:`actgen.atomic`)."""
     net = build_net(library, library.get(activity_name), summarise=lambda _callee: True)
     tree = net_to_pnml(net)
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    handle, temp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            tree.write(stream, encoding="utf-8", xml_declaration=True)
-        os.replace(temp, out)
-    except BaseException:
-        Path(temp).unlink(missing_ok=True)
-        raise
+    with staged_file(out) as temp, open(temp, "wb") as stream:
+        tree.write(stream, encoding="utf-8", xml_declaration=True)
     return out
 
 
