@@ -15,6 +15,7 @@ from typing import Iterable
 class Severity(str, Enum):
     ERROR = "error"
     WARNING = "warning"
+    NOTE = "note"  # information about a choice actgen made; never a problem to fix
 
 
 @dataclass(frozen=True)

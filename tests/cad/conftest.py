@@ -26,7 +26,7 @@ def demo(tmp_path_factory) -> dict[str, Any]:
                                 "--style", s, "--out", files[s]) for s in styles},
         **{f"skills_{s}": cli("cad", "skills", files[s], "--json") for s in styles},
         "parts_annotated": cli("cad", "parts", files["both"], "--json"),
-        **{f"recipe_{s}": cli("recipe", "make", "--step", files[s], "--session", SESSION, "--out", files[f"recipe_{s}"])
+        **{f"recipe_{s}": cli("recipe", "make", SESSION, "--step", files[s], "--out", files[f"recipe_{s}"])
            for s in styles[:2]},
         "view": cli("cad", "view", files["metadata"], "--session", SESSION, "--out", files["picture"]),
     }

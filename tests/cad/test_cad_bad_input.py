@@ -81,11 +81,11 @@ def bad(demo, tmp_path_factory) -> dict:
         "lonely_make": code("lonely", LONELY.replace("__PATH__", repr(str(paths["lonely.step"])))),
         "lonely_parts": cli("cad", "parts", paths["lonely.step"]),
         "broken_skills": cli("cad", "skills", paths["broken.step"]),
-        "broken_recipe": cli("recipe", "make", "--step", paths["broken.step"], "--session", SESSION, "--out", paths["r1.json"]),
+        "broken_recipe": cli("recipe", "make", SESSION, "--step", paths["broken.step"], "--out", paths["r1.json"]),
         "unknown_target": cli("cad", "annotate", demo["assembly"], "--task", TASK, "--session", SESSION,
                               "--target", "pick_block2=block/block_9|assembly", "--out", paths["o2.step"]),
         "twice": cli("cad", "annotate", demo["metadata"], "--task", TASK, "--session", SESSION, "--out", paths["o3.step"]),
-        "face_range": cli("recipe", "make", "--step", demo["metadata"], "--session", session, "--out", paths["r2.json"]),
+        "face_range": cli("recipe", "make", session, "--step", demo["metadata"], "--out", paths["r2.json"]),
         "selections": code("selections", SELECTIONS.replace("__PATH__", repr(str(demo["assembly"])))),
     }
     return {"runs": dict(zip(jobs, batch(list(jobs.values())))), "paths": paths, "session": session}

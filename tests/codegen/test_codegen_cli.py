@@ -24,7 +24,9 @@ def test_one_target_and_json_report(tmp_path, capsys):
     assert main(["generate", str(MODELS), "--target", "urscript", "--out", str(tmp_path), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert [p.rsplit("/", 1)[-1] for p in report["written"]] == ["skill_table.json", "actgen_selector.script"]
-    assert report["warnings"][0]["code"] == "codegen-no-case" and report["warnings"][0]["element"] == "wait_input"
+    assert report["warnings"] == []  # wait_input has no case of its own, but pick and place inline it: a note
+    assert [(n["code"], n["element"], n["severity"]) for n in report["notes"]] == [("codegen-inlined", "wait_input", "note")]
+    assert "inlined into the robot cases that call it: pick, place" in report["notes"][0]["message"]
 
 
 def test_ids_stay_stable_when_a_skill_is_added(tmp_path):
@@ -126,3 +128,12 @@ def test_loop_with_two_ways_back_is_refused(tmp_path, capsys):
     )
     assert main(["generate", str(model), "--target", "krl", "--out", str(tmp_path / "out")]) == 2
     assert "repeat from exactly one place" in capsys.readouterr().err
+
+
+def test_an_uncalled_robot_activity_without_a_case_stays_a_warning(tmp_path, capsys):
+    """Without a robot case that inlines it, the PC has no way to run it on the robot: a warning."""
+    io = (MODELS / "primitives" / "io.yaml").read_text()
+    (tmp_path / "io.yaml").write_text(io)
+    assert main(["generate", str(tmp_path / "io.yaml"), "--target", "krl", "--out", str(tmp_path / "out"), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert [(w["code"], w["element"]) for w in report["warnings"]] == [("codegen-no-case", "wait_input")] and report["notes"] == []

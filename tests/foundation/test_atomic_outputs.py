@@ -6,6 +6,8 @@ from __future__ import annotations
 import errno
 import os
 import stat
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -19,15 +21,6 @@ MODELS = ROOT / "activity_models"
 CELL = MODELS / "cells" / "iiwa_cell.yaml"
 CAD = MODELS / "cad"
 GENERATE = ["generate", str(MODELS), "--target", "all", "--cell", str(CELL), "--out"]
-
-
-@pytest.fixture
-def umask_022():
-    old = os.umask(0o022)
-    try:
-        yield
-    finally:
-        os.umask(old)
 
 
 def modes(folder: Path) -> dict[str, int]:
@@ -53,8 +46,10 @@ def every_writer(tmp: Path) -> dict[str, list[str]]:
 
 
 @pytest.mark.parametrize("writer", list(every_writer(Path("/x"))))
-def test_every_output_gets_the_users_umask(writer, tmp_path, umask_022, capsys):
-    assert main(every_writer(tmp_path)[writer]) == 0, capsys.readouterr().err
+def test_every_output_gets_the_users_umask(writer, tmp_path):
+    done = subprocess.run([sys.executable, "-m", "actgen", *every_writer(tmp_path)[writer]], capture_output=True, text=True,
+                          timeout=300, umask=0o022)  # a process of its own: the CAD writers load OpenCascade
+    assert done.returncode == 0, done.stderr
     found = modes(tmp_path)
     assert found, "the command wrote nothing"
     for name, mode in found.items():

@@ -259,7 +259,7 @@ def test_the_annotated_step_route_and_the_authoring_session_agree(tmp_path, asse
     if not (step.exists() and session.exists()):
         pytest.fail("the shipped CAD files are missing")
     out = tmp_path / "cad.json"
-    command = [sys.executable, "-m", "actgen", "recipe", "make", "--step", str(step), "--session", str(session), "--out", str(out)]
+    command = [sys.executable, "-m", "actgen", "recipe", "make", str(session), "--step", str(step), "--out", str(out)]
     done = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     derived = json.loads(out.read_text())["skills"]
@@ -270,3 +270,44 @@ def test_the_annotated_step_route_and_the_authoring_session_agree(tmp_path, asse
                 assert theirs["parameters"][name]["nominal_pose"] == value["nominal_pose"]
             else:
                 assert Pose.coerce(theirs["parameters"][name]).is_close(Pose.coerce(value), 1e-9, 1e-9), (mine["order"], name)
+
+
+def test_the_on_key_names_the_part_and_is_not_read_as_a_boolean(tmp_path, library):
+    """YAML 1.1 reads a bare ``on:`` as True; the session's ``on: PART_ID`` must still work."""
+    text = (SESSIONS / "assembly.yaml").read_text()
+    grip = "grip: {face: top, frame: part, offset: {rotate_deg: [180, 0, 0]}}"
+    assert grip in text
+    session = tmp_path / "on.yaml"
+    session.write_text(text.replace("cell: ../cells/iiwa_cell.yaml", f"cell: {MODELS / 'cells' / 'iiwa_cell.yaml'}")
+                       .replace(grip, "grip: {face: top, frame: start, on: block/block_2|assembly, offset: {rotate_deg: [180, 0, 0]}}"))
+    recipe = make_recipe(session, library).raise_for_errors().to_json()
+    grips = [Pose.coerce(s["parameters"]["grip"]) for s in recipe["skills"] if s["type"] == "pick_localized"]
+    top_of_block_2 = PARTS["block_2"].start.position[2] + 0.015
+    assert len(grips) == 3 and all(g == grips[0] for g in grips)  # every pick grips block_2, as `on:` says
+    assert grips[0].position[2] == pytest.approx(top_of_block_2, abs=1e-6)
+
+
+def _actgen(*args: object) -> "subprocess.CompletedProcess[str]":
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "actgen", *map(str, args)], capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.cad
+def test_recipe_make_takes_either_session_kind_first_and_the_old_spelling_with_a_note(tmp_path):
+    """One interface: SESSION.yaml first; the file says whether it is a CAD or an authoring
+    session; a CAD session's own 'step:' is the default STEP file; '--session' still works."""
+    cad_session, step = MODELS / "cad" / "assembly.session.yaml", MODELS / "cad" / "assembly.annotated.step"
+    outs = [tmp_path / f"{name}.json" for name in ("default_step", "explicit_step", "old")]
+    for done in (_actgen("recipe", "make", cad_session, "--out", outs[0]),
+                 _actgen("recipe", "make", cad_session, "--step", step, "--out", outs[1])):
+        assert done.returncode == 0 and "deprecated" not in done.stderr, done.stderr
+    old = _actgen("recipe", "make", "--step", step, "--session", cad_session, "--out", outs[2])
+    assert old.returncode == 0 and "'recipe make --session FILE' is deprecated" in old.stderr
+    assert outs[0].read_bytes() == outs[1].read_bytes() == outs[2].read_bytes()
+    twice = _actgen("recipe", "make", SESSIONS / "assembly.yaml", "--session", cad_session, "--out", tmp_path / "x.json")
+    assert twice.returncode == 2 and "give the session file once" in twice.stderr
+    none = _actgen("recipe", "make", "--out", tmp_path / "x.json")
+    assert none.returncode == 2 and "needs a session file" in none.stderr
+    assert not (tmp_path / "x.json").exists()

@@ -39,14 +39,29 @@ def build_parser(command: str | None) -> argparse.ArgumentParser:
         description="UML activity models for skill-based robots: validate, simulate, verify, generate, run.",
     )
     parser.add_argument("--version", action="version", version=f"actgen {__version__}")
-    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    add_global_options(parser, default=False)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         command_parser = sub.add_parser(name, help=help_text, description=help_text)
-        command_parser.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks on errors")
         if name == command:
             importlib.import_module(module_name).add_arguments(command_parser)
+        _add_everywhere(command_parser)
     return parser
+
+
+def add_global_options(parser: argparse.ArgumentParser, default: object = argparse.SUPPRESS) -> None:
+    """The options every command and sub-command takes, wherever on the line they are written.
+    Below the top level their default is SUPPRESS, so a sub-parser never resets what was given."""
+    parser.add_argument("--debug", action="store_true", default=default, help="show tracebacks on errors")
+
+
+def _add_everywhere(parser: argparse.ArgumentParser) -> None:
+    """Global options on ``parser`` and on each of its sub-commands (``recipe make``, ``cad view``)."""
+    add_global_options(parser)
+    for action in parser._actions:  # noqa: SLF001 - argparse lists sub-parsers only here
+        if isinstance(action, argparse._SubParsersAction):  # noqa: SLF001
+            for child in dict.fromkeys(action.choices.values()):
+                _add_everywhere(child)
 
 
 def _command_of(argv: Sequence[str]) -> str | None:

@@ -14,6 +14,7 @@ from actgen.cell import load_cell
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.codegen.generator import TABLE_FILE, TARGETS, config_from_cell, generate
 from actgen.codegen.writer import read_previous_table, write_files
+from actgen.errors import Severity
 from actgen.library import Library
 
 
@@ -32,10 +33,14 @@ def run(args: argparse.Namespace) -> int:
     config = config_from_cell(load_cell(args.cell) if args.cell else None)
     result = generate(library, targets, config, read_previous_table(args.out, TABLE_FILE))
     written = write_files(args.out, result.files)
+    notes = [d for d in result.warnings if d.severity is Severity.NOTE]
+    warnings = [d for d in result.warnings if d.severity is not Severity.NOTE]
     if args.json:
-        print_json({"written": [str(p) for p in written], "warnings": [d.to_json() for d in result.warnings]})
+        print_json({"written": [str(p) for p in written], "warnings": [d.to_json() for d in warnings],
+                    "notes": [d.to_json() for d in notes]})
         return 0
-    print_diagnostics(result.warnings, stream=sys.stderr)
+    print_diagnostics(warnings, stream=sys.stderr)
+    print_diagnostics(notes, stream=sys.stderr, show_source=False)
     for path in written:
         print(path)
     return 0

@@ -1,5 +1,10 @@
 """``actgen recipe schema|validate|make``: the control recipe's JSON Schema, its validation
-against the model library, and its authoring from a session file."""
+against the model library, and its authoring from a session file.
+
+``recipe make SESSION.yaml --out RECIPE.json [--step FILE.step]`` takes either kind of session
+(authoring or CAD, told apart by the file's first key); ``--step`` is always the STEP file the
+session's geometry comes from. The old ``--step F --session S`` spelling still works, with a note.
+"""
 
 from __future__ import annotations
 
@@ -22,13 +27,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     validate.add_argument("file", metavar="FILE", help="recipe JSON file")
     validate.add_argument("--library", metavar="DIR", help="model tree (default: the recipe's model tree, else ./activity_models)")
     validate.add_argument("--json", action="store_true", help="print a machine-readable report")
-    make = sub.add_parser("make", help="derive a recipe from a session file")
-    make.add_argument("session", metavar="SESSION.yaml", nargs="?", help="session file")
-    make.add_argument("--session", dest="cad_session", metavar="SESSION.yaml", help="CAD session (actgen.cad): with --step, the recipe comes from the STEP file's skill annotations")
+    make = sub.add_parser("make", help="derive a recipe from a session file (authoring session or CAD session)",
+                          description="SESSION.yaml is an authoring session (session: actgen-session/1, docs/recipe.md) "
+                                      "or a CAD session (cad_session: 1, docs/cad.md); the file says which.")
+    make.add_argument("session", metavar="SESSION.yaml", nargs="?", help="the session file")
     make.add_argument("--out", required=True, metavar="RECIPE.json", help="where to write the recipe")
     make.add_argument("--library", metavar="DIR", help="model tree to validate against (default as for validate)")
-    make.add_argument("--step", metavar="FILE", help="STEP assembly for instances marked 'step: true' (uses actgen.cad)")
-
+    make.add_argument("--step", metavar="FILE.step", help="the STEP file the session's geometry comes from: for a CAD session the "
+                      "annotated assembly (default: the session's 'step'), for an authoring session the assembly of instances marked 'step: true'")
+    make.add_argument("--session", dest="old_session", metavar="SESSION.yaml", help=argparse.SUPPRESS)  # the pre-0.x spelling
 
 def load_library(explicit: str | None, document: str) -> Library:
     """The library named by --library, or the document's own model tree; errors stop here."""
@@ -70,16 +77,15 @@ def _validate(args: argparse.Namespace) -> int:
 def _make(args: argparse.Namespace) -> int:
     from actgen.recipe.session import make_recipe
 
-    if args.cad_session or args.session is None:  # the CAD route (docs/cad.md)
-        if not (args.step and args.cad_session):
-            raise InputError("recipe make needs SESSION.yaml, or --step FILE.step with --session CAD_SESSION.yaml")
-        from actgen.cli.cad import make_recipe_file
-
-        return make_recipe_file(args.step, args.cad_session, args.out, args.library)
+    session = _session_argument(args)
     if Path(args.out).suffix.lower() != ".json":
         raise InputError(f"--out {args.out!r}: a recipe is written as a .json file")
-    library = load_library(args.library, args.session)
-    check = make_recipe(args.session, library, step=args.step)
+    if is_cad_session(session):  # the annotated-STEP route (docs/cad.md)
+        from actgen.cli.cad import make_recipe_file
+
+        return make_recipe_file(args.step or _default_step(session), session, args.out, args.library)
+    library = load_library(args.library, session)
+    check = make_recipe(session, library, step=args.step)
     if not check.ok:
         raise ModelError([d for d in check.diagnostics if d.severity is Severity.ERROR])
     print_diagnostics(check.warnings, show_source=False)
@@ -87,5 +93,33 @@ def _make(args: argparse.Namespace) -> int:
     print(f"wrote {args.out}: {len(check.recipe.skills)} skill(s) for task {check.recipe.task!r}")
     return 0
 
+
+def _session_argument(args: argparse.Namespace) -> str:
+    """The one session file: positional, or the deprecated ``--session`` (with a note saying so)."""
+    if args.session and args.old_session:
+        raise InputError(f"recipe make: give the session file once (both {args.session} and --session {args.old_session})")
+    if args.old_session:
+        print(f"actgen: note: 'recipe make --session FILE' is deprecated; write the session first: "
+              f"'actgen recipe make {args.old_session} --step FILE.step --out RECIPE.json'", file=sys.stderr)
+        return args.old_session
+    if not args.session:
+        raise InputError("recipe make needs a session file: actgen recipe make SESSION.yaml --out RECIPE.json [--step FILE.step]")
+    return args.session
+
+
+def is_cad_session(path: str) -> bool:
+    """A CAD session starts with ``cad_session:``; an authoring session with ``session:``."""
+    from actgen.loaders.documents import read_yaml_mapping
+
+    return "cad_session" in read_yaml_mapping(path, "session file")
+
+
+def _default_step(session: str) -> str:
+    from actgen.cad.session import load_session
+
+    loaded = load_session(session)
+    if not loaded.data.step:
+        raise InputError(f"{session}: a CAD session needs the annotated STEP file: give --step FILE.step or 'step:' in the session")
+    return str(Path(session).parent / loaded.data.step)
 
 ACTIONS = {"schema": _schema, "validate": _validate, "make": _make}

@@ -311,21 +311,38 @@ class _PyBuilder:
 # --- the whole library ---------------------------------------------------------------------------
 
 
+def _no_case_diagnostics(library: Library, no_case: list[tuple[Activity, str]], cases: Mapping[str, object]) -> list[Diagnostic]:
+    """An activity without a selector case of its own is only news when no robot case inlines it:
+    then the PC cannot start it on the robot (a warning); otherwise it is a note."""
+    result = []
+    for activity, layout in no_case:
+        callers = sorted(n for n in cases if any(node.kind is NodeKind.CALL and node.behavior == activity.name
+                                                 for node in library.activities[n].nodes))
+        if callers:
+            message = f"{activity.name}: no selector case of its own ({layout}); inlined into the robot cases that call it: {', '.join(callers)}"
+            result.append(Diagnostic("codegen-inlined", message, activity.loc, activity.name, Severity.NOTE))
+        else:
+            result.append(Diagnostic("codegen-no-case", f"{activity.name}: no selector case: {layout}", activity.loc, activity.name, Severity.WARNING))
+    return result
+
+
 def lower(library: Library, robot_lane: str = "robot", previous: Mapping[str, int] | None = None, limits: LimitsSpec | None = None) -> ir.Program:
     """The IR of every activity of ``library``; ``previous`` keeps the ids of a checked-in table;
     ``limits`` (the cell's, else the defaults) bound every number and pose a case accepts."""
     library.raise_for_errors()
     program = ir.Program()
     layouts: dict[str, tuple[tuple[Slot, ...], tuple[Slot, ...]]] = {}
+    no_case: list[tuple[Activity, str]] = []
     for name in sorted(library.activities):
         activity = library.activities[name]
         if not is_robot_activity(activity, robot_lane):
             continue
         layout = signature_slots(activity)
         if isinstance(layout, str):
-            program.warnings.append(Diagnostic("codegen-no-case", f"{name}: no selector case: {layout}", activity.loc, name, Severity.WARNING))
+            no_case.append((activity, layout))
             continue
         layouts[name] = layout
+    program.warnings.extend(_no_case_diagnostics(library, no_case, layouts))
     ids = assign_ids(layouts, previous)
     program.retired = {n: i for n, i in (previous or {}).items() if n not in ids}
     for name, (params, outputs) in layouts.items():

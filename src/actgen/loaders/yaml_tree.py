@@ -206,7 +206,8 @@ class _Builder:
             line = key_node.start_mark.line + 1
             if not isinstance(key, (str, int, float, bool)):
                 raise YamlTreeError(Diagnostic("yaml-syntax", "mapping keys must be plain scalars", SourceLocation(self.path, line)))
-            key = str(key) if not isinstance(key, str) else key
+            # a key is a name: YAML 1.1 reads `on:`, `off:`, `yes:`, `no:` as booleans, so keep the text as written
+            key = key_node.value if isinstance(key, bool) else str(key) if not isinstance(key, str) else key
             if key in result:
                 raise YamlTreeError(Diagnostic("duplicate-key", f"key {key!r} appears twice in one mapping", SourceLocation(self.path, line)))
             result[key] = self.build(value_node)
