@@ -71,6 +71,9 @@ def test_quick_demo_runs_from_a_directory_without_activity_models(tmp_path: Path
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr
     assert "demo complete" in out.stdout
     assert (tmp_path / "demo" / "run_virtual").is_dir()
+    assert "warning" not in out.stdout + out.stderr and "deprecated" not in out.stderr  # a clean first run
+    assert [line for line in out.stdout.splitlines() if line.strip().startswith("$")]
+    assert all(line.strip().startswith("$ actgen ") for line in out.stdout.splitlines() if line.strip().startswith("$"))
 
 
 def test_dry_run_refuses_a_stuck_input_the_task_never_reads():

@@ -1,12 +1,15 @@
 """``actgen demo``: the whole pipeline on the shipped models, cell and CAD assembly.
 
 Each stage is an ordinary actgen command (the same contract users script against), run in this
-process; the demo stops at the first stage that fails and says which.
+process and printed as ``$ actgen ...`` so that it can be copied and run as it stands; the one
+stage that is no command (the closing comparison table, read from the runs' records) prints no
+``$`` line. The demo stops at the first stage that fails and says which.
 """
 
 from __future__ import annotations
 
 import argparse
+import shlex
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,14 +28,15 @@ class Stage:
     argv: tuple[str, ...] = ()
     call: Callable[[], int] | None = None
 
-    def describe(self) -> str:
-        return "actgen " + " ".join(_short(a) for a in self.argv) if self.argv else "(in process)"
+    def describe(self) -> str | None:
+        """The command line to print after ``$``, or None for a stage that is no command."""
+        return "actgen " + " ".join(_quoted(_short(a)) for a in self.argv) if self.argv else None
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--models", type=Path, default=ROOT / "activity_models", help="the model library (default: the shipped one)")
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "demo", help="where pictures, code and reports go")
-    parser.add_argument("--quick", action="store_true", help="skip the robot-code interpreter runs")
+    parser.add_argument("--quick", action="store_true", help="skip the robot-program runs in the KRL, URScript and RAPID interpreters")
 
 
 def stages(models: Path, out: Path, quick: bool) -> list[Stage]:
@@ -63,7 +67,7 @@ def stages(models: Path, out: Path, quick: bool) -> list[Stage]:
         Stage("Draw the assembly with selected vertices, poses and features", ("cad", "view", str(annotated), "--session", str(session), "--out", str(out / "cad_view.png"))),
         Stage(
             "Derive the control recipe from the annotated CAD geometry",
-            ("recipe", "make", "--step", str(annotated), "--session", str(session), "--out", str(recipe)),
+            ("recipe", "make", str(session), "--step", str(annotated), "--out", str(recipe)),
         ),
         Stage("Validate the recipe against the library", ("recipe", "validate", str(recipe), "--library", str(models))),
         Stage(
@@ -72,45 +76,46 @@ def stages(models: Path, out: Path, quick: bool) -> list[Stage]:
         ),
     ]
     if not quick:
-        result.append(
-            Stage(
-                "Run the recipe once per generated robot program (KRL, URScript, RAPID) in actgen's interpreters",
-                call=lambda: compare_robot_programs(models, cells, recipe, out / "run_programs"),
-            )
-        )
+        programs = out / "run_programs"
+        for language, name in PROGRAMS.items():
+            result.append(Stage(
+                f"Run the recipe with the generated {name} program in actgen's {name} interpreter as the robot side",
+                ("run", str(recipe), "--cell", str(cells), "--library", str(models), "--controller", language,
+                 "--generated", str(out / "generated"), "--record", str(programs / language)),
+            ))
+        result.append(Stage(
+            "Compare the robot programs' runs with the virtual controller's (from their records)",
+            call=lambda: compare_records(out / "run_virtual", {language: programs / language for language in PROGRAMS}),
+        ))
     return result
 
 
-def compare_robot_programs(models: Path, cell: Path, recipe_path: Path, record: Path) -> int:
-    """The three interpreted skill selectors beside the virtual controller, as one table."""
-    from actgen.library import Library
-    from actgen.recipe import load_recipe
-    from actgen.robotcode.session import compare_controllers
-
-    library = Library.load(models)
-    library.raise_for_errors()
-    recipe = load_recipe(str(recipe_path), library).raise_for_errors()
-    rows = compare_controllers(recipe, library, str(cell), [str(models)], record=record)
-    reference = rows[0]
-    print(f"    {'robot side':<10} {'status':<10} {'skills ok':>9} {'max pos err':>12} {'max rot err':>12} {'sim s':>7} {'wall s':>7}  same as virtual")
-    for row in rows:
-        parts = row["parts"] or []
-        position = max((p["position_error_mm"] for p in parts if p["position_error_mm"] is not None), default=float("nan"))
-        rotation = max((p["orientation_error_deg"] for p in parts if p["orientation_error_deg"] is not None), default=float("nan"))
-        done = sum(status == "succeeded" for _, status in row["skills"])
-        same = "-" if row is reference else ("yes" if _same_run(reference, row) else "NO")
-        print(
-            f"    {row['controller']:<10} {row['status']:<10} {done:>5}/{len(row['skills']):<3} {position:>9.3f} mm"
-            f" {rotation:>8.3f} deg {row['sim_seconds'] or 0:>7.1f} {row['wall_seconds'] or 0:>7.2f}  {same}"
-        )
-    return 0 if all(r["status"] == "succeeded" and (r is reference or _same_run(reference, r)) for r in rows) else 1
+PROGRAMS = {"krl": "KRL", "urscript": "URScript", "rapid": "RAPID"}
 
 
-def _same_run(reference: dict, row: dict, tolerance_mm: float = 1.0) -> bool:
-    """Same skills with the same statuses, and every part within 1 mm of the reference run."""
-    if row["skills"] != reference["skills"]:
-        return False
-    poses, ref_poses = row.get("final_part_poses") or {}, reference.get("final_part_poses") or {}
+def compare_records(reference: Path, runs: dict[str, Path]) -> int:
+    """One table row per robot program beside the virtual controller's run, from each record's
+    cell trace: worst part error, simulated time, and whether the parts ended where the virtual
+    controller left them (within 1 mm)."""
+    import json
+
+    traces = {"virtual": json.loads((reference / "cell_trace.json").read_text(encoding="utf-8"))}
+    traces.update({name: json.loads((folder / "cell_trace.json").read_text(encoding="utf-8")) for name, folder in runs.items()})
+    print(f"    {'robot side':<10} {'max pos err':>12} {'max rot err':>12} {'sim s':>7}  parts where the virtual controller left them")
+    same_everywhere = True
+    for name, trace in traces.items():
+        parts = trace.get("parts") or []
+        position = max((p["position_error_mm"] for p in parts if p.get("position_error_mm") is not None), default=float("nan"))
+        rotation = max((p["orientation_error_deg"] for p in parts if p.get("orientation_error_deg") is not None), default=float("nan"))
+        same = "-" if name == "virtual" else ("yes" if _same_poses(traces["virtual"], trace) else "NO")
+        same_everywhere &= same != "NO"
+        print(f"    {name:<10} {position:>9.3f} mm {rotation:>8.3f} deg {trace.get('sim_seconds') or 0:>7.1f}  {same}")
+    return 0 if same_everywhere else 1
+
+
+def _same_poses(reference: dict, trace: dict, tolerance_mm: float = 1.0) -> bool:
+    """Every part of the reference run within 1 mm of where this run left it."""
+    poses, ref_poses = trace.get("final_part_poses") or {}, reference.get("final_part_poses") or {}
     for part, pose in ref_poses.items():
         other = poses.get(part)
         if other is None:
@@ -145,8 +150,12 @@ def _timed(step: Callable[[], int]) -> int:
     return code
 
 
-def _banner(title: str, command: str) -> None:
-    print(f"\n== {title}\n   $ {command}", flush=True)
+def _banner(title: str, command: str | None) -> None:
+    print(f"\n== {title}" + (f"\n   $ {command}" if command else ""), flush=True)
+
+
+def _quoted(arg: str) -> str:
+    return shlex.quote(arg)
 
 
 def _short(arg: str) -> str:
