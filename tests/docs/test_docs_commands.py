@@ -1,0 +1,160 @@
+"""The commands and snippets of README.md and docs/*.md run as written (rules: docs/testing-docs.md).
+
+Every ``actgen ...`` line of a fenced block is run from a scratch copy of the repository's
+``activity_models/`` and ``generated/`` (so outputs land there, never in the clone), in document
+order; after a ``$ actgen ...`` line the lines up to the next ``$`` are output that must appear.
+Blocks fenced as ``synopsis`` are usage summaries: each names real commands and options.
+``python runnable`` blocks are executed. A block with a ``# needs: robot|network`` line is not
+run (it needs hardware or a network the tests do not have).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+
+from actgen.cli import COMMANDS, build_parser
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCUMENTS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+FENCE = re.compile(r"^```([^\n]*)\n(.*?)^```", re.S | re.M)
+NEEDS = re.compile(r"^\s*#\s*needs:\s*(\w+)", re.M)
+KNOWN_NEEDS = {"robot", "network"}
+COMMAND = re.compile(r"^\s*(\$ )?actgen(\s|$)")
+
+
+@dataclass
+class Block:
+    document: Path
+    line: int
+    info: str
+    text: str
+    commands: list[tuple[int, str, list[str]]] = field(default_factory=list)  # line, command, expected output
+
+    @property
+    def where(self) -> str:
+        return f"{self.document.relative_to(ROOT)}:{self.line}"
+
+
+def _commands(block: Block) -> None:
+    """The block's ``actgen`` lines (``\\`` continues a line), each with the output shown after it."""
+    lines = block.text.splitlines()
+    index = 0
+    while index < len(lines):
+        line = lines[index]
+        start = index
+        if not COMMAND.match(line):
+            if block.info == "synopsis" and line.startswith(" ") and block.commands:  # a synopsis line goes on
+                number, command, expected = block.commands[-1]
+                block.commands[-1] = (number, f"{command} {line.strip()}", expected)
+            index += 1
+            continue
+        prompt = line.lstrip().startswith("$ ")
+        command = line.strip().removeprefix("$ ")
+        while command.endswith("\\") and index + 1 < len(lines):
+            index += 1
+            command = command[:-1] + " " + lines[index].strip()
+        index += 1
+        expected = []
+        while prompt and index < len(lines) and not lines[index].lstrip().startswith("$"):
+            if lines[index].strip():
+                expected.append(lines[index].strip())
+            index += 1
+        block.commands.append((block.line + 1 + start, command, expected))
+
+
+def blocks() -> list[Block]:
+    found = []
+    for document in DOCUMENTS:
+        text = document.read_text(encoding="utf-8")
+        for match in FENCE.finditer(text):
+            block = Block(document, text[: match.start()].count("\n") + 1, match.group(1).strip(), match.group(2))
+            _commands(block)
+            found.append(block)
+    return found
+
+
+BLOCKS = blocks()
+RUN = [b for b in BLOCKS if b.commands and b.info not in ("synopsis",) and not b.info.startswith("python") and not NEEDS.search(b.text)]
+SYNOPSES = [b for b in BLOCKS if b.info == "synopsis"]
+SNIPPETS = [b for b in BLOCKS if b.info.split()[:2] == ["python", "runnable"]]
+
+
+@pytest.fixture(scope="module")
+def scratch(tmp_path_factory) -> Path:
+    """A user's clone as far as the docs' commands see it: the models and the generated code."""
+    folder = tmp_path_factory.mktemp("docs")
+    for name in ("activity_models", "generated"):
+        shutil.copytree(ROOT / name, folder / name)
+    return folder
+
+
+def _run(words: list[str], cwd: Path, timeout: int = 300) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "actgen", *words], capture_output=True, text=True, cwd=cwd, timeout=timeout)
+
+
+@pytest.mark.parametrize("block", RUN, ids=[b.where for b in RUN])
+def test_documented_commands_run_as_written(block: Block, scratch: Path):
+    for line, command, expected in block.commands:
+        words = shlex.split(command, comments=True)
+        done = _run(words[1:], scratch)
+        where = f"{block.document.relative_to(ROOT)}:{line}: {command}"
+        assert done.returncode == 0, f"{where}\nexit {done.returncode}\n{done.stdout[-1500:]}{done.stderr[-1500:]}"
+        shown = {text.strip() for text in done.stdout.splitlines()}
+        missing = [text for text in expected if text not in shown]
+        assert not missing, f"{where}: the documented output {missing} is not what the command prints:\n{done.stdout[-1500:]}"
+
+
+def _parser_of(words: list[str]) -> tuple[argparse.ArgumentParser, list[str]]:
+    """The (sub-)command parser a synopsis line names, and the words that named it."""
+    parser = build_parser(words[0])
+    path = []
+    for word in words:
+        sub = next((a for a in parser._actions if isinstance(a, argparse._SubParsersAction)), None)  # noqa: SLF001
+        if sub is None or word not in sub.choices:
+            break
+        parser, path = sub.choices[word], [*path, word]
+    return parser, path
+
+
+@pytest.mark.parametrize("block", SYNOPSES, ids=[b.where for b in SYNOPSES])
+def test_synopses_name_real_commands_and_options(block: Block):
+    assert block.commands, f"{block.where}: a synopsis block without actgen lines"
+    for line, command, _ in block.commands:
+        words = command.split()[1:]
+        assert words and words[0] in COMMANDS, f"{block.document.name}:{line}: no command {words[:1]}"
+        parser, _ = _parser_of(words)
+        options = set(parser._option_string_actions)  # noqa: SLF001
+        named = {w.strip("[]|.,()").split("=")[0] for w in words if w.lstrip("[(|").startswith("--")}
+        named = {re.sub(r"[^\w-].*$", "", w.lstrip("[(|")) for w in named}
+        unknown = sorted(n for n in named if n not in options)
+        assert not unknown, f"{block.document.name}:{line}: {' '.join(words[:2])} has no option {', '.join(unknown)}"
+
+
+@pytest.mark.parametrize("block", SNIPPETS, ids=[b.where for b in SNIPPETS])
+def test_runnable_python_snippets_run(block: Block, scratch: Path, tmp_path: Path):
+    script = tmp_path / "snippet.py"
+    script.write_text(block.text, encoding="utf-8")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=scratch, timeout=300)
+    assert done.returncode == 0, f"{block.where}\n{done.stderr[-2000:]}"
+
+
+def test_every_block_with_a_command_is_run_checked_or_marked():
+    """An ``actgen`` line is either run, a synopsis, in a ``python`` block, or in a block that says
+    what it needs; the marker names a known need; and the docs never spell the venv path (the
+    README says once how to get ``actgen`` on the PATH)."""
+    for block in BLOCKS:
+        needs = NEEDS.findall(block.text)
+        assert set(needs) <= KNOWN_NEEDS, f"{block.where}: unknown '# needs:' {needs}; known: {sorted(KNOWN_NEEDS)}"
+    assert RUN and SNIPPETS and SYNOPSES
+    spelled = [d.name for d in DOCUMENTS if ".venv/bin/actgen" in d.read_text(encoding="utf-8")]
+    assert spelled == ["README.md"], spelled
+    assert (ROOT / "README.md").read_text(encoding="utf-8").count(".venv/bin/actgen") == 1
