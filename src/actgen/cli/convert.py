@@ -46,7 +46,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def refuse_overwriting_inputs(out: Path, inputs: list[str]) -> None:
-    """``--out`` naming one of the input files would replace the model being read (exit 2)."""
+    """``--out`` naming one of the input files would replace the model being read (exit 2); a
+    missing folder is refused too (a typo should not create folders)."""
+    directory = out.parent if str(out.parent) else Path(".")
+    if not directory.is_dir():
+        raise InputError(f"{out}: the directory {directory} does not exist")
     if not out.exists():
         return
     for text in inputs:
