@@ -231,3 +231,17 @@ def test_convert_refuses_to_overwrite_its_input(given, tmp_path, capsys):
     assert main(["convert", inputs, "--to", "xmi", "--out", str(source)]) == 2
     assert "converting would overwrite it" in capsys.readouterr().err
     assert source.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["pick.yaml"]
+
+
+@pytest.mark.parametrize("argv", [
+    ["convert", str(MODELS / "skills" / "pick.yaml"), "--to", "xmi", "--out", "{tmp}/pick.uml"],
+    ["recipe", "make", str(MODELS / "sessions" / "assembly.yaml"), "--out", "{tmp}/r.json"],
+    ["recipe", "schema", "--out", "{tmp}/schema.json"],
+    ["export", str(MODELS), "--activity", "pick", "--out", "{tmp}/pick.pnml"],
+])
+def test_a_full_disk_names_the_output_and_leaves_nothing(argv, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(actgen.atomic, "open", _FullDisk(allowed=0), raising=False)
+    assert main([a.format(tmp=tmp_path) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert f"{tmp_path}/" in err and "no space left on the device" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []

@@ -3,7 +3,7 @@
     actgen cad parts FILE.step [--json]
     actgen cad annotate FILE.step --task TASK.yaml [--session S.yaml] [--target NODE=ID;ID] --out OUT.step [--style ...]
     actgen cad skills FILE.step [--json]
-    actgen cad recipe FILE.step --session S.yaml --out RECIPE.json   (also: actgen recipe make --step)
+    actgen cad recipe FILE.step --session S.yaml --out RECIPE.json   (also: actgen recipe make S.yaml --step FILE.step)
     actgen cad view FILE.step [--session S.yaml] --out FILE.png|svg
 
 OpenCascade is imported only inside these commands.

@@ -10,10 +10,11 @@ P/T-net form and is left out.
 
 from __future__ import annotations
 
+import io
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from actgen.atomic import staged_file
+from actgen.atomic import write_file
 from actgen.library import Library
 from actgen.verify.build import build_net
 from actgen.verify.net import Net
@@ -67,8 +68,9 @@ def export_pnml(library: Library, activity_name: str, out: Path | str) -> Path:
     net = build_net(library, library.get(activity_name), summarise=lambda _callee: True)
     tree = net_to_pnml(net)
     out = Path(out)
-    with staged_file(out) as temp, open(temp, "wb") as stream:
-        tree.write(stream, encoding="utf-8", xml_declaration=True)
+    data = io.BytesIO()
+    tree.write(data, encoding="utf-8", xml_declaration=True)
+    write_file(out, data.getvalue())
     return out
 
 
