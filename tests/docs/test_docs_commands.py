@@ -139,6 +139,16 @@ def test_synopses_name_real_commands_and_options(block: Block):
         assert not unknown, f"{block.document.name}:{line}: {' '.join(words[:2])} has no option {', '.join(unknown)}"
 
 
+def test_the_readme_synopsis_lists_every_command_and_sub_command():
+    listed = {tuple(command.split()[1:3]) for b in SYNOPSES if b.document.name == "README.md" for _, command, _ in b.commands}
+    for command in COMMANDS:
+        parser, _ = _parser_of([command])
+        sub = next((a for a in parser._actions if isinstance(a, argparse._SubParsersAction)), None)  # noqa: SLF001
+        names = [(command, name) for name in sub.choices] if sub else [(command,)]
+        missing = [" ".join(n) for n in names if not any(entry[: len(n)] == n for entry in listed)]
+        assert not missing, f"README.md's command list lacks: {', '.join(missing)}"
+
+
 @pytest.mark.parametrize("block", SNIPPETS, ids=[b.where for b in SNIPPETS])
 def test_runnable_python_snippets_run(block: Block, scratch: Path, tmp_path: Path):
     script = tmp_path / "snippet.py"
