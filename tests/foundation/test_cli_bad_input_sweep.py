@@ -27,7 +27,7 @@ def test_out_path_that_is_a_directory_names_it_and_leaves_no_temp_file(tmp_path:
     target.mkdir()
     out = actgen("export", MODELS, "--activity", "assembly", "--out", target)
     assert_bad_input(out, target)
-    assert "Is a directory" in out.stderr
+    assert "is a folder; a file is needed here" in out.stderr
     assert list(tmp_path.iterdir()) == [target] and not any(target.iterdir())
 
 
@@ -71,6 +71,9 @@ def test_quick_demo_runs_from_a_directory_without_activity_models(tmp_path: Path
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr
     assert "demo complete" in out.stdout
     assert (tmp_path / "demo" / "run_virtual").is_dir()
+    assert "warning" not in out.stdout + out.stderr and "deprecated" not in out.stderr  # a clean first run
+    assert [line for line in out.stdout.splitlines() if line.strip().startswith("$")]
+    assert all(line.strip().startswith("$ actgen ") for line in out.stdout.splitlines() if line.strip().startswith("$"))
 
 
 def test_dry_run_refuses_a_stuck_input_the_task_never_reads():
