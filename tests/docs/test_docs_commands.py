@@ -1,7 +1,7 @@
 """The commands and snippets of README.md and docs/*.md run as written (rules: docs/contributing.md).
 
 Every ``actgen ...`` line of a fenced block is run from a scratch copy of the repository's
-``activity_models/`` and ``generated/`` (so outputs land there, never in the clone), in document
+``activity_models/``, ``generated/`` and ``tests/data/xmi/`` (so outputs land there, never in the clone), in document
 order; after a ``$ actgen ...`` line the lines up to the next ``$`` are output that must appear.
 Blocks fenced as ``synopsis`` are usage summaries: each names real commands and options.
 ``python runnable`` blocks are executed. A block with a ``# needs: robot|network`` line is not
@@ -90,9 +90,10 @@ SNIPPETS = [b for b in BLOCKS if b.info.split()[:2] == ["python", "runnable"]]
 
 @pytest.fixture(scope="module")
 def scratch(tmp_path_factory) -> Path:
-    """A user's clone as far as the docs' commands see it: the models and the generated code."""
+    """A user's clone as far as the docs' commands see it: the models, the generated code and the
+    test fixtures the docs show (tests/data/xmi)."""
     folder = tmp_path_factory.mktemp("docs")
-    for name in ("activity_models", "generated"):
+    for name in ("activity_models", "generated", "tests/data/xmi"):
         shutil.copytree(ROOT / name, folder / name)
     return folder
 
