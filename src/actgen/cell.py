@@ -69,6 +69,14 @@ class IoSpec(_Strict):
     inputs: dict[str, int] = Field(default_factory=lambda: {"vacuum_ok": 1})
 
 
+class ToleranceSpec(_Strict):
+    """How far a placed part may end from its target and still count as placed (``actgen run``
+    fails beyond it); the cell's value is the default, a recipe may set it per part."""
+
+    position_mm: float = Field(default=2.0, gt=0, le=1000, description="largest distance of the part's centre from its target, mm")
+    orientation_deg: float = Field(default=2.0, gt=0, le=180, description="largest turn from the target orientation, degrees")
+
+
 class PartSpec(_Strict):
     id: str
     shape: str = "box"
@@ -126,6 +134,7 @@ class Cell(_Strict):
     cell: str
     doc: str = ""
     limits: LimitsSpec = LimitsSpec()
+    tolerance: ToleranceSpec = ToleranceSpec()
     deployment: dict[str, LaneDeployment] = Field(default_factory=dict)
     robot: RobotSpec = RobotSpec()
     tool: ToolSpec = ToolSpec()

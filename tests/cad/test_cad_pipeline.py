@@ -44,6 +44,21 @@ def test_parts_lists_every_instance_with_pose_box_and_faces(parts_report):
     assert plate["part"] == "plate" and plate["instance"] == "base_plate" and plate["assembly"] == "assembly"
 
 
+def test_the_cad_plate_is_the_cells_base_plate_in_size_and_placement(parts_report):
+    """One truth: the STEP plate was 120x200 mm while the cell's base_plate was 100x180 mm."""
+    plate = {p["id"]: p for p in parts_report["parts"]}[PLATE]
+    spec = next(p for p in _cell()["parts"] if p["id"] == "base_plate")
+    assert np.allclose(plate["pose"]["position"], spec["start"]["position"], atol=1e-9)
+    assert np.allclose(np.abs(plate["pose"]["quaternion"]), np.abs(spec["start"]["quaternion"]), atol=1e-9)
+    yaw = 2 * np.arctan2(spec["start"]["quaternion"][3], spec["start"]["quaternion"][0])
+    half = np.abs(np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])) @ np.array(spec["size"][:2]) / 2
+    centre = np.array(spec["start"]["position"])
+    assert np.allclose(plate["bounding_box"]["min"][:2], centre[:2] - half, atol=1e-9)
+    assert np.allclose(plate["bounding_box"]["max"][:2], centre[:2] + half, atol=1e-9)
+    assert np.isclose(plate["bounding_box"]["max"][2] - plate["bounding_box"]["min"][2], spec["size"][2])
+    assert spec["size"][0] >= spec["size"][1]  # the localisation frame: x along the longest horizontal extent
+
+
 def test_parts_text_output_names_each_id(demo):
     done = demo["runs"]["parts_text"]
     assert done.returncode == 0

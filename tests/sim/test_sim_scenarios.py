@@ -33,9 +33,12 @@ def test_demo_places_every_block_within_tolerance_without_touching_the_table(dem
     assert code == 0, report
     assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6
     assert [p["id"] for p in report["parts"]] == ["block_1", "block_2", "block_3"]
-    for part in report["parts"]:
+    for order, part in zip((2, 4, 6), report["parts"]):
         assert part["position_error_mm"] <= 2.0
         assert part["orientation_error_deg"] <= 2.0
+        assert part["within_tolerance"] is True and part["placed_by"] == {"order": order, "type": "place"}
+        assert part["tolerance"] == {"position_mm": 2.0, "orientation_deg": 2.0}  # the cell's
+    assert report["status"] == "succeeded" and "failure" not in report
     assert report["table_contacts"] == 0
     assert report["sim_seconds"] > 20.0 and report["wall_seconds"] > 0.0
     starts = report["start_part_poses"]
@@ -43,6 +46,8 @@ def test_demo_places_every_block_within_tolerance_without_touching_the_table(dem
     written = sorted(p.name for p in folder.iterdir())
     for name in ("gantt.svg", "cell_trace.json", "capture_1_rgb.png", "capture_1_depth.png", "end_scene_front.png", "summary.json"):
         assert name in written
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["status"] == "succeeded" and summary["parts"] == report["parts"]
     trace = json.loads((folder / "cell_trace.json").read_text())
     assert [s["status"] for s in trace["skills"]] == ["succeeded"] * 6
     assert sum(op["op"] == "move_lin" for op in trace["operations"]) == 12

@@ -1,19 +1,24 @@
 """``actgen run RECIPE --cell dry|CELL.yaml|tcp://HOST:PORT [--json]``: execute a control recipe.
 
 The recipe is validated first (an invalid one never starts); the backend is chosen from the
-``--cell`` value through ``actgen.runtime.BACKENDS``. Exit 0 when every skill succeeded, 1 when
-one failed (the report says which and why), 2 on bad input.
+``--cell`` value through ``actgen.runtime.BACKENDS``. Each skill's line is printed as it finishes;
+then the parts the recipe placed, against their tolerances. Exit 0 when every skill succeeded
+and every placed part is within its tolerance, 1 otherwise (the report says which skill, which
+part and why), 2 on bad input.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
+from typing import Any, Callable, Mapping
 
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.cli.recipe import load_library
 from actgen.errors import InputError
 from actgen.recipe import load_recipe
-from actgen.runtime import RunReport, backend_kind, open_backend, run_recipe
+from actgen.runtime import backend_kind, open_backend, run_recipe
+from actgen.runtime.outcome import conclude
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -67,51 +72,75 @@ def run(args: argparse.Namespace) -> int:
     recipe = check.raise_for_errors()
     if not args.json:
         print_diagnostics(check.warnings, show_source=False)
+    progress = None if args.json else print_skill
     if args.via_controller or args.controller or backend_kind(args.cell) == "tcp":
-        return _run_via_controller(args, recipe, library)
+        return _run_via_controller(args, recipe, library, progress)
     with open_backend(args.cell, recipe, library, options) as backend:
-        report = run_recipe(recipe, library, backend, seed=args.seed or 0)
+        report = run_recipe(recipe, library, backend, seed=args.seed or 0,
+                            on_skill=None if progress is None else lambda skill: progress(skill.to_json()))
         extra = backend.summary()
+    result = {**report.to_json(), **extra}
+    if "parts" in extra:
+        conclude(result, extra["parts"])
     if args.json:
-        print_json({**report.to_json(), **extra})
+        print_json(result)
     else:
-        print_report(report)
-        for part in extra.get("parts", []):
-            print(f"      part {part['id']}: {part['position_error_mm']} mm, {part['orientation_error_deg']} deg from its target")
-    return 0 if report.succeeded else 1
+        print_parts(result.get("parts") or [])
+        done = sum(s.status.value == "succeeded" for s in report.skills)
+        print(f"{result['status']}: {done}/{len(report.skills)} skill(s) succeeded, {report.seconds:.2f} s{_failure(result)}")
+    return 0 if result["status"] == "succeeded" else 1
 
 
-def print_report(report: RunReport) -> None:
-    for skill in report.skills:
-        note = f"  {skill.message}" if skill.message else ""
-        print(f"{skill.order:>4}  {skill.type:<18} {skill.status.value:<10} {skill.seconds:8.2f} s{note}")
-    print(f"{report.status}: {sum(s.status.value == 'succeeded' for s in report.skills)}/{len(report.skills)} skill(s), {report.seconds:.2f} s")
+def print_skill(skill: Mapping[str, Any], clock: str = "s") -> None:
+    """One line per skill, printed as it finishes (flushed: a long run shows its progress)."""
+    note = f"  {skill['message']}" if skill.get("message") else ""
+    print(f"{skill['order']:>4}  {skill['type']:<18} {skill['status']:<10} {skill['seconds']:8.2f} {clock}{note}", flush=True)
 
 
-def _run_via_controller(args: argparse.Namespace, recipe, library) -> int:
+def print_parts(parts: list[Mapping[str, Any]]) -> None:
+    """The parts the recipe placed: errors against tolerance, and the skill that placed each."""
+    for part in parts:
+        skill, tol = part["placed_by"], part["tolerance"]
+        by = f"placed by skill {skill['order']} {skill['type']}"
+        if part["position_error_mm"] is None:
+            print(f"      part {part['id']} ({by}): {part['note']}")
+            continue
+        print(f"      part {part['id']} ({by}): {part['position_error_mm']:.2f} mm, {part['orientation_error_deg']:.2f} deg from its target; "
+              f"tolerance {tol['position_mm']:g} mm, {tol['orientation_deg']:g} deg: {part['note']}")
+
+
+def _failure(result: Mapping[str, Any]) -> str:
+    return f"; {result['failure']}" if result.get("failure") else ""
+
+
+def _run_via_controller(args: argparse.Namespace, recipe, library, progress: Callable[[Mapping[str, Any]], None] | None) -> int:
     """The deployment path: generated task controller (PC) <-TCP-> virtual robot controller (cell)."""
     from actgen.recipe import default_library_path
     from actgen.sim.virtual import find_cell, run_on_robot, run_via_controller
 
     models = str(args.library or default_library_path(args.recipe))
+    shown = None if progress is None else lambda skill: progress(skill, "s wall")
     if backend_kind(args.cell) == "tcp":
-        report = run_on_robot(recipe, library, args.cell, args.generated, find_cell(models, recipe.cell), camera=args.camera)
+        report = run_on_robot(recipe, library, args.cell, args.generated, find_cell(models, recipe.cell), camera=args.camera,
+                              on_skill=shown, notify=_notice)
     elif backend_kind(args.cell) != "sim":
         raise InputError("--via-controller needs --cell CELL.yaml: the virtual robot controller runs that cell")
     elif args.controller:
         from actgen.robotcode.session import run_with_program
 
-        report = run_with_program(recipe, library, args.cell, [models], args.controller, seed=args.seed, record=args.record, generated=args.generated)
+        report = run_with_program(recipe, library, args.cell, [models], args.controller, seed=args.seed, record=args.record,
+                                  generated=args.generated, on_skill=shown)
     else:
-        report = run_via_controller(recipe, library, args.cell, [models], seed=args.seed, record=args.record, generated=args.generated)
+        report = run_via_controller(recipe, library, args.cell, [models], seed=args.seed, record=args.record, generated=args.generated,
+                                    on_skill=shown)
     if args.json:
         print_json(report)
     else:
-        for skill in report["skills"]:
-            note = f"  {skill['message']}" if skill["message"] else ""
-            print(f"{skill['order']:>4}  {skill['type']:<18} {skill['status']:<10} {skill['seconds']:8.2f} s wall{note}")
-        for part in report.get("parts") or []:
-            print(f"      part {part['id']}: {part['position_error_mm']} mm, {part['orientation_error_deg']} deg from its target")
+        print_parts(report.get("parts") or [])
         robot = f"the {args.controller} program in its interpreter" if args.controller else "the virtual robot controller"
-        print(f"{report['status']} via {robot}: {report.get('sim_seconds')} s simulated, {report['wall_seconds']} s wall")
+        print(f"{report['status']} via {robot}: {report.get('sim_seconds')} s simulated, {report['wall_seconds']} s wall{_failure(report)}")
     return 0 if report["status"] == "succeeded" else 1
+
+
+def _notice(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)

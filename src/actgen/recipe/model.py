@@ -109,6 +109,13 @@ class Units(_Strict):
     time: Literal["s"] = "s"
 
 
+class Tolerance(_Strict):
+    """How far a placed part may end from its target; a field left out takes the cell's value."""
+
+    position_mm: float | None = Field(default=None, gt=0, le=1000, description="largest distance of the part's centre from its target, mm")
+    orientation_deg: float | None = Field(default=None, gt=0, le=180, description="largest turn from the target orientation, degrees")
+
+
 class RecipeSkill(_Strict):
     order: int = Field(ge=1, le=1_000_000)
     type: Name
@@ -128,6 +135,9 @@ class RecipeHeader(_Strict):
     cell: Name
     units: Units
     doc: str = ""
+    tolerances: dict[PartId, Tolerance] = Field(
+        default_factory=dict, description="per placed part (its id as in the skills): the tolerance that overrides the cell's"
+    )
 
 
 class Recipe(RecipeHeader):
@@ -137,7 +147,12 @@ class Recipe(RecipeHeader):
         return sorted(self.skills, key=lambda s: s.order)
 
     def to_json(self) -> dict[str, Any]:
-        return self.model_dump(mode="json", exclude_defaults=False)
+        data = self.model_dump(mode="json", exclude_defaults=False)
+        if not data["tolerances"]:
+            del data["tolerances"]  # optional: the cell's tolerance applies
+        else:
+            data["tolerances"] = {part: {k: v for k, v in tol.items() if v is not None} for part, tol in data["tolerances"].items()}
+        return data
 
 
 def recipe_json_schema() -> dict[str, Any]:

@@ -17,7 +17,7 @@ from actgen.cell import Cell, load_cell
 from actgen.errors import Diagnostic, InputError, ModelError, SourceLocation
 from actgen.geometry.part import PartGeometry
 from actgen.library import Library
-from actgen.loaders.documents import read_yaml_mapping
+from actgen.loaders.documents import plain, read_yaml_mapping
 from actgen.loaders.yaml_tree import YList, YMap
 from actgen.recipe.model import FORMAT
 from actgen.recipe.source import round_floats
@@ -27,7 +27,7 @@ from actgen.recipe.validate import RecipeCheck, check_recipe
 
 SESSION_FORMAT = "actgen-session/1"
 DECIMALS = 10
-TOP_KEYS = ("session", "task", "cell", "doc", "parts", "instances", "templates", "skills")
+TOP_KEYS = ("session", "task", "cell", "doc", "parts", "instances", "templates", "skills", "tolerances")
 SKILL_KEYS = ("template", "type", "part", "targets", "order", "doc", "parameters")
 
 
@@ -94,6 +94,8 @@ def make_recipe(session_path: str | Path, library: Library, step: str | Path | N
         "doc": str(tree.get("doc", "")),
         "skills": round_floats(skills, DECIMALS),
     }
+    if "tolerances" in tree:  # checked with the recipe (schema, and that each part is placed)
+        recipe["tolerances"] = plain(tree["tolerances"])
     return check_recipe(recipe, library, f"{name} (generated recipe)")
 
 

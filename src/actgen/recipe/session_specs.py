@@ -148,9 +148,22 @@ def _feature_points(item: YMap, instance: Instance, spacing: float, line: int | 
     return instance.frame.inverse().apply(sampled)
 
 
+def check_localisation_frame(instance: Instance, line: int | None) -> None:
+    """A localised part's frame must be the localisation frame (docs/cell.md): x along its
+    longest horizontal extent. Otherwise the estimated pose is turned 90 degrees against the
+    frame the recipe's part-frame poses are written in, and the part lands turned."""
+    local = instance.frame.inverse().apply(instance.require_geometry(line).vertices)
+    extent = local.max(axis=0) - local.min(axis=0)
+    if extent[0] + 1e-9 < extent[1]:
+        raise SessionProblem(f"part {instance.id!r} is localised, but its x extent ({extent[0] * 1000:.1f} mm) is shorter than its "
+                             f"y extent ({extent[1] * 1000:.1f} mm): the localisation frame puts x along the longest horizontal "
+                             "extent (docs/cell.md, 'Localisation frame'); turn the part's geometry and its cell poses by 90 degrees", line)
+
+
 def build_features(spec: YMap, scope: SkillScope) -> Any:
     allowed_keys(spec, ("features", "on", "spacing"), "a feature set")
     instance = scope.instance(spec)
+    check_localisation_frame(instance, spec.line)
     spacing = spec.get("spacing", DEFAULT_SPACING)
     items = spec["features"]
     if not isinstance(items, YList) or not items:

@@ -22,6 +22,7 @@ from actgen.library import Library
 from actgen.model.elements import Activity, EdgeKind, Layer, NodeKind
 from actgen.model.types import ValueType, parse_type
 from actgen.recipe.model import OutputRef, Recipe, RecipeHeader, RecipeSkill
+from actgen.recipe.placement import placing_skills
 from actgen.recipe.source import Findings, LineIndex, PathParts, read_json_document
 from actgen.recipe.values import check_pose, check_pose_list, check_value, is_output_ref
 
@@ -73,6 +74,7 @@ def check_recipe(document: Any, library: Library, source: str = "<recipe>", line
     _SkillChecks(library, findings, skills).run()
     if isinstance(data.get("task"), str):
         _check_task_sequence(library, data["task"], skills, findings)
+    _check_tolerances(library, data.get("tolerances"), skills, findings)
     if findings.has_errors:
         return RecipeCheck(None, findings.diagnostics)
     return RecipeCheck(Recipe.model_validate(data), findings.diagnostics)
@@ -248,6 +250,19 @@ def task_skill_sequence(task: Activity) -> list[str] | None:
             return None
         node = task.node(control[0].target)
     return sequence
+
+
+def _check_tolerances(library: Library, tolerances: Any, skills: list[Any], findings: Findings) -> None:
+    """A tolerance is for a part some skill places (its shape is the header model's job)."""
+    if not isinstance(tolerances, dict):
+        return
+    placed = placing_skills([s for s in skills if isinstance(s, dict)], library)
+    for part in tolerances:
+        if part not in placed:
+            known = ", ".join(sorted(placed)) or "none"
+            findings.error(["tolerances", part], "unplaced-part",
+                           f"tolerance for {part[:80]!r}, which no skill of the recipe places (the part of a skill that releases it); "
+                           f"placed parts: {known}")
 
 
 def _check_task_sequence(library: Library, task_name: str, skills: list[Any], findings: Findings) -> None:

@@ -12,7 +12,7 @@ import json
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable, Mapping
 
 from actgen.cell import load_cell
 from actgen.codegen import support
@@ -51,16 +51,18 @@ def deployed_program(generated: str | Path, language: str) -> Path:
 
 
 def run_with_program(recipe: Recipe, library: Library, cell_path: str, library_paths: list[str], language: str,
-                     seed: int | None = None, record: str | None = None, generated: str | None = None) -> dict[str, Any]:
+                     seed: int | None = None, record: str | None = None, generated: str | None = None,
+                     on_skill: Callable[[Mapping[str, Any]], None] | None = None) -> dict[str, Any]:
     """Run ``recipe`` through the ``language`` program; the report has the virtual controller
-    run's shape (skills, parts, sim/wall seconds, robot sessions) plus ``controller``.
+    run's shape (skills, parts judged against tolerances, sim/wall seconds, robot sessions) plus
+    ``controller``; ``on_skill`` hears each skill's row as it finishes.
 
     Without ``generated`` both sides are generated for this run (the program with the PC's port);
     with it, that folder's task controller and program run as deployed, the PC listening on the
     port the cell file gives the robot lane. A program the interpreter refuses raises InputError
     with its file:line problems; nothing moves."""
     from actgen.robotcode.languages import load_program
-    from actgen.sim.virtual import cell_process_command, drive_cell_process, load_controller, prepare_code
+    from actgen.sim.virtual import cell_process_command, drive_cell_process, load_controller, prepare_code, write_summary
 
     started = time.perf_counter()
     if generated:
@@ -73,10 +75,10 @@ def run_with_program(recipe: Recipe, library: Library, cell_path: str, library_p
         program = deployed_program(generated, language) if generated else write_program(library, cell_path, language, link.port, Path(scratch) / "robot")
         command = cell_process_command("actgen.robotcode.cellprocess", cell_path, library_paths, seed,
                                        "--program", str(program), "--language", language)
-        report = drive_cell_process(recipe, library, module, link, command, record)
+        report = drive_cell_process(recipe, library, module, link, command, record, cell=cell_path, on_skill=on_skill)
     report.update(code=f"{language} program {program.name} in the interpreter; {note}",
                   controller=language, wall_seconds=round(time.perf_counter() - started, 4))
-    return report
+    return write_summary(report, record)
 
 
 def compare_controllers(recipe: Recipe, library: Library, cell_path: str, library_paths: list[str],

@@ -13,9 +13,12 @@ from pathlib import Path
 from typing import Any
 
 from actgen.cell import load_cell
-from actgen.recipe.model import RecipeSkill
+from actgen.library import Library
+from actgen.recipe.model import Recipe, RecipeSkill
 from actgen.runtime.backends import Backend, BackendRequest
+from actgen.runtime.outcome import conclude, judge_parts
 from actgen.sim.devices import Faults, SimDevices
+from actgen.sim.localisation import check_localised_parts
 from actgen.sim.record import render_views, write_json, write_record
 from actgen.sim.report import cell_report
 from actgen.sim.scene import build_scene
@@ -25,10 +28,13 @@ class SimBackend(Backend):
     name = "sim"
 
     def __init__(self, cell_path: str, seed: int | None = None, faults: Faults = Faults(), omit: frozenset[str] = frozenset(),
-                 record: str | None = None, task: str = "run"):
+                 record: str | None = None, task: str = "run", recipe: Recipe | None = None, library: Library | None = None):
         self.started = time.perf_counter()
         self.task = task
         self.cell = load_cell(cell_path)
+        self.recipe, self.library = recipe, library
+        if recipe is not None:
+            check_localised_parts(self.cell, recipe.skills)  # refused before the scene is built
         self.scene = build_scene(self.cell, seed=seed, omit=omit)
         self.devices = SimDevices(self.scene, faults)
         self.record_dir = record
@@ -48,6 +54,8 @@ class SimBackend(Backend):
             omit=frozenset(options.get("omit", ())),
             record=options.get("record"),
             task=request.recipe.task,
+            recipe=request.recipe,
+            library=request.library,
         )
 
     @property
@@ -66,9 +74,15 @@ class SimBackend(Backend):
         self.stopped = reason
 
     def summary(self) -> dict[str, Any]:
+        """Cell figures for the run report; with a recipe, ``parts`` are the parts it places,
+        judged against their tolerances (``actgen.runtime.outcome``), else every part with a target."""
         report = cell_report(self.devices)
+        parts = [{k: row[k] for k in ("id", "position_error_mm", "orientation_error_deg")} for row in report["parts"]]
+        if self.recipe is not None and self.library is not None:
+            statuses = {s["order"]: s.get("status", "did not finish") for s in self.skills}
+            parts = judge_parts(self.recipe, self.library, self.cell, report["parts"], statuses)
         return {
-            "parts": [{k: row[k] for k in ("id", "position_error_mm", "orientation_error_deg")} for row in report["parts"]],
+            "parts": parts,
             "wall_seconds": round(time.perf_counter() - self.started, 4),
             "sim_seconds": report["sim_seconds"],
             "table_contacts": report["table_contacts"],
@@ -81,7 +95,10 @@ class SimBackend(Backend):
         """Pictures, the cell trace (every operation on the physics clock) and the Gantt chart."""
         report = {"task": self.task, **cell_report(self.devices), "skills": self.skills}
         written = write_record(self.devices, folder, self.start_views, report)
-        write_json(Path(folder) / "summary.json", {**self.summary(), "files": written})
+        summary = {"task": self.task, "skills": self.skills, **self.summary()}
+        if self.recipe is not None:
+            summary = conclude({"status": _status(self.skills, len(self.recipe.skills)), **summary}, summary["parts"])
+        write_json(Path(folder) / "summary.json", {**summary, "files": written})
         return [*written, "summary.json"]
 
     def close(self) -> None:
@@ -93,6 +110,10 @@ class SimBackend(Backend):
                 self.write_record(self.record_dir)
         finally:
             self.scene.close()
+
+
+def _status(skills: list[dict[str, Any]], count: int) -> str:
+    return "succeeded" if len(skills) == count and all(s.get("status") == "succeeded" for s in skills) else "failed"
 
 
 def open_sim_backend(request: BackendRequest) -> SimBackend:

@@ -17,6 +17,7 @@ import numpy as np
 from actgen.errors import InputError
 from actgen.geometry import FRAME_OPS, Pose
 from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpResult
+from actgen.sim.localisation import frame_problem, hint_axis
 from actgen.sim.robot import MotionError
 from actgen.sim.scene import Scene
 from actgen.sim.vision import PointCloud, capture, estimate, resolve_part
@@ -216,8 +217,13 @@ class SimDevices(DeviceHandler):
         cloud = _required(args.get("cloud"), "cloud")
         if not isinstance(cloud, PointCloud):
             raise InputError(f"cloud must be a point cloud from capture_point_cloud, got {type(cloud).__name__}")
-        part = resolve_part(self.scene.cell, _required(args.get("features"), "features"))
-        pose = estimate(cloud, part, self.scene.cell.part(part).size[2])
+        features = _required(args.get("features"), "features")
+        part = resolve_part(self.scene.cell, features)
+        spec = self.scene.cell.part(part)
+        problem = frame_problem(spec)
+        if problem:
+            raise InputError(f"estimate_pose: {problem}")
+        pose = estimate(cloud, part, spec.size, hint_axis(features, cloud.base))
         found = pose is not None
         outputs = {"pose": pose.to_json() if found else None, "found": found}
         return outputs, self._nominal(), {"part": part, "found": found, "pose": _short(pose) if found else None}

@@ -19,9 +19,9 @@ import tempfile
 import time
 from pathlib import Path
 from types import ModuleType
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
-from actgen.cell import load_cell
+from actgen.cell import Cell, load_cell
 from actgen.codegen import support
 from actgen.codegen.generator import config_from_cell, generate
 from actgen.codegen.lowering import lower
@@ -30,11 +30,18 @@ from actgen.errors import InputError
 from actgen.library import Library
 from actgen.recipe.model import Recipe
 from actgen.runtime.interpreter import SUCCESS_OUTPUTS, resolve_parameters
+from actgen.runtime.outcome import conclude, judge_parts
 from actgen.semantics.devices import DeviceError
+from actgen.sim.localisation import check_localised_parts
+from actgen.recipe.source import write_json_atomic
 from actgen.sim.remote import VISION_OPS, CellClient
 
 READY_TIMEOUT_S = 60.0
 CONNECT_TIMEOUT_S = 30.0
+ACCEPT_TIMEOUT_S = 60.0  # --cell tcp://: how long the PC waits for the robot controller
+
+SkillCallback = Callable[[Mapping[str, Any]], None]
+Judge = Callable[[Any, Mapping[int, str]], list[dict[str, Any]]]
 
 
 def load_controller(folder: Path) -> ModuleType:
@@ -93,8 +100,10 @@ def run_via_controller(
     record: str | None = None,
     generated: str | None = None,
     faults: Mapping[str, Any] | None = None,
+    on_skill: SkillCallback | None = None,
 ) -> dict[str, Any]:
-    """Run ``recipe``; return the run report (skills, parts, wall/sim seconds, robot sessions)."""
+    """Run ``recipe``; return the run report (skills, parts judged against their tolerances,
+    wall/sim seconds, robot sessions). ``on_skill`` hears each skill's row as it finishes."""
     started = time.perf_counter()
     faults = dict(faults or {})
     with tempfile.TemporaryDirectory(prefix="actgen-virtual-") as scratch:
@@ -107,9 +116,9 @@ def run_via_controller(
         command += [arg for part in faults.get("omit", ()) for arg in ("--omit", part)]
         for fault in ("drop_after", "crash_after"):
             command += [] if faults.get(fault) is None else [f"--{fault.replace('_', '-')}", str(int(faults[fault]))]
-        report = drive_cell_process(recipe, library, module, link, command, record)
+        report = drive_cell_process(recipe, library, module, link, command, record, cell=cell_path, on_skill=on_skill)
     report.update(code=note, wall_seconds=round(time.perf_counter() - started, 4))
-    return report
+    return write_summary(report, record)
 
 
 def cell_process_command(process: str, cell_path: str, library_paths: list[str], seed: int | None, *options: str) -> list[str]:
@@ -121,33 +130,44 @@ def cell_process_command(process: str, cell_path: str, library_paths: list[str],
 
 
 def drive_cell_process(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, command: list[str],
-                       record: str | None) -> dict[str, Any]:
+                       record: str | None, cell: str | None = None, on_skill: SkillCallback | None = None) -> dict[str, Any]:
     """Start a cell process (``command``), run the recipe against it, stop it; the report
-    includes the process's ``robot_sessions``. Any cell process that prints the ready line and
-    serves the cell service fits (the virtual controller, the robot-code interpreters)."""
-    cell = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
+    includes the process's ``robot_sessions`` and the placed parts judged against the
+    tolerances of the ``cell`` file (its defaults when not given). Any cell process that prints
+    the ready line and serves the cell service fits (the virtual controller, the robot-code
+    interpreters). The caller writes ``summary.json`` (``write_summary``) once its report is complete."""
+    judge = _judge(recipe, library, load_cell(cell) if cell else None)
+    if cell:
+        check_localised_parts(load_cell(cell), recipe.skills)  # refused before the cell process starts
+    cell_process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
     try:
-        report = _drive(recipe, library, module, link, cell, record)
+        report = _drive(recipe, library, module, link, cell_process, record, judge, on_skill)
     finally:
         link.close()
-        sessions = _finish(cell)
+        sessions = _finish(cell_process)
     report["robot_sessions"] = sessions
     return report
 
 
 def run_on_robot(recipe: Recipe, library: Library, address: str, generated: str | None, cell_path: str,
-                 camera: str | None = None, accept_timeout: float = 60.0) -> dict[str, Any]:
+                 camera: str | None = None, accept_timeout: float = ACCEPT_TIMEOUT_S, on_skill: SkillCallback | None = None,
+                 notify: Callable[[str], None] | None = None) -> dict[str, Any]:
     """``--cell tcp://HOST:PORT``: listen there for a real robot controller and run the recipe
-    through the generated task controller; vision ops go to a cell service at ``camera``."""
+    through the generated task controller; vision ops go to a cell service at ``camera``.
+    ``notify`` hears at once where the PC listens and how long it waits for the robot."""
     started = time.perf_counter()
     host, port = _address(address.removeprefix("tcp://"), "--cell tcp://HOST:PORT")
     with tempfile.TemporaryDirectory(prefix="actgen-robot-") as scratch:
         folder, note = prepare_code(library, cell_path, generated, Path(scratch))
         module = load_controller(folder)
         link = support.RobotLink(support.RobotConfig(host, port, module.ROBOT.language), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
+        if notify is not None:
+            notify(f"listening on {host}:{link.port} for the robot controller ({module.ROBOT.language}); "
+                   f"waiting up to {accept_timeout:g} s for it to connect")
         client = CellClient(*_address(camera, "--camera HOST:PORT")) if camera else None
+        judge = _judge(recipe, library, load_cell(cell_path))
         try:
-            report = _drive_with(recipe, library, module, link, client, None, accept_timeout)
+            report = _drive_with(recipe, library, module, link, client, None, accept_timeout, judge, on_skill)
         finally:
             link.close()
             if client is not None:
@@ -171,20 +191,21 @@ def _address(text: str, what: str) -> tuple[str, int]:
     return host, int(port)
 
 
-def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, cell: subprocess.Popen, record: str | None) -> dict:
+def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, cell: subprocess.Popen, record: str | None,
+           judge: Judge, on_skill: SkillCallback | None) -> dict:
     """Wait for the cell process's ready line, then run the recipe with its cell service as the camera."""
     ready = json.loads(cell.stdout.readline() or '{"ready": false, "error": "the cell process ended before it was ready"}')
     if not ready.get("ready"):
         raise InputError(f"cell process: {ready.get('error', 'not ready')}")
     client = CellClient("127.0.0.1", ready["service_port"])
     try:
-        return _drive_with(recipe, library, module, link, client, record, CONNECT_TIMEOUT_S)
+        return _drive_with(recipe, library, module, link, client, record, CONNECT_TIMEOUT_S, judge, on_skill)
     finally:
         client.close()
 
 
 def _drive_with(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, client: CellClient | None,
-                record: str | None, accept_timeout: float) -> dict:
+                record: str | None, accept_timeout: float, judge: Judge, on_skill: SkillCallback | None = None) -> dict:
     """Accept the robot, run the skills, then ask the cell service (if any) for its report."""
     try:
         link.accept(accept_timeout)
@@ -192,13 +213,13 @@ def _drive_with(recipe: Recipe, library: Library, module: ModuleType, link: supp
         raise DeviceError(f"the robot controller did not connect: {exc}") from None
     ops = CellCamera(client).ops() if client is not None else {}
     ctx = support.Context(module.ACTIVITIES, link, support.StandardDevices(ops=ops))
-    skills = _run_skills(recipe, library, ctx)
+    skills = _run_skills(recipe, library, ctx, on_skill)
     report: dict[str, Any] = {"status": "succeeded" if all(s["status"] == "succeeded" for s in skills) else "failed", "skills": skills}
     if client is not None:
         try:
             cell_data = client.report()
-            report.update(parts=[{k: r[k] for k in ("id", "position_error_mm", "orientation_error_deg")} for r in cell_data["parts"]],
-                          sim_seconds=cell_data["sim_seconds"], table_contacts=cell_data["table_contacts"],
+            conclude(report, judge(cell_data["parts"], {s["order"]: s["status"] for s in skills}))
+            report.update(sim_seconds=cell_data["sim_seconds"], table_contacts=cell_data["table_contacts"],
                           cell_operations=[{k: op[k] for k in ("op", "path", "moved")} for op in cell_data["operations"]])
             if record:
                 report["recorded"] = client.record(str(Path(record).resolve()))
@@ -207,7 +228,7 @@ def _drive_with(recipe: Recipe, library: Library, module: ModuleType, link: supp
     return report
 
 
-def _run_skills(recipe: Recipe, library: Library, ctx: support.Context) -> list[dict[str, Any]]:
+def _run_skills(recipe: Recipe, library: Library, ctx: support.Context, on_skill: SkillCallback | None = None) -> list[dict[str, Any]]:
     """The recipe's skills in order through the generated functions; stop at the first failure."""
     rows: list[dict[str, Any]] = []
     produced: dict[int, dict[str, Any]] = {}
@@ -215,26 +236,51 @@ def _run_skills(recipe: Recipe, library: Library, ctx: support.Context) -> list[
     for skill in recipe.ordered():
         row = {"order": skill.order, "type": skill.type, "status": "skipped", "seconds": 0.0, "message": ""}
         rows.append(row)
-        if failed:
-            row["message"] = "not run: an earlier skill failed"
-            continue
-        begun = time.perf_counter()
-        try:
-            outputs = ctx.call(skill.type, resolve_parameters(skill, produced))
-        except (support.RunError, InputError) as exc:
-            row.update(status="failed", message=str(exc))
-            failed = True
-            continue
-        finally:
-            row["seconds"] = round(time.perf_counter() - begun, 4)
-        produced[skill.order] = outputs
-        activity = library.get(skill.type)
-        bad = next((f for f in SUCCESS_OUTPUTS if f in activity.output_map and outputs.get(f) is not True), None)
-        row["status"] = "failed" if bad else "succeeded"
-        if bad:
-            row["message"] = f"skill reported {bad} = {outputs.get(bad)!r}"
-            failed = True
+        failed = _run_one(skill, row, produced, failed, library, ctx)
+        if on_skill is not None:
+            on_skill(row)
     return rows
+
+
+def _run_one(skill: Any, row: dict[str, Any], produced: dict[int, dict[str, Any]], failed: bool, library: Library,
+             ctx: support.Context) -> bool:
+    """Run one skill into ``row`` (unless an earlier one failed); True when the run has failed."""
+    if failed:
+        row["message"] = "not run: an earlier skill failed"
+        return True
+    begun = time.perf_counter()
+    try:
+        outputs = ctx.call(skill.type, resolve_parameters(skill, produced))
+    except (support.RunError, InputError) as exc:
+        row.update(status="failed", message=str(exc))
+        return True
+    finally:
+        row["seconds"] = round(time.perf_counter() - begun, 4)
+    produced[skill.order] = outputs
+    activity = library.get(skill.type)
+    bad = next((f for f in SUCCESS_OUTPUTS if f in activity.output_map and outputs.get(f) is not True), None)
+    row["status"] = "failed" if bad else "succeeded"
+    if bad:
+        row["message"] = f"skill reported {bad} = {outputs.get(bad)!r}"
+    return bad is not None
+
+
+def _judge(recipe: Recipe, library: Library, cell: Cell | None) -> Judge:
+    """The placed-part judgement of this recipe against ``cell``'s tolerances (defaults without a cell file)."""
+    parts_cell = cell or Cell(cell=recipe.cell)
+    return lambda measured, statuses: judge_parts(recipe, library, parts_cell, measured, statuses)
+
+
+def write_summary(report: dict[str, Any], record: str | None) -> dict[str, Any]:
+    """``--record DIR`` of a controller run: ``summary.json`` beside the cell's pictures and trace
+    (the cell process writes those; the run report with its judged parts is the PC's)."""
+    if record:
+        folder = Path(record)
+        folder.mkdir(parents=True, exist_ok=True)
+        files = sorted(report.get("recorded") or [])
+        write_json_atomic(folder / "summary.json", {**report, "files": files})
+        report["recorded"] = [*files, "summary.json"]
+    return report
 
 
 def _finish(cell: subprocess.Popen) -> list[dict[str, Any]]:

@@ -18,6 +18,7 @@ from actgen.cell import CameraSpec, Cell
 from actgen.errors import InputError
 from actgen.geometry import Pose
 from actgen.sim.bullet import CameraImage, World
+from actgen.sim.localisation import box_frame
 from actgen.sim.transforms import pose_of
 
 TOP_FACE_BAND = 0.003  # m below the highest point still counted as the top face
@@ -92,33 +93,16 @@ def back_project(image: CameraImage, mask: np.ndarray, to_world: np.ndarray) -> 
     return world[:, :3] / world[:, 3:4]
 
 
-def estimate(cloud: PointCloud, part: str, height: float) -> Pose | None:
-    """The part's frame from its top-face points: centre, PCA axes, minus half its height.
-
-    The long axis becomes x; of the two symmetric choices the one with x pointing away from
-    the robot's -x half is taken (yaw in (-90, 90] degrees), which keeps the wrist mid-range.
-    """
+def estimate(cloud: PointCloud, part: str, size: tuple[float, float, float], hint: np.ndarray | None = None) -> Pose | None:
+    """The part's localisation frame (``actgen.sim.localisation``: x along the longest horizontal
+    extent, z up out of the top face, the x sign nearest ``hint``) from its top-face points."""
     points = cloud.of(part)
     if len(points) < MIN_POINTS:
         return None
-    up = np.array([0.0, 0.0, 1.0])
     top = points[points[:, 2] >= points[:, 2].max() - TOP_FACE_BAND]
     if len(top) < MIN_POINTS:
         return None
-    centre = top.mean(axis=0)
-    _, _, axes = np.linalg.svd(top - centre, full_matrices=False)
-    normal = axes[2] if axes[2] @ up >= 0 else -axes[2]
-    major = axes[0] - (axes[0] @ normal) * normal
-    major /= np.linalg.norm(major)
-    if major[0] < 0 or (abs(major[0]) < 1e-12 and major[1] < 0):
-        major = -major
-    # centre of the face: the middle of the extent along each axis is robust to uneven sampling
-    minor = np.cross(normal, major)
-    along = (top - centre) @ major
-    across = (top - centre) @ minor
-    face = centre + major * (along.max() + along.min()) / 2 + minor * (across.max() + across.min()) / 2
-    rotation = np.stack([major, minor, normal], axis=1)
-    return Pose.from_rotation(rotation, tuple(face - normal * height / 2))
+    return box_frame(top, size, hint)
 
 
 def resolve_part(cell: Cell, features: Any) -> str:
