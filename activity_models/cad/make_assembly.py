@@ -12,7 +12,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from actgen.cad.builder import AssemblyBuilder, box, drill, translation
+from actgen.cad.builder import AssemblyBuilder, box, drill
 from actgen.cell import load_cell
 from actgen.geometry import Pose
 
