@@ -270,3 +270,25 @@ def test_the_annotated_step_route_and_the_authoring_session_agree(tmp_path, asse
                 assert theirs["parameters"][name]["nominal_pose"] == value["nominal_pose"]
             else:
                 assert Pose.coerce(theirs["parameters"][name]).is_close(Pose.coerce(value), 1e-9, 1e-9), (mine["order"], name)
+
+
+def _session_with(tmp_path: Path, extra: str) -> Path:
+    """The shipped assembly session with ``extra`` top-level YAML, its cell path made absolute."""
+    text = (SESSIONS / "assembly.yaml").read_text().replace("cell: ../cells/iiwa_cell.yaml", f"cell: {MODELS / 'cells' / 'iiwa_cell.yaml'}")
+    path = tmp_path / "sessions" / "assembly.yaml"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(text + "\n" + extra)
+    return path
+
+
+def test_a_session_states_part_tolerances_for_the_recipe(tmp_path, library):
+    session = _session_with(tmp_path, "tolerances:\n  block/block_2|assembly: {position_mm: 1.5, orientation_deg: 4}\n")
+    recipe = make_recipe(session, library).raise_for_errors()
+    assert recipe.to_json()["tolerances"] == {"block/block_2|assembly": {"position_mm": 1.5, "orientation_deg": 4.0}}
+
+
+def test_a_session_tolerance_for_a_part_no_skill_places_is_refused(tmp_path, library):
+    session = _session_with(tmp_path, "tolerances:\n  plate/base_plate|assembly: {position_mm: 1}\n")
+    check = make_recipe(session, library)
+    assert not check.ok
+    assert any(d.element == '$.tolerances["plate/base_plate|assembly"]' and "no skill of the recipe places" in d.message for d in check.diagnostics)

@@ -14,7 +14,7 @@ from actgen.errors import InputError
 from actgen.geometry import Pose
 from actgen.sim.localisation import box_frame, check_localised_parts, frame_problem, hint_axis
 
-from sim_helpers import CELL
+from sim_helpers import CELL, MODELS
 
 
 def top_points(size, yaw_deg, centre=(0.6, 0.3), spacing=0.0015):
@@ -92,3 +92,25 @@ def test_a_part_frame_with_x_shorter_than_y_is_refused_for_localisation():
     with pytest.raises(InputError, match="cell part base_plate: size"):
         check_localised_parts(bad, [Skill()])
     check_localised_parts(cell, [Skill()])
+
+
+@pytest.mark.parametrize("recipe", ["recipes/assembly.json", "recipes/scan_tracked.json", "cad/assembly.recipe.json"])
+def test_the_shipped_recipes_localise_in_the_convention_frame(recipe, shipped_library):
+    """Every localised part of the demo recipes (session- and CAD-derived) has x along its long side."""
+    import json
+
+    from actgen.recipe import check_recipe
+    from actgen.sim.localisation import localised_parts
+
+    checked = check_recipe(json.loads((MODELS / recipe).read_text()), shipped_library).raise_for_errors()
+    cell = load_cell(CELL)
+    check_localised_parts(cell, checked.skills)
+    for skill in checked.skills:
+        for value in skill.parameters.values():
+            if isinstance(value, dict) and isinstance(value.get("features"), list):
+                top = next(f for f in value["features"] if f["id"] == "top_rim")
+                points = np.array(top["reference_points"])
+                extent = points.max(axis=0) - points.min(axis=0)
+                assert extent[0] > extent[1] and np.allclose(top["frame"]["quaternion"], [1, 0, 0, 0])
+                assert value["nominal_pose"]["position"][2] == pytest.approx(0.015)  # the part centre, half its height up
+    assert localised_parts(checked.skills)  # each of them localises a part

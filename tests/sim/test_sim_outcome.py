@@ -168,8 +168,9 @@ def test_recipe_make_refuses_localised_geometry_with_x_shorter_than_y(tmp_path):
 
 
 @pytest.mark.parametrize("route", [[], ["--via-controller"], ["--controller", "krl"]])
-def test_each_skill_line_is_printed_as_the_skill_finishes(route):
-    process = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL), *route],
+def test_each_skill_line_is_printed_as_the_skill_finishes(route, tmp_path):
+    record = tmp_path / "rec"
+    process = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL), *route, "--record", str(record)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
     lines, arrived = [], []
     try:
@@ -186,6 +187,8 @@ def test_each_skill_line_is_printed_as_the_skill_finishes(route):
     assert re.match(r"\s+1\s+pick_localized\s+succeeded", lines[0])
     # printed at the end, all six lines would arrive together; the skills after the first take > 1 s
     assert arrived[5] - arrived[0] > 0.3, arrived
+    summary = json.loads((record / "summary.json").read_text())  # every route records its judged outcome
+    assert summary["status"] == "succeeded" and [p["within_tolerance"] for p in summary["parts"]] == [True] * 3
 
 
 def test_run_on_a_tcp_robot_says_at_once_where_it_listens_and_for_how_long():

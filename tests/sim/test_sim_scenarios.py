@@ -147,6 +147,7 @@ def test_the_scan_recipe_follows_its_tracked_path_in_the_cell(tmp_path):
                           capture_output=True, text=True, timeout=120, cwd=ROOT)
     report = json.loads(done.stdout)
     assert done.returncode == 0, report
+    assert report["parts"] == []  # block_2 is only scanned; the blocks' targets are not this recipe's (was: 3 rows, 500+ mm)
     path_length = len(json.loads(recipe.read_text())["skills"][0]["parameters"]["path"])
     follow = [op for op in json.loads((tmp_path / "cell_trace.json").read_text())["operations"] if op["op"] == "follow_path"]
     assert len(follow) == 1 and follow[0]["poses"] == path_length and follow[0]["moved"] is True
