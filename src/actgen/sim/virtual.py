@@ -136,9 +136,10 @@ def drive_cell_process(recipe: Recipe, library: Library, module: ModuleType, lin
     tolerances of the ``cell`` file (its defaults when not given). Any cell process that prints
     the ready line and serves the cell service fits (the virtual controller, the robot-code
     interpreters). The caller writes ``summary.json`` (``write_summary``) once its report is complete."""
-    judge = _judge(recipe, library, load_cell(cell) if cell else None)
-    if cell:
-        check_localised_parts(load_cell(cell), recipe.skills)  # refused before the cell process starts
+    cell_file = load_cell(cell) if cell else None
+    if cell_file is not None:
+        check_localised_parts(cell_file, recipe.skills)  # refused before the cell process starts
+    judge = _judge(recipe, library, cell_file)
     cell_process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
     try:
         report = _drive(recipe, library, module, link, cell_process, record, judge, on_skill)
