@@ -158,6 +158,8 @@ def run_on_robot(recipe: Recipe, library: Library, address: str, generated: str 
     ``notify`` hears at once where the PC listens and how long it waits for the robot."""
     started = time.perf_counter()
     host, port = _address(address.removeprefix("tcp://"), "--cell tcp://HOST:PORT")
+    cell = load_cell(cell_path)
+    check_localised_parts(cell, recipe.skills)  # the cell's vision follows the convention too
     with tempfile.TemporaryDirectory(prefix="actgen-robot-") as scratch:
         folder, note = prepare_code(library, cell_path, generated, Path(scratch))
         module = load_controller(folder)
@@ -166,7 +168,7 @@ def run_on_robot(recipe: Recipe, library: Library, address: str, generated: str 
             notify(f"listening on {host}:{link.port} for the robot controller ({module.ROBOT.language}); "
                    f"waiting up to {accept_timeout:g} s for it to connect")
         client = CellClient(*_address(camera, "--camera HOST:PORT")) if camera else None
-        judge = _judge(recipe, library, load_cell(cell_path))
+        judge = _judge(recipe, library, cell)
         try:
             report = _drive_with(recipe, library, module, link, client, None, accept_timeout, judge, on_skill)
         finally:
