@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import re
+import socket
 import subprocess
 import sys
 import time
@@ -191,8 +192,15 @@ def test_each_skill_line_is_printed_as_the_skill_finishes(route, tmp_path):
     assert summary["status"] == "succeeded" and [p["within_tolerance"] for p in summary["parts"]] == [True] * 3
 
 
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
 def test_run_on_a_tcp_robot_says_at_once_where_it_listens_and_for_how_long():
-    process = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", "tcp://127.0.0.1:54991", "--json"],
+    port = _free_port()
+    process = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", f"tcp://127.0.0.1:{port}", "--json"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
     try:
         started = time.monotonic()
@@ -201,6 +209,6 @@ def test_run_on_a_tcp_robot_says_at_once_where_it_listens_and_for_how_long():
     finally:
         process.kill()
         process.communicate()
-    assert line.startswith("listening on 127.0.0.1:54991 for the robot controller"), line
+    assert line.startswith(f"listening on 127.0.0.1:{port} for the robot controller"), line
     assert "waiting up to 60 s" in line
     assert waited < 30.0  # not after the 60 s accept timeout
