@@ -46,7 +46,7 @@ def test_a_part_outside_its_tolerance_fails_the_run_naming_the_part_and_the_skil
     assert [r["within_tolerance"] for r in rows] == [True, False, True]
     report = conclude({"status": "succeeded", "skills": []}, rows)
     assert report["status"] == "failed"
-    assert report["failure"] == ("part block_2 (placed by skill 4, place) ended 70.6 mm and 89.9 deg from its target; "
+    assert report["failure"] == ("part block_2 (placed by skill 4, place) ended 70.60 mm and 89.90 deg from its target; "
                                  "tolerance 2 mm, 2 deg")
     assert part_failures(judge_parts(recipe, library, CELL, measured())) == []
 

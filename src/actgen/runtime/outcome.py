@@ -83,7 +83,7 @@ def part_failures(rows: list[Mapping[str, Any]]) -> list[str]:
             continue
         skill, tol = row["placed_by"], row["tolerance"]
         where = ("is missing from the cell" if row["position_error_mm"] is None else
-                 f"ended {row['position_error_mm']:.1f} mm and {row['orientation_error_deg']:.1f} deg from its target")
+                 f"ended {row['position_error_mm']:.2f} mm and {row['orientation_error_deg']:.2f} deg from its target")
         messages.append(f"part {row['id']} (placed by skill {skill['order']}, {skill['type']}) {where}; "
                         f"tolerance {tol['position_mm']:g} mm, {tol['orientation_deg']:g} deg")
     return messages
