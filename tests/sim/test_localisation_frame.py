@@ -114,3 +114,23 @@ def test_the_shipped_recipes_localise_in_the_convention_frame(recipe, shipped_li
                 assert extent[0] > extent[1] and np.allclose(top["frame"]["quaternion"], [1, 0, 0, 0])
                 assert value["nominal_pose"]["position"][2] == pytest.approx(0.015)  # the part centre, half its height up
     assert localised_parts(checked.skills)  # each of them localises a part
+
+
+def disc_points(diameter, height, centre=(0.5, -0.2), spacing=0.0015):
+    xs = np.arange(-diameter / 2, diameter / 2 + 1e-9, spacing)
+    grid = np.array([(x, y) for x in xs for y in xs if x * x + y * y <= (diameter / 2) ** 2])
+    return np.column_stack([grid + centre, np.full(len(grid), height)])
+
+
+def test_a_cylinder_frame_is_its_centre_axis_up_and_x_from_the_nominal():
+    from actgen.sim.localisation import part_frame
+
+    size = (0.05, 0.05, 0.04)
+    pose = part_frame("cylinder", disc_points(0.05, 0.04), size, hint(30.0))
+    assert np.allclose(pose.position, [0.5, -0.2, 0.02], atol=1e-3)
+    assert np.allclose(pose.rotation[:, 2], [0, 0, 1], atol=1e-6)
+    assert yaw_of(pose) == pytest.approx(30.0, abs=1e-6)  # not observable: the nominal's
+    assert yaw_of(part_frame("cylinder", disc_points(0.05, 0.04), size, None)) == pytest.approx(0.0, abs=1e-6)  # else base x
+    can = PartSpec(id="can", shape="cylinder", size=(0.05, 0.06, 0.04), mass=0.1, start=PoseSpec(position=(0.5, 0.0, 0.02)))
+    assert "[diameter, diameter, height]" in frame_problem(can)
+    assert frame_problem(can.model_copy(update={"size": (0.05, 0.05, 0.04)})) is None

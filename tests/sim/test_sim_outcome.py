@@ -6,6 +6,7 @@ where it listens. One ``actgen run`` process per scenario."""
 from __future__ import annotations
 
 import json
+import math
 import re
 import socket
 import subprocess
@@ -143,6 +144,41 @@ def test_a_localised_plate_turned_90_degrees_lands_on_its_target_not_turned(plat
     (plate,) = report["parts"]
     assert plate["id"] == "base_plate" and plate["within_tolerance"] is True
     assert plate["orientation_error_deg"] < 2.0 and plate["position_error_mm"] < 2.0
+
+
+def _can_session() -> str:
+    """A cylinder (a 16-sided prism in the session, a true cylinder in the cell) picked localised and placed."""
+    n, radius, half = 16, 0.025, 0.02
+    ring = [[round(radius * math.cos(2 * math.pi * k / n), 10), round(radius * math.sin(2 * math.pi * k / n), 10)] for k in range(n)]
+    vertices = [[x, y, z] for z in (-half, half) for x, y in ring]
+    edges = [[k, (k + 1) % n] for k in range(n)] + [[n + k, n + (k + 1) % n] for k in range(n)] + [[k, n + k] for k in range(n)]
+    faces = {"bottom": list(range(n - 1, -1, -1)), "top": list(range(n, 2 * n))}
+    faces.update({f"s{k}": [k, (k + 1) % n, n + (k + 1) % n, n + k] for k in range(n)})
+    geometry = f"    vertices: {json.dumps(vertices)}\n    edges: {json.dumps(edges)}\n    faces: {json.dumps(faces)}\n"
+    plate = PLATE_SESSION.replace("plate/base_plate|assembly", "can/can|assembly").replace("cell_part: base_plate", "cell_part: can")
+    start, end = plate.index("  plate:\n"), plate.index("instances:")
+    plate = plate[:start] + "  can:\n" + geometry + plate[end:]
+    plate = plate.replace("{geometry: plate,", "{geometry: can,").replace("face: front}", "face: s0}").replace("face: right}", "face: s4}")
+    return plate.replace("../cells/plate.yaml", "../cells/can.yaml").replace("move_plate", "move_can")
+
+
+def test_a_localised_cylinder_is_placed_within_tolerance(tmp_path):
+    text = CELL.read_text()
+    cell = tmp_path / "cells" / "can.yaml"
+    cell.parent.mkdir()
+    cell.write_text(text[: text.index("\nparts:")] + "\nparts:\n  - {id: can, shape: cylinder, size: [0.05, 0.05, 0.04], mass: 0.15, "
+                    "start: {position: [0.5, -0.2, 0.02]}, target: {position: [0.6, 0.3, 0.02]}}\n")
+    session = tmp_path / "sessions" / "can.yaml"
+    session.parent.mkdir()
+    session.write_text(_can_session())
+    recipe = tmp_path / "recipes" / "can.json"
+    made = actgen("recipe", "make", session, "--out", recipe, "--library", MODELS)
+    assert made.returncode == 0, made.stderr
+    done = actgen("run", recipe, "--cell", cell, "--library", MODELS, "--json", "--seed", "3")
+    report = json.loads(done.stdout)
+    assert done.returncode == 0, report
+    (can,) = report["parts"]
+    assert can["id"] == "can" and can["within_tolerance"] is True and can["position_error_mm"] < 2.0
 
 
 def test_a_cell_part_whose_frame_breaks_the_convention_is_refused_before_the_run(plate_recipe, tmp_path):

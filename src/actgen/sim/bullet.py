@@ -134,6 +134,30 @@ class World:
         self.set_friction(body, -1, friction)
         return body
 
+    def add_cylinder(
+        self,
+        radius: float,
+        height: float,
+        mass: float,
+        position: Sequence[float],
+        quaternion: Sequence[float],
+        color: Sequence[float],
+        friction: float = 0.8,
+    ) -> int:
+        """An upright cylinder: its axis along the body's z, centred on ``position``."""
+        shape = _pb.createCollisionShape(_pb.GEOM_CYLINDER, radius=radius, height=height, physicsClientId=self._id)
+        visual = _pb.createVisualShape(_pb.GEOM_CYLINDER, radius=radius, length=height, rgbaColor=list(color), physicsClientId=self._id)
+        body = _pb.createMultiBody(
+            baseMass=mass,
+            baseCollisionShapeIndex=shape,
+            baseVisualShapeIndex=visual,
+            basePosition=list(position),
+            baseOrientation=_xyzw(quaternion),
+            physicsClientId=self._id,
+        )
+        self.set_friction(body, -1, friction)
+        return body
+
     def remove_body(self, body: int) -> None:
         _pb.removeBody(body, physicsClientId=self._id)
 

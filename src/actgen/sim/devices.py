@@ -223,7 +223,7 @@ class SimDevices(DeviceHandler):
         problem = frame_problem(spec)
         if problem:
             raise InputError(f"estimate_pose: {problem}")
-        pose = estimate(cloud, part, spec.size, hint_axis(features, cloud.base))
+        pose = estimate(cloud, part, spec.size, hint_axis(features, cloud.base), spec.shape)
         found = pose is not None
         outputs = {"pose": pose.to_json() if found else None, "found": found}
         return outputs, self._nominal(), {"part": part, "found": found, "pose": _short(pose) if found else None}

@@ -35,6 +35,11 @@ _COARSE_DEG, _FINE_DEG = 0.5, 0.01
 def frame_problem(spec: PartSpec) -> str | None:
     """Why the part's frame (its cell ``size``) breaks the convention, or None."""
     length, width = spec.size[0], spec.size[1]
+    if spec.shape == "cylinder":
+        if abs(length - width) > 1e-9:
+            return (f"cell part {spec.id}: a cylinder's size is [diameter, diameter, height] (its axis along z), "
+                    f"got {list(spec.size)}")
+        return None
     if length + 1e-9 < width:
         return (f"cell part {spec.id}: size {list(spec.size)} has x shorter than y, but a localised part's x runs along "
                 f"its longest horizontal extent (docs/cell.md, 'Localisation frame'); a localised pick would turn it by "
@@ -95,6 +100,31 @@ def box_frame(top: np.ndarray, size: tuple[float, float, float], hint: np.ndarra
     along, across = (top - centre) @ x, (top - centre) @ y
     face = centre + x * (along.max() + along.min()) / 2 + y * (across.max() + across.min()) / 2
     return Pose.from_rotation(np.stack([x, y, normal], axis=1), tuple(face - normal * size[2] / 2))
+
+
+def cylinder_frame(top: np.ndarray, size: tuple[float, float, float], hint: np.ndarray | None) -> Pose:
+    """The convention frame of an upright cylinder from its top-face points: the disc's centre
+    less half the height along its normal; x (not observable) the hint, else the base x, made horizontal."""
+    centre = top.mean(axis=0)
+    _, _, axes = np.linalg.svd(top - centre, full_matrices=False)
+    normal = axes[2] if axes[2][2] >= 0 else -axes[2]
+    x = None
+    for candidate in (hint, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])):
+        if candidate is None:
+            continue
+        flat = candidate - (candidate @ normal) * normal
+        if np.linalg.norm(flat) > 1e-6:
+            x = _unit(flat)
+            break
+    y = np.cross(normal, x)
+    along, across = (top - centre) @ x, (top - centre) @ y
+    face = centre + x * (along.max() + along.min()) / 2 + y * (across.max() + across.min()) / 2
+    return Pose.from_rotation(np.stack([x, y, normal], axis=1), tuple(face - normal * size[2] / 2))
+
+
+def part_frame(shape: str, top: np.ndarray, size: tuple[float, float, float], hint: np.ndarray | None) -> Pose:
+    """The convention frame of a part of ``shape`` (``box`` or ``cylinder``) from its top-face points."""
+    return (cylinder_frame if shape == "cylinder" else box_frame)(top, size, hint)
 
 
 def _choose(candidates: list[np.ndarray], hint: np.ndarray | None, quarter: bool) -> np.ndarray:

@@ -2,7 +2,7 @@
 
 This is the evaluation side and the only place that reads the simulator's ground truth. A box
 looks the same after a half turn about any of its axes, so the orientation error is the smallest
-over those four equivalent orientations.
+over those four equivalent orientations; a cylinder's is the angle between the axes.
 """
 
 from __future__ import annotations
@@ -20,9 +20,13 @@ from actgen.sim.scene import Scene, frame_of
 BOX_SYMMETRIES = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 0.0), (0.0, 0.0, 0.0, 1.0))
 
 
-def pose_error(actual: Pose, target: Pose) -> tuple[float, float]:
-    """(position error mm, orientation error deg, modulo box symmetry)."""
+def pose_error(actual: Pose, target: Pose, shape: str = "box") -> tuple[float, float]:
+    """(position error mm, orientation error deg, modulo the shape's symmetry: a box's half
+    turns; a cylinder's any turn about its axis and its flip, so only the axis counts)."""
     distance = float(np.linalg.norm(actual.translation - target.translation))
+    if shape == "cylinder":
+        cosine = abs(float(actual.rotation[:, 2] @ target.rotation[:, 2]))
+        return distance * 1000.0, math.degrees(math.acos(min(1.0, cosine)))
     angles = []
     for symmetry in BOX_SYMMETRIES:
         turned = Pose(target.position, tuple(quaternion_multiply(target.quaternion, symmetry)))
@@ -39,7 +43,7 @@ def part_errors(scene: Scene) -> list[dict[str, Any]]:
         if spec.id not in scene.parts:
             rows.append({"id": spec.id, "position_error_mm": None, "orientation_error_deg": None, "present": False})
             continue
-        position_mm, angle_deg = pose_error(scene.part_pose(spec.id), frame_of(spec.target))
+        position_mm, angle_deg = pose_error(scene.part_pose(spec.id), frame_of(spec.target), spec.shape)
         rows.append({"id": spec.id, "position_error_mm": round(position_mm, 4), "orientation_error_deg": round(angle_deg, 4), "present": True})
     return rows
 

@@ -107,10 +107,15 @@ def _add_table(world: World, cell: Cell) -> int:
     return world.add_box(size, 0.0, centre, (1.0, 0.0, 0.0, 0.0), cell.table.color)
 
 
+SHAPES = ("box", "cylinder")  # a cylinder's size is [diameter, diameter, height], its axis along z
+
+
 def _add_part(world: World, part: PartSpec, pose: Pose) -> int:
-    if part.shape != "box":
-        raise InputError(f"part {part.id}: shape {part.shape!r} is not supported (known: box)")
+    if part.shape not in SHAPES:
+        raise InputError(f"part {part.id}: shape {part.shape!r} is not supported (known: {', '.join(SHAPES)})")
     mass = 0.0 if part.fixed else part.mass
+    if part.shape == "cylinder":
+        return world.add_cylinder(part.size[0] / 2, part.size[2], mass, pose.translation, pose.quaternion, part.color)
     return world.add_box(part.size, mass, pose.translation, pose.quaternion, part.color)
 
 

@@ -18,7 +18,7 @@ from actgen.cell import CameraSpec, Cell
 from actgen.errors import InputError
 from actgen.geometry import Pose
 from actgen.sim.bullet import CameraImage, World
-from actgen.sim.localisation import box_frame
+from actgen.sim.localisation import part_frame
 from actgen.sim.transforms import pose_of
 
 TOP_FACE_BAND = 0.003  # m below the highest point still counted as the top face
@@ -93,7 +93,8 @@ def back_project(image: CameraImage, mask: np.ndarray, to_world: np.ndarray) -> 
     return world[:, :3] / world[:, 3:4]
 
 
-def estimate(cloud: PointCloud, part: str, size: tuple[float, float, float], hint: np.ndarray | None = None) -> Pose | None:
+def estimate(cloud: PointCloud, part: str, size: tuple[float, float, float], hint: np.ndarray | None = None,
+             shape: str = "box") -> Pose | None:
     """The part's localisation frame (``actgen.sim.localisation``: x along the longest horizontal
     extent, z up out of the top face, the x sign nearest ``hint``) from its top-face points."""
     points = cloud.of(part)
@@ -102,7 +103,7 @@ def estimate(cloud: PointCloud, part: str, size: tuple[float, float, float], hin
     top = points[points[:, 2] >= points[:, 2].max() - TOP_FACE_BAND]
     if len(top) < MIN_POINTS:
         return None
-    return box_frame(top, size, hint)
+    return part_frame(shape, top, size, hint)
 
 
 def resolve_part(cell: Cell, features: Any) -> str:
