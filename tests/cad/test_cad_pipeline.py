@@ -149,3 +149,21 @@ def test_view_draws_assembly_selections_and_features(demo):
     assert has("#1f3fff"), "selected vertices (blue) are missing"
     assert has("#ff7f0e"), "sampled feature points (orange) are missing"
     assert has("#d62728"), "pose frames (red x axes) are missing"
+
+
+def test_a_cad_session_states_part_tolerances_for_the_derived_recipe(tmp_path):
+    text = SESSION.read_text()
+    for key in ("task: ../tasks/assembly.yaml", "cell: ../cells/iiwa_cell.yaml", "step: assembly.annotated.step"):
+        name, _, value = key.partition(": ")
+        text = text.replace(key, f"{name}: {(SESSION.parent / value).resolve()}")
+    good = tmp_path / "good.session.yaml"
+    good.write_text(text + "\ntolerances:\n  block/block_3|assembly: {orientation_deg: 5}\n")
+    bad = tmp_path / "bad.session.yaml"
+    bad.write_text(text + "\ntolerances:\n  plate/base_plate|assembly: {position_mm: 1}\n")
+    step = SESSION.parent / "assembly.annotated.step"
+    made = run_actgen("recipe", "make", "--step", step, "--session", good, "--out", tmp_path / "good.json")
+    assert made.returncode == 0, made.stderr
+    assert json.loads((tmp_path / "good.json").read_text())["tolerances"] == {"block/block_3|assembly": {"orientation_deg": 5.0}}
+    refused = run_actgen("recipe", "make", "--step", step, "--session", bad, "--out", tmp_path / "bad.json")
+    assert refused.returncode == 2 and not (tmp_path / "bad.json").exists()
+    assert "no skill of the recipe places" in refused.stderr

@@ -109,8 +109,11 @@ def recipe_from_step(step_path: str | Path, session_path: str | Path) -> dict[st
         {"order": a.order, "type": a.type, "part": a.targets[0], "targets": list(a.targets), "parameters": d.values}
         for a, d in derived.skills
     ]
-    return _rounded({"format": FORMAT, "task": derived.task, "cell": derived.cell.cell, "units": UNITS,
-                     "doc": f"derived from the skill annotations of {Path(step_path).name}", "skills": skills})
+    recipe = {"format": FORMAT, "task": derived.task, "cell": derived.cell.cell, "units": UNITS,
+              "doc": f"derived from the skill annotations of {Path(step_path).name}", "skills": skills}
+    if session.data.tolerances:  # per placed part; validated with the recipe (docs/recipe.md)
+        recipe["tolerances"] = session.data.tolerances
+    return _rounded(recipe)
 
 
 def make_recipe(step_path: str | Path, session_path: str | Path, library: str | Path | None = None) -> Any:

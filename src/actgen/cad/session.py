@@ -91,6 +91,7 @@ class CadSession(_Strict):
     doc: str = ""
     targets: dict[str, list[str]] = Field(default_factory=dict)
     rules: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    tolerances: dict[str, dict[str, Any]] = Field(default_factory=dict)  # copied to the recipe, checked there
 
 
 class Session:
