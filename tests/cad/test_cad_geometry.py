@@ -158,6 +158,38 @@ def test_planar_segment_samples_the_face_around_its_hole(results):
     assert abs(len(samples) - expected) < 0.06 * expected
 
 
+FRAMES = """
+from actgen.cad.builder import AssemblyBuilder, box, translation
+from actgen.cad.assembly import read_assembly
+from actgen.cad.geometry import cad_parts
+from actgen.cad.rules import derive
+from actgen.cad.session import FeaturesRule
+from actgen.errors import InputError
+import tempfile, os
+builder = AssemblyBuilder(); top = builder.assembly("frames")
+builder.add(top, builder.part("narrow", box((0.04, 0.06, 0.02))), "x_short", translation(0.5, 0.0, 0.01))
+builder.add(top, builder.part("corner", box((0.06, 0.04, 0.02), centre=(0.03, 0.02, 0.01))), "at_corner", translation(0.5, 0.2, 0.0))
+builder.add(top, builder.part("good", box((0.06, 0.04, 0.02))), "ok", translation(0.5, 0.4, 0.01))
+path = os.path.join(tempfile.mkdtemp(), "frames.step"); builder.write(path)
+rule = FeaturesRule.model_validate({"features": [{"id": "top", "kind": "closed_curve", "select": {"face_normal": [0, 0, 1]}}]})
+messages = {}
+for part in cad_parts(read_assembly(path)):
+    try:
+        derive({"features": rule}, [part], lambda p: None, "rules.pick_localized")
+        messages[part.instance.instance] = ""
+    except InputError as exc:
+        messages[part.instance.instance] = str(exc)
+emit(messages)
+"""
+
+
+def test_a_localised_cad_part_must_have_its_frame_at_its_centre_with_x_along_its_long_side(results):
+    messages = results["frames"].result()
+    assert messages["ok"] == ""
+    assert "rules.pick_localized.features: part 'narrow/x_short|frames' is localised, but its x extent (40.0 mm)" in messages["x_short"]
+    assert "[-30.0, -20.0, -10.0] mm from the centre of its bounding box" in messages["at_corner"]
+
+
 IDS = """
 from actgen.cad.builder import AssemblyBuilder, box, translation
 from actgen.cad.assembly import read_assembly
@@ -211,8 +243,8 @@ def test_ids_are_unique_stable_and_keep_the_paper_form_where_they_can(results):
 
 @pytest.fixture(scope="module")
 def results() -> dict:
-    runs = batch([code("poses", POSES), code("hole", HOLE), code("ids", IDS)])
-    return dict(zip(("poses", "hole", "ids"), runs))
+    runs = batch([code("poses", POSES), code("hole", HOLE), code("ids", IDS), code("frames", FRAMES)])
+    return dict(zip(("poses", "hole", "ids", "frames"), runs))
 
 
 @pytest.fixture(scope="module")

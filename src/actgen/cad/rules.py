@@ -202,6 +202,7 @@ def _relative(rule: RelativePose, name: str, ctx: _Context) -> None:
 def _features(rule: FeaturesRule, name: str, ctx: _Context) -> None:
     """Each selection sampled every ``spacing`` metres; the features are in the part's frame."""
     part = ctx.target(rule.target, name)
+    _check_localisation_frame(part, f"{ctx.where}.{name}")
     to_part = part.pose.inverse()
     found, samples, frames = [], [], []
     for index, item in enumerate(rule.features):
@@ -224,6 +225,23 @@ def _features(rule: FeaturesRule, name: str, ctx: _Context) -> None:
     ctx.result.values[name] = feature_set(part.id, found, ctx.nominal(part))
     ctx.result.samples[name] = samples
     ctx.result.feature_frames[name] = frames
+
+
+def _check_localisation_frame(part: Any, where: str) -> None:
+    """A localised part's CAD frame must be its localisation frame (docs/cell.md): origin at the
+    centre of its bounding box, x along its longest horizontal extent; else the part-frame poses
+    derived here and the pose the vision system returns disagree, and the part lands off or turned."""
+    vertices = part.prototype.vertices
+    low, high = vertices.min(axis=0), vertices.max(axis=0)
+    extent, centre = high - low, (high + low) / 2
+    if extent[0] + 1e-9 < extent[1]:
+        raise InputError(f"{where}: part {part.id!r} is localised, but its x extent ({extent[0] * 1000:.1f} mm) is shorter than "
+                         f"its y extent ({extent[1] * 1000:.1f} mm) in its CAD frame; the localisation frame puts x along the "
+                         "longest horizontal extent (docs/cell.md, 'Localisation frame'): turn the part's frame by 90 degrees")
+    if np.linalg.norm(centre) > 1e-4:
+        raise InputError(f"{where}: part {part.id!r} is localised, but its CAD frame's origin is "
+                         f"{np.round(-centre * 1000, 1).tolist()} mm from the centre of its bounding box; the localisation frame "
+                         "has its origin there (docs/cell.md, 'Localisation frame'): move the part's frame to its centre")
 
 
 def _literal(rule: Any, name: str, ctx: _Context) -> None:
