@@ -292,3 +292,14 @@ def test_a_session_tolerance_for_a_part_no_skill_places_is_refused(tmp_path, lib
     check = make_recipe(session, library)
     assert not check.ok
     assert any(d.element == '$.tolerances["plate/base_plate|assembly"]' and "no skill of the recipe places" in d.message for d in check.diagnostics)
+
+
+def test_localised_session_geometry_must_have_its_origin_at_the_centre(tmp_path, library):
+    text = (SESSIONS / "assembly.yaml").read_text()
+    shifted = text.replace("[-0.03, ", "[0.0, ").replace("[ 0.03, ", "[ 0.06, ")  # the origin on a side face
+    assert shifted != text
+    path = _session_with(tmp_path, "")
+    path.write_text(shifted.replace("cell: ../cells/iiwa_cell.yaml", f"cell: {MODELS / 'cells' / 'iiwa_cell.yaml'}"))
+    with pytest.raises(ModelError) as caught:
+        make_recipe(path, library)
+    assert "[-30.0, 0.0, 0.0] mm from the centre of its bounding box" in str(caught.value)

@@ -240,7 +240,7 @@ def _check_localisation_frame(part: Any, where: str) -> None:
                          "longest horizontal extent (docs/cell.md, 'Localisation frame'): turn the part's frame by 90 degrees")
     if np.linalg.norm(centre) > 1e-4:
         raise InputError(f"{where}: part {part.id!r} is localised, but its CAD frame's origin is "
-                         f"{np.round(-centre * 1000, 1).tolist()} mm from the centre of its bounding box; the localisation frame "
+                         f"{(np.round(-centre * 1000, 1) + 0.0).tolist()} mm from the centre of its bounding box; the localisation frame "
                          "has its origin there (docs/cell.md, 'Localisation frame'): move the part's frame to its centre")
 
 

@@ -149,8 +149,8 @@ def _feature_points(item: YMap, instance: Instance, spacing: float, line: int | 
 
 
 def check_localisation_frame(instance: Instance, line: int | None) -> None:
-    """A localised part's frame must be the localisation frame (docs/cell.md): x along its
-    longest horizontal extent. Otherwise the estimated pose is turned 90 degrees against the
+    """A localised part's frame must be the localisation frame (docs/cell.md): origin at its
+    centre, x along its longest horizontal extent. Otherwise the estimated pose is turned 90 degrees against the
     frame the recipe's part-frame poses are written in, and the part lands turned."""
     local = instance.frame.inverse().apply(instance.require_geometry(line).vertices)
     extent = local.max(axis=0) - local.min(axis=0)
@@ -158,6 +158,11 @@ def check_localisation_frame(instance: Instance, line: int | None) -> None:
         raise SessionProblem(f"part {instance.id!r} is localised, but its x extent ({extent[0] * 1000:.1f} mm) is shorter than its "
                              f"y extent ({extent[1] * 1000:.1f} mm): the localisation frame puts x along the longest horizontal "
                              "extent (docs/cell.md, 'Localisation frame'); turn the part's geometry and its cell poses by 90 degrees", line)
+    centre = (local.max(axis=0) + local.min(axis=0)) / 2
+    if np.linalg.norm(centre) > 1e-4:
+        raise SessionProblem(f"part {instance.id!r} is localised, but its geometry's origin is {(np.round(-centre * 1000, 1) + 0.0).tolist()} mm "
+                             "from the centre of its bounding box; the localisation frame has its origin there (docs/cell.md, "
+                             "'Localisation frame'): give the vertices about the part's centre", line)
 
 
 def build_features(spec: YMap, scope: SkillScope) -> Any:
