@@ -311,3 +311,36 @@ def test_recipe_make_takes_either_session_kind_first_and_the_old_spelling_with_a
     none = _actgen("recipe", "make", "--out", tmp_path / "x.json")
     assert none.returncode == 2 and "needs a session file" in none.stderr
     assert not (tmp_path / "x.json").exists()
+
+
+def _session_with(tmp_path: Path, extra: str) -> Path:
+    """The shipped assembly session with ``extra`` top-level YAML, its cell path made absolute."""
+    text = (SESSIONS / "assembly.yaml").read_text().replace("cell: ../cells/iiwa_cell.yaml", f"cell: {MODELS / 'cells' / 'iiwa_cell.yaml'}")
+    path = tmp_path / "sessions" / "assembly.yaml"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(text + "\n" + extra)
+    return path
+
+
+def test_a_session_states_part_tolerances_for_the_recipe(tmp_path, library):
+    session = _session_with(tmp_path, "tolerances:\n  block/block_2|assembly: {position_mm: 1.5, orientation_deg: 4}\n")
+    recipe = make_recipe(session, library).raise_for_errors()
+    assert recipe.to_json()["tolerances"] == {"block/block_2|assembly": {"position_mm": 1.5, "orientation_deg": 4.0}}
+
+
+def test_a_session_tolerance_for_a_part_no_skill_places_is_refused(tmp_path, library):
+    session = _session_with(tmp_path, "tolerances:\n  plate/base_plate|assembly: {position_mm: 1}\n")
+    check = make_recipe(session, library)
+    assert not check.ok
+    assert any(d.element == '$.tolerances["plate/base_plate|assembly"]' and "no skill of the recipe places" in d.message for d in check.diagnostics)
+
+
+def test_localised_session_geometry_must_have_its_origin_at_the_centre(tmp_path, library):
+    text = (SESSIONS / "assembly.yaml").read_text()
+    shifted = text.replace("[-0.03, ", "[0.0, ").replace("[ 0.03, ", "[ 0.06, ")  # the origin on a side face
+    assert shifted != text
+    path = _session_with(tmp_path, "")
+    path.write_text(shifted.replace("cell: ../cells/iiwa_cell.yaml", f"cell: {MODELS / 'cells' / 'iiwa_cell.yaml'}"))
+    with pytest.raises(ModelError) as caught:
+        make_recipe(path, library)
+    assert "[-30.0, 0.0, 0.0] mm from the centre of its bounding box" in str(caught.value)
