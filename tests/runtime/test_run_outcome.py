@@ -4,6 +4,7 @@ the failure message, and the validation of tolerance overrides (no pybullet here
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -13,7 +14,7 @@ from actgen.recipe import check_recipe, recipe_json_schema
 from actgen.recipe.placement import cell_part_id, placed_parts
 from actgen.runtime.outcome import conclude, judge_parts, part_failures
 
-from conftest import MODELS
+MODELS = Path(__file__).resolve().parents[2] / "activity_models"
 
 CELL = load_cell(MODELS / "cells" / "iiwa_cell.yaml")
 B1, B2, B3 = (f"block/block_{n}|assembly" for n in (1, 2, 3))
