@@ -156,7 +156,7 @@ def actgen_side(library, activity: str) -> tuple[str, set[str]]:
     """actgen's verdict on ``activity`` restricted to what a P/T net can show, and its finding kinds."""
     from actgen.verify import verify_activity
 
-    result = verify_activity(library, activity, "auto", 200_000)
+    result = verify_activity(library, activity, "auto", 200_000, guards="free")  # PNML has no data: compare free choice
     kinds = {f.kind for f in result.findings}
     if result.verdict == "inconclusive":
         return "inconclusive", kinds

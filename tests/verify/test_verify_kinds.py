@@ -8,6 +8,7 @@ from actgen.verify import KINDS, METHODS, Verifier
 
 MODELS = {
     "deadlock": ("deadlock_model", "deadlock.yaml", ["both"]),
+    "no_branch": ("no_branch_model", "no_branch.yaml", ["dec"]),
     "livelock": ("livelock_model", "livelock.yaml", ["again", "gripped", "retry"]),
     "improper_completion": ("improper_model", "improper_completion.yaml", ["done", "look"]),
     "unsafe": ("unsafe_model", "unsafe.yaml", ["meet -> log"]),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from actgen.verify import Verifier
 from actgen.verify.build import build_net
 from actgen.verify.oracle import explore_full
@@ -10,24 +12,25 @@ from actgen.verify.stubborn import explore_stubborn
 BOUND = 20_000
 
 
-def _summary(library, method):
-    result = Verifier(library, method, BOUND).verify("main")
+def _summary(library, method, guards="auto"):
+    result = Verifier(library, method, BOUND, guards).verify("main")
     kinds = {f.kind for f in result.findings}
     dead = {e for f in result.findings if f.kind in ("dead_node", "unmatched_signal") and "never" in f.message for e in f.elements}
-    return result.verdict, kinds, dead
+    return result.verdict, kinds, dead, "more than" in result.note
 
 
-def test_verdicts_and_kinds_agree_with_brute_force(random_libraries):
+@pytest.mark.parametrize("guards", ["free", "auto"])  # the generator's guards read the int parameter c
+def test_verdicts_and_kinds_agree_with_brute_force(random_libraries, guards):
     compared = 0
     seen_kinds: set[str] = set()
     for number, library in enumerate(random_libraries):
-        reference = _summary(library, "full")
-        if reference[0] == "inconclusive":
-            continue
+        reference = _summary(library, "full", guards)
+        if reference[0] == "inconclusive" or reference[3]:
+            continue  # a search cut short proves no livelock or dead node: nothing to compare
         compared += 1
         seen_kinds |= reference[1]
         for method in ("auto", "explicit"):
-            assert _summary(library, method) == reference, f"model {number}, method {method}"
+            assert _summary(library, method, guards) == reference, f"model {number}, method {method}, guards {guards}"
     assert compared >= 500
     # the generator reaches every kind, so the agreement covers every kind
     assert seen_kinds == {"deadlock", "livelock", "improper_completion", "unsafe", "dead_node", "lane_conflict", "unmatched_signal"}

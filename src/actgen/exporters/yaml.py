@@ -44,6 +44,8 @@ def _parameter(parameter: Parameter, with_default: bool) -> dict[str, Any]:
         data["default"] = parameter.default
     if parameter.unit is not None:
         data["unit"] = parameter.unit
+    if parameter.range is not None:
+        data["range"] = list(parameter.range)
     if parameter.doc:
         data["doc"] = parameter.doc
     return data
@@ -71,7 +73,7 @@ def _node(node: Node) -> dict[str, Any]:
     if node.duration is not None:
         data["duration"] = node.duration
     if node.outputs:
-        data["outputs"] = [{"name": p.name, "type": p.type} for p in node.outputs]
+        data["outputs"] = [{"name": p.name, "type": p.type, **({"range": list(p.range)} if p.range else {})} for p in node.outputs]
     return data
 
 

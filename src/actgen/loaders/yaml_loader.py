@@ -7,6 +7,7 @@ line, before anything is returned.
 
 from __future__ import annotations
 
+import math
 import re
 from functools import lru_cache
 from typing import Any, Iterable
@@ -20,8 +21,8 @@ from actgen.model.elements import Activity, Edge, EdgeKind, Lane, Layer, Node, N
 ACTIVITY_KEYS = ("activity", "layer", "doc", "parameters", "outputs", "lanes", "nodes", "flow", "edges")
 NODE_KEYS = ("id", "kind", "lane", "behavior", "args", "op", "duration", "signal", "name", "doc", "outputs", "decision_input")
 EDGE_KEYS = ("from", "to", "guard", "weight", "name")
-PARAMETER_KEYS = ("name", "type", "default", "unit", "doc")
-PIN_KEYS = ("name", "type")
+PARAMETER_KEYS = ("name", "type", "default", "unit", "range", "doc")
+PIN_KEYS = ("name", "type", "range")
 LANE_KEYS = ("name", "concurrent", "doc")
 
 ID_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*$")
@@ -83,6 +84,17 @@ class _Shape:
             return None
         return text
 
+    def range(self, data: YMap, element: str | None) -> tuple[float, float] | None:
+        """``range: [low, high]``: two numbers, low <= high (the values a number may take)."""
+        value = data.get("range")
+        if value is None:
+            return None
+        bounds = list(value) if isinstance(value, YList) else None
+        if bounds is None or len(bounds) != 2 or not all(_is_number(b) for b in bounds) or bounds[0] > bounds[1]:
+            self.error("bad-value", f"'range' must be [low, high], two numbers with low <= high, got {value!r}", data.line_of("range"), element)
+            return None
+        return (bounds[0], bounds[1])
+
     # --- activity -----------------------------------------------------------------------------
 
     def activity(self, data: YMap) -> Activity | None:
@@ -140,6 +152,7 @@ class _Shape:
                 default=entry.get("default"),
                 has_default="default" in entry,
                 unit=self.string(entry, "unit", pname),
+                range=self.range(entry, pname),
                 doc=self.string(entry, "doc", pname) or "",
                 loc=self.loc(line),
             )
@@ -225,7 +238,7 @@ class _Shape:
             self.keys(pin, PIN_KEYS, "output pin", node_id)
             name = self.string(pin, "name", node_id, required=True, pattern=NAME_PATTERN)
             if name is not None:
-                yield Pin(name=name, type=self.string(pin, "type", node_id) or "any", loc=self.loc(line))
+                yield Pin(name=name, type=self.string(pin, "type", node_id) or "any", range=self.range(pin, node_id), loc=self.loc(line))
 
     def flow(self, data: YMap, element: str | None) -> Iterable[Edge]:
         items = self.sequence(data.get("flow"), "flow", data.line_of("flow"), element)
@@ -343,3 +356,7 @@ def load_yaml(path: str, data: bytes) -> LoadResult:
     else:
         shape.error("bad-value", f"a model file must be a mapping with 'activity:' or 'activities:', got {_kind(tree)}", 1)
     return LoadResult(activities=activities, diagnostics=shape.diagnostics)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)

@@ -66,6 +66,7 @@ class Parameter(_Frozen):
     default: Any = None
     has_default: bool = False
     unit: str | None = None
+    range: tuple[float, float] | None = None  # declared [low, high] of a number (the verifier's domain)
     doc: str = ""
     loc: SourceLocation = Field(default_factory=SourceLocation)
 
@@ -75,6 +76,7 @@ class Pin(_Frozen):
 
     name: str
     type: str = "any"
+    range: tuple[float, float] | None = None
     loc: SourceLocation = Field(default_factory=SourceLocation)
 
 

@@ -13,14 +13,26 @@ the call and finished when the callee's places are empty again.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Protocol
 
 from actgen.library import Library
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
 from actgen.model.expr import ExpressionError, evaluate, free_names, parse
-from actgen.verify.net import CHANNEL, DONE, EDGE, RUNNING, START, Net, NodeInfo, Place, Transition
+from actgen.verify.net import CHANNEL, DONE, EDGE, RUNNING, START, STUCK, Net, NodeInfo, Place, Transition
 
 Summarise = Callable[[Activity], bool]
+
+
+class GuardPlan(Protocol):
+    """How decisions read their guards (``actgen.verify.guards``); None: free choice."""
+
+    def top_env(self, activity: Activity) -> dict: ...
+
+    def callee_env(self, caller: Activity, call: Node, outer: dict, callee: Activity, prefix: str) -> dict: ...
+
+    def branches(self, qid: str, node: Node, activity: Activity, env: dict, edges: list[Edge]) -> tuple[list[Edge], bool]: ...
+
+    def other_guards(self, qid: str, edges: list[Edge]) -> None: ...
 
 FINALS = frozenset({NodeKind.FINAL, NodeKind.FLOW_FINAL})
 
@@ -80,12 +92,15 @@ class _Scope:
     call_path: str
     places: list[int] = field(default_factory=list)
     finals: list[Transition] = field(default_factory=list)
+    activity: Activity | None = None
+    env: dict = field(default_factory=dict)  # what guard names stand for (with a plan)
 
 
 class _Builder:
-    def __init__(self, library: Library, summarise: Summarise):
+    def __init__(self, library: Library, summarise: Summarise, plan: GuardPlan | None = None):
         self.library = library
         self.summarise = summarise
+        self.plan = plan
         self.net: Net
         self.channels: dict[str, int] = {}
 
@@ -93,6 +108,8 @@ class _Builder:
         self.net = Net(activity=activity.name, sequential_lanes=sequential_lanes(self.library))
         self.net.done = self.net.add_place(Place("done", DONE, f"{activity.name}:done"))
         scope = _Scope("", activity.name)
+        if self.plan is not None:
+            scope.env = self.plan.top_env(activity)
         starts = self.activity(activity, scope, top=True)
         for place in starts:
             self.net.initial[place] = 1
@@ -112,6 +129,7 @@ class _Builder:
     def activity(self, activity: Activity, scope: _Scope, top: bool) -> list[int]:
         """Add one activity's places and transitions; returns its start places."""
         p = scope.prefix
+        scope.activity = activity
         edge_place: dict[int, int] = {}
         incoming: dict[str, list[int]] = {n.id: [] for n in activity.nodes}
         outgoing: dict[str, list[int]] = {n.id: [] for n in activity.nodes}
@@ -134,6 +152,8 @@ class _Builder:
                 starts.append(start)
                 ins = [start]
             outs = [(activity.edges[i], edge_place[i]) for i in outgoing[node.id]]
+            if self.plan is not None and node.kind is not NodeKind.DECISION:
+                self.plan.other_guards(qid, [edge for edge, _ in outs])
             RULES.get(node.kind, _Builder.step)(self, _Site(node, qid, ins, outs, scope))
         for t in scope.finals:
             t.reset = frozenset(scope.places)
@@ -148,11 +168,20 @@ class _Builder:
     def choice(self, site: "_Site") -> None:
         """Initial, decision, merge: each token goes down one outgoing edge."""
         edges = [edge for edge, _ in site.outs]
-        taken = decision_branches(edges) if site.node.kind is NodeKind.DECISION else edges
+        taken, stuck = edges, False
+        if site.node.kind is NodeKind.DECISION:
+            if self.plan is None:
+                taken = decision_branches(edges)
+            else:
+                taken, stuck = self.plan.branches(site.qid, site.node, site.scope.activity, site.scope.env, edges)  # type: ignore[arg-type]
         for src in site.ins:
             for edge, place in site.outs:
-                if edge in taken:
+                if any(edge is e for e in taken):
                     self.transition(Transition(f"{site.qid}->{self.net.places[place].target}", site.qid, {src: 1}, {place: 1}))
+        if stuck:
+            blocked = self.place(site.scope, Place(site.qid + ":stuck", STUCK, f"{site.qid} (no branch guard holds)", site.qid, site.node.loc))
+            for src in site.ins:
+                self.transition(Transition(f"{site.qid}:no_branch", site.qid, {src: 1}, {blocked: 1}))
 
     def fork(self, site: "_Site") -> None:
         for src in site.ins:
@@ -190,6 +219,8 @@ class _Builder:
             self.transition(Transition(qid, qid, {i: 1 for i in ins}, {o: 1 for o in outs}, lanes=lanes))
             return None
         inner = _Scope(qid + "/", f"{scope.call_path}/{callee.name}")
+        if self.plan is not None:
+            inner.env = self.plan.callee_env(scope.activity, site.node, scope.env, callee, inner.prefix)  # type: ignore[arg-type]
         running = self.place(scope, Place(qid + ":running", RUNNING, f"{qid} running", qid, site.node.loc))
         starts = self.activity(callee, inner, top=False)
         scope.places.extend(inner.places)
@@ -223,6 +254,7 @@ RULES: dict[NodeKind, Callable[[_Builder, _Site], None]] = {
 }  # every other kind (action, join, send, accept) is a plain step
 
 
-def build_net(library: Library, activity: Activity, summarise: Summarise | None = None) -> Net:
-    """The net of ``activity``; calls are inlined unless ``summarise(callee)`` is true."""
-    return _Builder(library, summarise or (lambda _callee: False)).build(activity)
+def build_net(library: Library, activity: Activity, summarise: Summarise | None = None, plan: GuardPlan | None = None) -> Net:
+    """The net of ``activity``; calls are inlined unless ``summarise(callee)`` is true; decisions
+    are free choice unless a guard ``plan`` says which branches can be taken."""
+    return _Builder(library, summarise or (lambda _callee: False), plan).build(activity)

@@ -22,8 +22,10 @@ from actgen.errors import InputError
 from actgen.library import Library
 from actgen.model.elements import Activity
 from actgen.verify.build import build_net, uses_signals
+from actgen.verify.datacheck import DataOutcome, verify_worlds
 from actgen.verify.explore import explore
 from actgen.verify.facts import Facts
+from actgen.verify.guards import analyse
 from actgen.verify.findings import DEADLOCK, Finding, report
 from actgen.verify.net import Net
 from actgen.verify.oracle import explore_full
@@ -32,6 +34,9 @@ from actgen.verify.stubborn import explore_stubborn
 
 SOUND, UNSOUND, INCONCLUSIVE = "sound", "unsound", "inconclusive"
 DEFAULT_MAX_STATES = 1_000_000
+# How decisions read guards: "data" as constraints over typed parameters and outputs, "free" as free
+# choice (constants excepted), "auto" as data when every guard can be read so, else free (noted).
+GUARDS = ("auto", "data", "free")
 
 
 @dataclass
@@ -92,13 +97,15 @@ SUMMARISING = frozenset({"auto"})
 class Verifier:
     """Verifies activities of one library, remembering callee verdicts for summaries."""
 
-    def __init__(self, library: Library, method: str = "auto", max_states: int = DEFAULT_MAX_STATES):
+    def __init__(self, library: Library, method: str = "auto", max_states: int = DEFAULT_MAX_STATES, guards: str = "auto"):
         if method not in METHODS:
             raise InputError(f"unknown verification method {method!r}; known methods: {', '.join(METHODS)}")
+        if guards not in GUARDS:
+            raise InputError(f"unknown guard reading {guards!r}; known: {', '.join(GUARDS)}")
         if max_states < 1:
             raise InputError("--max-states must be at least 1")
         library.raise_for_errors()
-        self.library, self.method, self.max_states = library, method, max_states
+        self.library, self.method, self.max_states, self.guards = library, method, max_states, guards
         self.results: dict[str, Result] = {}
 
     def summarise(self, callee: Activity) -> bool:
@@ -113,29 +120,47 @@ class Verifier:
         if name in self.results:
             return self.results[name]
         activity = self.library.get(name)
-        net = self.net(activity)
         began = time.perf_counter()
-        kernel, facts = METHODS[self.method](net, self.max_states)
-        findings = report(net, kernel, facts)
+        outcome = self.data(activity) if self.guards != "free" else None
+        if outcome is None or isinstance(outcome, str):
+            net = self.net(activity)
+            kernel, facts = METHODS[self.method](net, self.max_states)
+            findings, states, complete = report(net, kernel, facts), facts.states, facts.complete
+            note = "; ".join(n for n in (facts.limit, outcome) if n)
+        else:
+            findings, states, complete = outcome.findings, outcome.states, outcome.complete
+            note = "; ".join(n for n in (outcome.limit, outcome.note) if n)
         seconds = time.perf_counter() - began
         if findings:
             verdict = UNSOUND
         else:
-            verdict = SOUND if facts.complete else INCONCLUSIVE
-        result = Result(name, verdict, findings, facts.states, self.method, seconds, facts.limit)
+            verdict = SOUND if complete else INCONCLUSIVE
+        result = Result(name, verdict, findings, states, self.method, seconds, note)
         self.results[name] = result
         return result
+
+    def data(self, activity: Activity) -> DataOutcome | str | None:
+        """The data-aware verification, or why not: None when no guard reads a name (nothing
+        changes), a note when a guard cannot be read as a constraint (``auto`` falls back)."""
+        analysis = analyse(self.library, activity, self.summarise)
+        if analysis.problems:
+            if self.guards == "data":
+                raise InputError(f"{activity.name}: --guards data cannot read every guard: " + "; ".join(analysis.problems))
+            return "free choice at decisions: " + "; ".join(analysis.problems)
+        if not analysis.data and self.guards == "auto":
+            return None
+        return verify_worlds(self, activity, analysis)
 
     def verify_all(self) -> list[Result]:
         return [self.verify(name) for name in sorted(self.library.activities)]
 
 
-def verify_activity(library: Library, name: str, method: str = "auto", max_states: int = DEFAULT_MAX_STATES) -> Result:
-    return Verifier(library, method, max_states).verify(name)
+def verify_activity(library: Library, name: str, method: str = "auto", max_states: int = DEFAULT_MAX_STATES, guards: str = "auto") -> Result:
+    return Verifier(library, method, max_states, guards).verify(name)
 
 
-def verify_library(library: Library, method: str = "auto", max_states: int = DEFAULT_MAX_STATES) -> list[Result]:
-    return Verifier(library, method, max_states).verify_all()
+def verify_library(library: Library, method: str = "auto", max_states: int = DEFAULT_MAX_STATES, guards: str = "auto") -> list[Result]:
+    return Verifier(library, method, max_states, guards).verify_all()
 
 
-__all__ = ["DEADLOCK", "INCONCLUSIVE", "METHODS", "SOUND", "UNSOUND", "Result", "Verifier", "verify_activity", "verify_library"]
+__all__ = ["DEADLOCK", "GUARDS", "INCONCLUSIVE", "METHODS", "SOUND", "UNSOUND", "Result", "Verifier", "verify_activity", "verify_library"]

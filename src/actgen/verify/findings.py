@@ -10,9 +10,10 @@ from dataclasses import dataclass, field
 from typing import Iterable
 
 from actgen.verify.facts import Facts, lane_pairs
-from actgen.verify.net import CHANNEL, Net, NodeInfo
+from actgen.verify.net import CHANNEL, STUCK, Net, NodeInfo
 
 DEADLOCK = "deadlock"
+NO_BRANCH = "no_branch"
 LIVELOCK = "livelock"
 IMPROPER = "improper_completion"
 UNSAFE = "unsafe"
@@ -20,7 +21,7 @@ DEAD_NODE = "dead_node"
 LANE_CONFLICT = "lane_conflict"
 UNMATCHED = "unmatched_signal"
 SHRINK_LIMIT = 150  # longer traces are reported as found
-KINDS = (DEADLOCK, LIVELOCK, IMPROPER, UNSAFE, LANE_CONFLICT, UNMATCHED, DEAD_NODE)
+KINDS = (DEADLOCK, NO_BRANCH, LIVELOCK, IMPROPER, UNSAFE, LANE_CONFLICT, UNMATCHED, DEAD_NODE)
 
 
 @dataclass
@@ -34,9 +35,10 @@ class Finding:
     trace: list[str] = field(default_factory=list)
     call_path: str = ""
     locations: list[dict] = field(default_factory=list)  # every element with its file:line
+    witness: dict | None = None  # data-aware guards: the inputs (and outputs) that reach it
 
     def to_json(self) -> dict:
-        return {
+        data = {
             "kind": self.kind,
             "message": self.message,
             "elements": self.elements,
@@ -47,6 +49,9 @@ class Finding:
             "call_path": self.call_path,
             "locations": self.locations,
         }
+        if self.witness is not None:
+            data["witness"] = self.witness
+        return data
 
 
 class _Reporter:
@@ -142,6 +147,11 @@ class _Reporter:
             if tuple(stuck) in seen:
                 continue
             seen.add(tuple(stuck))
+            blocked = [self.base.places[p].target or "" for p, c in marking.items() if c and self.base.places[p].kind == STUCK]
+            if blocked:
+                for node in blocked:
+                    self.add(NO_BRANCH, f"decision {node}: no branch guard holds and it has no else branch", [node], full)
+                continue
             needs = "; ".join(f"{node} waits for {' and '.join(self.missing(marking, node)) or 'nothing it can get'}" for node in stuck)
             self.add(DEADLOCK, f"nothing can move and the activity has not finished: {needs}", stuck, full)
 

@@ -14,12 +14,13 @@ from typing import Iterator
 from actgen.errors import SourceLocation
 
 EDGE, START, CHANNEL, DONE, RUNNING = "edge", "start", "channel", "done", "running"
+STUCK = "stuck"  # a decision's token when no branch guard holds (data-aware guards only)
 
 
 @dataclass(slots=True)
 class Place:
     name: str
-    kind: str  # EDGE | START | CHANNEL | DONE | RUNNING
+    kind: str  # EDGE | START | CHANNEL | DONE | RUNNING | STUCK
     element: str  # qualified element shown to users, e.g. "pick_block1/split->clear_view"
     target: str | None = None  # qualified node that consumes it (the node a token waits at)
     loc: SourceLocation = field(default_factory=SourceLocation)

@@ -1,0 +1,136 @@
+"""Verification with guards read as constraints: one search per world, findings with witnesses.
+
+Each world (``actgen.verify.guards``) is an ordinary net, searched with the chosen method. A
+finding is kept once (the first world that shows it), with the witness its trace needs; a dead
+node must be dead in every world, and a node no world's net can reach at all sits behind guards
+no input satisfies: the note names it instead of a ``dead_node`` finding (the author disabled it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any
+
+from actgen.model.elements import Activity
+from actgen.verify.build import build_net
+from actgen.verify.findings import DEAD_NODE, KINDS, NO_BRANCH, UNMATCHED, Finding, report
+from actgen.verify.guards import Analysis, World, WorldPlan, witness_formula
+from actgen.verify.net import Net
+from actgen.verify.solver import BOOL, INT, Var, solve
+
+if TYPE_CHECKING:
+    from actgen.verify.check import Verifier
+
+
+@dataclass
+class DataOutcome:
+    findings: list[Finding] = field(default_factory=list)
+    states: int = 0
+    complete: bool = True
+    limit: str = ""
+    note: str = ""
+
+
+def verify_worlds(verifier: "Verifier", activity: Activity, analysis: Analysis) -> DataOutcome:
+    from actgen.verify.check import METHODS
+
+    outcome = DataOutcome()
+    kept: dict[tuple, Finding] = {}
+    dead_everywhere: dict[tuple, Finding] | None = None
+    reachable: set[str] = set()
+    for world in analysis.worlds:
+        net = build_net(verifier.library, activity, verifier.summarise, plan=WorldPlan(analysis, world))
+        kernel, facts = METHODS[verifier.method](net, verifier.max_states)
+        outcome.states += facts.states
+        if not facts.complete:
+            outcome.complete, outcome.limit = False, facts.limit
+        reachable |= _structurally_reachable(net)
+        dead: dict[tuple, Finding] = {}
+        for finding in report(net, kernel, facts):
+            key = (finding.kind, tuple(finding.elements))
+            if _is_dead(finding):
+                dead[key] = finding
+            elif key not in kept:
+                finding.witness = _witness(analysis, world, finding, verifier.library, activity)
+                kept[key] = finding
+        if facts.complete:
+            dead_everywhere = dead if dead_everywhere is None else {k: f for k, f in dead_everywhere.items() if k in dead}
+    guarded_off = sorted({e for key, f in (dead_everywhere or {}).items() for e in f.elements if e not in reachable})
+    if outcome.complete and dead_everywhere:
+        kept.update({k: f for k, f in dead_everywhere.items() if any(e in reachable for e in f.elements)})
+    order = {kind: i for i, kind in enumerate(KINDS)}
+    outcome.findings = sorted(kept.values(), key=lambda f: order.get(f.kind, len(order)))
+    for finding in outcome.findings:
+        if finding.kind == NO_BRANCH and finding.witness:
+            finding.message += f" (for {_inputs_text(finding.witness)})"
+    outcome.note = _note(analysis, guarded_off)
+    return outcome
+
+
+def _is_dead(finding: Finding) -> bool:
+    return finding.kind == DEAD_NODE or (finding.kind == UNMATCHED and not finding.trace)
+
+
+def _structurally_reachable(net: Net) -> set[str]:
+    """Nodes with a transition whose inputs can all be marked, ignoring token counts."""
+    marked = set(net.initial)
+    fired: set[int] = set()
+    changed = True
+    while changed:
+        changed = False
+        for index, t in enumerate(net.transitions):
+            if index not in fired and all(p in marked for p in t.pre):
+                fired.add(index)
+                marked |= set(t.post)
+                changed = True
+    return {net.transitions[t].node or "" for t in fired}
+
+
+def _note(analysis: Analysis, guarded_off: list[str]) -> str:
+    inputs = sorted(k for k, v in analysis.variables.items() if "." not in k and "~" not in k)
+    parts = [f"guards read as constraints over {', '.join(inputs) or 'outputs'}; {len(analysis.worlds)} input region(s)"]
+    if guarded_off:
+        parts.append(f"never taken (no input satisfies their guards): {', '.join(guarded_off)}")
+    return "; ".join(parts)
+
+
+def _witness(analysis: Analysis, world: World, finding: Finding, library: Any, activity: Activity) -> dict | None:
+    formula, variables, outputs = witness_formula(analysis, world, finding.trace)
+    for p in activity.parameters:  # every input simulate needs, even those no guard reads
+        var = analysis.variables.get(p.name)
+        if var is not None:
+            variables.setdefault(p.name, var)
+    result = solve(formula, variables)
+    if result.model is None:
+        return None
+    model = result.model
+    inputs = {p.name: _value(model[p.name], variables[p.name]) for p in activity.parameters if p.name in variables and p.name in model}
+    witness: dict = {"inputs": inputs}
+    if outputs:
+        witness["outputs"] = [{"name": key.split("#")[0].split("~")[-1], "read_by": qid, "value": _value(model[key], variables[key])} for key, qid in outputs if key in model]
+    return witness
+
+
+def _value(value: Any, var: Var) -> Any:
+    if var.kind == BOOL:
+        return bool(value)
+    number = Fraction(value)
+    if var.kind == INT or number.denominator == 1:
+        return int(number)
+    return float(number)
+
+
+def _inputs_text(witness: dict) -> str:
+    inputs = ", ".join(f"{k} = {_show(v)}" for k, v in witness.get("inputs", {}).items())
+    outputs = ", ".join(f"{o['name']} = {_show(o['value'])} at {o['read_by']}" for o in witness.get("outputs", []))
+    return "; ".join(p for p in (inputs, outputs) if p) or "every input"
+
+
+def _show(value: Any) -> str:
+    return ("true" if value else "false") if isinstance(value, bool) else repr(value)
+
+
+def simulate_arguments(witness: dict) -> str:
+    """The ``--input`` options that reproduce a finding with ``actgen simulate``."""
+    return " ".join(f"--input {k}={_show(v)}" for k, v in witness.get("inputs", {}).items())
