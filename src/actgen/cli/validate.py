@@ -8,6 +8,7 @@ from collections import Counter
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.errors import Severity
 from actgen.library import Library
+from actgen.verify.exhaustive import guard_warnings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -17,6 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     library = Library.load(args.paths)
+    if library.ok:  # guards that leave values uncovered (warnings; verify gives the details)
+        library.diagnostics.extend(guard_warnings(library))
     if args.json:
         print_json(report(library))
     else:

@@ -1,4 +1,4 @@
-"""``actgen verify PATH [--activity NAME] [--json] [--max-states N] [--method M]``.
+"""``actgen verify PATH [--activity NAME] [--json] [--max-states N] [--method M] [--guards G]``.
 
 Exit 0 when every checked activity is sound, 1 on any finding or inconclusive verdict, 2 for bad
 input (the library's diagnostics, an unknown activity or method).
@@ -12,7 +12,8 @@ from actgen.cli.output import print_json
 from actgen.errors import SourceLocation, source_line
 from actgen.library import Library
 from actgen.verify import METHODS, Result, Verifier
-from actgen.verify.check import DEFAULT_MAX_STATES
+from actgen.verify.check import DEFAULT_MAX_STATES, GUARDS
+from actgen.verify.datacheck import describe_witness
 from actgen.verify.findings import Finding
 
 
@@ -22,11 +23,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print a machine-readable report")
     parser.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES, metavar="N", help=f"state bound per search (default {DEFAULT_MAX_STATES:,}); hitting it gives 'inconclusive'")
     parser.add_argument("--method", choices=sorted(METHODS), default="auto", help="auto (reduction + stubborn sets + explicit kernel search), explicit, or full (brute force)")
+    parser.add_argument("--guards", choices=GUARDS, default="auto", help="data: guards are constraints over typed parameters and outputs; free: free choice; auto (default): data when every guard can be read so, else free (the note says why)")
 
 
 def run(args: argparse.Namespace) -> int:
     library = Library.load(args.paths)
-    verifier = Verifier(library, args.method, args.max_states)
+    verifier = Verifier(library, args.method, args.max_states, args.guards)
     results = [verifier.verify(args.activity)] if args.activity else verifier.verify_all()
     if args.json:
         payload = results[0].to_json() if args.activity else {"results": [r.to_json() for r in results]}
@@ -42,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
 def print_result(result: Result) -> None:
     print(f"{result.activity}: {result.verdict} ({result.states} states, {result.method}, {result.seconds * 1000:.1f} ms)")
-    if result.note and not result.sound:
+    if result.note:
         print(f"  note: {result.note}")
     for finding in result.findings:
         print_finding(finding)
@@ -62,3 +64,5 @@ def print_finding(finding: Finding) -> None:
         print(f"    {text.strip()}")
     if finding.trace:
         print(f"    trace: {' ; '.join(finding.trace)}")
+    if finding.witness is not None:
+        print(f"    witness: {describe_witness(finding.witness)}")

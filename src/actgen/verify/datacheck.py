@@ -112,6 +112,11 @@ def _witness(analysis: Analysis, world: World, finding: Finding, library: Any, a
     return witness
 
 
+def witness_text(model: dict, variables: dict[str, Var]) -> str:
+    """``x = 0, ok = false``: a model in the names users wrote (outputs without their prefix)."""
+    return ", ".join(f"{key.split('~')[-1]} = {_show(_value(model[key], var))}" for key, var in sorted(variables.items()) if key in model)
+
+
 def _value(value: Any, var: Var) -> Any:
     if var.kind == BOOL:
         return bool(value)
@@ -134,3 +139,10 @@ def _show(value: Any) -> str:
 def simulate_arguments(witness: dict) -> str:
     """The ``--input`` options that reproduce a finding with ``actgen simulate``."""
     return " ".join(f"--input {k}={_show(v)}" for k, v in witness.get("inputs", {}).items())
+
+
+def describe_witness(witness: dict) -> str:
+    """One line for the terminal: the values, and the simulate options for the inputs."""
+    text = _inputs_text(witness)
+    options = simulate_arguments(witness)
+    return f"{text} (simulate {options})" if options else text
