@@ -8,7 +8,7 @@ no input satisfies: the note names it instead of a ``dead_node`` finding (the au
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
@@ -40,12 +40,12 @@ def verify_worlds(verifier: "Verifier", activity: Activity, analysis: Analysis) 
     dead_everywhere: dict[tuple, Finding] | None = None
     reachable: set[str] = set()
     for world in analysis.worlds:
-        net = build_net(verifier.library, activity, verifier.summarise, plan=WorldPlan(analysis, world))
+        net = _prune(build_net(verifier.library, activity, verifier.summarise, plan=WorldPlan(analysis, world)))
         kernel, facts = METHODS[verifier.method](net, verifier.max_states)
         outcome.states += facts.states
         if not facts.complete:
             outcome.complete, outcome.limit = False, facts.limit
-        reachable |= _structurally_reachable(net)
+        reachable |= {net.transitions[t].node or "" for t in _live_transitions(net)}
         dead: dict[tuple, Finding] = {}
         for finding in report(net, kernel, facts):
             key = (finding.kind, tuple(finding.elements))
@@ -72,8 +72,9 @@ def _is_dead(finding: Finding) -> bool:
     return finding.kind == DEAD_NODE or (finding.kind == UNMATCHED and not finding.trace)
 
 
-def _structurally_reachable(net: Net) -> set[str]:
-    """Nodes with a transition whose inputs can all be marked, ignoring token counts."""
+def _live_transitions(net: Net, touched: bool = False) -> list[int]:
+    """Transitions whose inputs can all be marked, ignoring token counts (the others never fire);
+    with ``touched``, also those with some input that can be marked (a join one side never feeds)."""
     marked = set(net.initial)
     fired: set[int] = set()
     changed = True
@@ -84,7 +85,22 @@ def _structurally_reachable(net: Net) -> set[str]:
                 fired.add(index)
                 marked |= set(t.post)
                 changed = True
-    return {net.transitions[t].node or "" for t in fired}
+    if touched:
+        fired |= {i for i, t in enumerate(net.transitions) if not t.pre or any(p in marked for p in t.pre)}
+    return sorted(fired)
+
+
+def _prune(net: Net) -> Net:
+    """The net without transitions that can never fire (branches a world rules out and what only
+    they lead to), so the structural reduction sees the world's real shape."""
+    live = _live_transitions(net, touched=True)  # a join stays: its branches still reduce to one Par
+    if len(live) == len(net.transitions):
+        return net
+    pruned = Net(net.activity, net.places, [], net.initial, net.done, net.nodes, net.sequential_lanes)
+    for index in live:
+        t = net.transitions[index]
+        pruned.add_transition(replace(t, tree=None, lanes=tuple((lane, None) for lane, _ in t.lanes), conflicts=()))
+    return pruned
 
 
 def _note(analysis: Analysis, guarded_off: list[str]) -> str:
