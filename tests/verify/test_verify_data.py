@@ -206,3 +206,26 @@ def test_range_must_be_two_ordered_numbers(tmp_path):
     path.write_text((GUARDS / "disabled_branch.yaml").read_text().replace("range: [0.0, 1.0]", "range: [2, 1]"))
     library = Library.load(path)
     assert not library.ok and any("'range' must be [low, high]" in d.message and d.location.line == 5 and d.element == "speed" for d in library.diagnostics)
+
+
+def test_simulate_refuses_inputs_outside_the_declared_range(library):
+    with pytest.raises(InputError, match=r"outside its declared range \[0.0, 1.0\]"):
+        execute(library, "disabled_branch_model", inputs={"speed": 3.0})
+    assert execute(library, "disabled_branch_model", inputs={"speed": 1.0}).status == "completed"
+
+
+def test_integer_guards_are_decided_over_the_integers(tmp_path):
+    text = (HERE / "data" / "no_branch.yaml").read_text().replace('"x > 1"', '"x >= 1"').replace('"x < 0"', '"x <= 0"')
+    for type_name, verdict in (("int", "sound"), ("float", "unsound")):  # 0 < x < 1 holds no integer
+        path = tmp_path / f"{type_name}.yaml"
+        path.write_text(text.replace("type: float", f"type: {type_name}"))
+        result = Verifier(Library.load(path)).verify("no_branch_model")
+        assert result.verdict == verdict, type_name
+        if verdict == "unsound":
+            assert 0 < result.findings[0].witness["inputs"]["x"] < 1
+
+
+def test_a_declared_range_can_close_the_gap(tmp_path):
+    path = tmp_path / "ranged.yaml"
+    path.write_text((HERE / "data" / "no_branch.yaml").read_text().replace("type: float}", "type: float, range: [2, 5]}"))
+    assert Verifier(Library.load(path)).verify("no_branch_model").sound

@@ -27,6 +27,10 @@ def check_value(activity: Activity, param: Parameter, value: Any) -> Any:
     """``value`` if it fits ``param``'s declared type (ints are accepted as floats)."""
     expected = parse_type(param.type) or ValueType.ANY
     if value is None or value_matches(value, expected):
+        if param.range is not None and isinstance(value, (int, float)) and not isinstance(value, bool) and not param.range[0] <= value <= param.range[1]:
+            raise InputError(  # verify's "sound" covers the declared range only
+                f"{param.loc}: input {param.name!r} of activity {activity.name!r} is {_describe(value)}, outside its declared range [{param.range[0]}, {param.range[1]}]"
+            )
         return float(value) if expected is ValueType.FLOAT and value is not None else value
     raise InputError(
         f"{param.loc}: input {param.name!r} of activity {activity.name!r} expects {expected.value}, got {_describe(value)}"
@@ -83,7 +87,10 @@ def read_inputs_file(path: str) -> dict[str, Any]:
 
 
 def _sample(param: Parameter) -> Any:
-    return SAMPLES.get(parse_type(param.type) or ValueType.ANY, lambda p: None)(param)
+    value = SAMPLES.get(parse_type(param.type) or ValueType.ANY, lambda p: None)(param)
+    if param.range is not None and isinstance(value, (int, float)) and not isinstance(value, bool) and not param.range[0] <= value <= param.range[1]:
+        return type(value)(param.range[0])  # zero is outside the declared range: its low end
+    return value
 
 
 SAMPLES: dict[ValueType, Any] = {

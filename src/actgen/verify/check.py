@@ -121,9 +121,10 @@ class Verifier:
             return self.results[name]
         activity = self.library.get(name)
         began = time.perf_counter()
+        self._free_net: Net | None = None
         outcome = self.data(activity) if self.guards != "free" else None
         if outcome is None or isinstance(outcome, str):
-            net = self.net(activity)
+            net = self._free_net or self.net(activity)  # the analysis built the same net
             kernel, facts = METHODS[self.method](net, self.max_states)
             findings, states, complete = report(net, kernel, facts), facts.states, facts.complete
             note = "; ".join(n for n in (facts.limit, outcome) if n)
@@ -143,6 +144,7 @@ class Verifier:
         """The data-aware verification, or why not: None when no guard reads a name (nothing
         changes), a note when a guard cannot be read as a constraint (``auto`` falls back)."""
         analysis = analyse(self.library, activity, self.summarise)
+        self._free_net = analysis.free_net
         if analysis.problems:
             if self.guards == "data":
                 raise InputError(f"{activity.name}: --guards data cannot read every guard: " + "; ".join(analysis.problems))
