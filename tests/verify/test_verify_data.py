@@ -95,6 +95,8 @@ class _Scripted(DeviceHandler):
         pins = {p.name for p in request.node.outputs}
         values = {}
         for reading in list(self.outputs):
+            if reading.get("node", request.node.id) != request.node.id:
+                continue
             if reading["name"] in pins and reading["name"] not in values:
                 values[reading["name"]] = reading["value"]
                 self.outputs.remove(reading)
@@ -229,3 +231,12 @@ def test_a_declared_range_can_close_the_gap(tmp_path):
     path = tmp_path / "ranged.yaml"
     path.write_text((HERE / "data" / "no_branch.yaml").read_text().replace("type: float}", "type: float, range: [2, 5]}"))
     assert Verifier(Library.load(path)).verify("no_branch_model").sound
+
+
+def test_the_witness_gives_every_input_simulate_needs(tmp_path):
+    path = tmp_path / "more.yaml"
+    path.write_text((HERE / "data" / "no_branch.yaml").read_text().replace("  - {name: x, type: float}", "  - {name: x, type: float}\n  - {name: n, type: int, range: [3, 9]}"))
+    library = Library.load(path)
+    (finding,) = Verifier(library).verify("no_branch_model").findings
+    assert finding.witness["inputs"]["n"] == 3  # read by no guard, still needed to run
+    assert execute(library, "no_branch_model", inputs=finding.witness["inputs"]).status == "deadlock"

@@ -17,6 +17,7 @@ from actgen.verify.build import build_net
 from actgen.verify.findings import DEAD_NODE, KINDS, NO_BRANCH, UNMATCHED, Finding, report
 from actgen.verify.guards import Analysis, World, WorldPlan, witness_formula
 from actgen.verify.net import Net
+from actgen.verify.scopes import variable
 from actgen.verify.solver import BOOL, INT, Var, solve
 
 if TYPE_CHECKING:
@@ -114,7 +115,7 @@ def _note(analysis: Analysis, guarded_off: list[str]) -> str:
 def _witness(analysis: Analysis, world: World, finding: Finding, library: Any, activity: Activity) -> dict | None:
     formula, variables, outputs = witness_formula(analysis, world, finding.trace)
     for p in activity.parameters:  # every input simulate needs, even those no guard reads
-        var = analysis.variables.get(p.name)
+        var = analysis.variables.get(p.name) or variable(p.name, p.type, p.range)
         if var is not None:
             variables.setdefault(p.name, var)
     result = solve(formula, variables)
@@ -124,8 +125,17 @@ def _witness(analysis: Analysis, world: World, finding: Finding, library: Any, a
     inputs = {p.name: _value(model[p.name], variables[p.name]) for p in activity.parameters if p.name in variables and p.name in model}
     witness: dict = {"inputs": inputs}
     if outputs:
-        witness["outputs"] = [{"name": key.split("#")[0].split("~")[-1], "read_by": qid, "value": _value(model[key], variables[key])} for key, qid in outputs if key in model]
+        witness["outputs"] = [_reading(key, qid, _value(model[key], variables[key])) for key, qid in outputs if key in model]
     return witness
+
+
+def _reading(key: str, qid: str, value: Any) -> dict:
+    """One output value a decision reads: ``{"name": pin, "node": writer (when one), ...}``."""
+    symbol = key.split("#")[0]
+    if "~" in symbol:  # a bare pin name: whichever node wrote it last
+        return {"name": symbol.split("~")[-1], "read_by": qid, "value": value}
+    node, _, pin = symbol.rpartition(".")
+    return {"name": pin, "node": node, "read_by": qid, "value": value}
 
 
 def witness_text(model: dict, variables: dict[str, Var]) -> str:
