@@ -48,7 +48,7 @@ def test_uncovered_guards_are_a_no_branch_finding_with_witness(library, method):
 def test_loop_on_a_value_the_body_never_changes_is_a_livelock(library, method):
     result = _verify(library, "constant_loop_model", method=method)
     (finding,) = result.findings
-    assert finding.kind == "livelock" and {"again", "more", "work"} <= set(finding.elements)
+    assert finding.kind == "livelock" and finding.elements == ["again", "more", "work"]  # the cycle, not the way in
     assert finding.witness == {"inputs": {"x": 1}}
     assert _verify(library, "constant_loop_model", "free", method).sound
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from actgen.verify.facts import Facts, lane_pairs
+from actgen.verify.facts import Facts, cycling, lane_pairs
 from actgen.verify.net import Net
 from actgen.verify.packed import BITS, BOUND_TOKENS, Packed, SearchTree, decode, mask
 
@@ -174,4 +174,4 @@ def _livelock(facts: Facts, count: int, edges: list[tuple[int, int, int]], termi
     if trapped:
         facts.livelock = trace(trapped[0])
         trapped_set = set(trapped)
-        facts.livelock_transitions = {t for source, _target, t in edges if source in trapped_set}
+        facts.livelock_transitions = cycling([e for e in edges if e[0] in trapped_set])

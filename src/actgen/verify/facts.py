@@ -57,3 +57,18 @@ def lane_pairs(net: Net) -> list[LanePair]:
                 need[p] = need.get(p, 0) + w
             pairs.append(LanePair(a, b, match[0], match[1], match[2], tuple(sorted(need.items()))))
     return pairs
+
+
+def cycling(moves: list[tuple[int, int, int]]) -> set[int]:
+    """Of the moves (source, target, transition) between trapped states, the transitions on a
+    cycle: what the run repeats forever (not the moves that lead into the trap)."""
+    import networkx as nx
+
+    graph = nx.DiGraph()
+    graph.add_edges_from((source, target) for source, target, _t in moves)
+    on_cycle: set[int] = set()
+    for component in nx.strongly_connected_components(graph):
+        if len(component) > 1 or any(graph.has_edge(s, s) for s in component):
+            on_cycle |= component
+    found = {t for source, target, t in moves if source in on_cycle and target in on_cycle}
+    return found or {t for _s, _t, t in moves}

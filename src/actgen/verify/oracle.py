@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from actgen.verify.facts import Facts, lane_pairs
+from actgen.verify.facts import Facts, cycling, lane_pairs
 from actgen.verify.net import CHANNEL, Net
 
 TOKEN_BOUND = 64
@@ -128,4 +128,4 @@ def _livelock(facts: Facts, successors: list[list[tuple[int, int]]], terminal_id
     trapped = [s for s in range(len(successors)) if s not in can_end]
     if trapped:
         facts.livelock = trace(trapped[0])
-        facts.livelock_transitions = {t for s in trapped for _target, t in successors[s]}
+        facts.livelock_transitions = cycling([(s, target, t) for s in trapped for target, t in successors[s]])
