@@ -174,6 +174,17 @@ def test_models_without_data_guards_are_unchanged():
             auto.verdict, [(f.kind, f.elements, f.trace) for f in auto.findings]), name
 
 
+def test_data_reading_of_constant_guards_keeps_every_finding_but_disabled_branches():
+    data = Library.load(HERE / "data")
+    for name in sorted(data.activities):
+        free, forced = Verifier(data, guards="free").verify(name), Verifier(data, guards="data").verify(name)
+        kinds = {f.kind for f in free.findings} - ({"dead_node"} if name == "dead_node_model" else set())
+        if name == "no_branch_model":
+            kinds = {"no_branch"}
+        assert {f.kind for f in forced.findings} == kinds and forced.states > 0, name
+    assert "never taken (no input satisfies their guards): recover" in Verifier(data, guards="data").verify("dead_node_model").note
+
+
 def _cli(*args: str) -> subprocess.CompletedProcess:
     env = {"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"}
     return subprocess.run([sys.executable, "-m", "actgen", *args], capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)

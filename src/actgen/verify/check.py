@@ -25,7 +25,7 @@ from actgen.verify.build import build_net, uses_signals
 from actgen.verify.datacheck import DataOutcome, verify_worlds
 from actgen.verify.explore import explore
 from actgen.verify.facts import Facts
-from actgen.verify.guards import analyse
+from actgen.verify.guards import analyse, classify
 from actgen.verify.findings import DEADLOCK, Finding, report
 from actgen.verify.net import Net
 from actgen.verify.oracle import explore_full
@@ -145,12 +145,14 @@ class Verifier:
         changes), a note when a guard cannot be read as a constraint (``auto`` falls back)."""
         analysis = analyse(self.library, activity, self.summarise)
         self._free_net = analysis.free_net
+        if not analysis.problems and not analysis.data and self.guards == "auto":
+            return None
+        if not analysis.problems:
+            classify(analysis)
         if analysis.problems:
             if self.guards == "data":
                 raise InputError(f"{activity.name}: --guards data cannot read every guard: " + "; ".join(analysis.problems))
             return "free choice at decisions: " + "; ".join(analysis.problems)
-        if not analysis.data and self.guards == "auto":
-            return None
         return verify_worlds(self, activity, analysis)
 
     def verify_all(self) -> list[Result]:

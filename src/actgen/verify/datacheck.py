@@ -106,7 +106,8 @@ def _prune(net: Net) -> Net:
 
 def _note(analysis: Analysis, guarded_off: list[str]) -> str:
     inputs = sorted(k for k, v in analysis.variables.items() if "." not in k and "~" not in k)
-    parts = [f"guards read as constraints over {', '.join(inputs) or 'outputs'}; {len(analysis.worlds)} input region(s)"]
+    over = ", ".join(inputs + (["outputs"] if len(inputs) < len(analysis.variables) else []))
+    parts = [f"guards read as constraints {'over ' + over if over else '(constants only)'}; {len(analysis.worlds)} input region(s)"]
     if guarded_off:
         parts.append(f"never taken (no input satisfies their guards): {', '.join(guarded_off)}")
     return "; ".join(parts)

@@ -209,12 +209,16 @@ class Analysis:
 
 
 def analyse(library: Library, activity: Activity, summarise) -> Analysis:
+    """Read every guard (the free-choice net is built on the way); ``classify`` does the rest."""
     recorder = Recorder(library)
     net = build_net(library, activity, summarise, plan=recorder)
-    analysis = Analysis(recorder, net, problems=list(recorder.problems))
-    if analysis.problems or not analysis.data:
-        return analysis
-    decisions = recorder.decisions
+    return Analysis(recorder, net, problems=list(recorder.problems))
+
+
+def classify(analysis: Analysis) -> None:
+    """Local and correlated decisions, the local branches, the worlds (or a problem: too many)."""
+    decisions = analysis.recorder.decisions
+    net = analysis.free_net
     cyclic = _cyclic_nodes(net)
     readers: dict[str, set[str]] = {}
     for d in decisions.values():
@@ -234,7 +238,6 @@ def analyse(library: Library, activity: Activity, summarise) -> Analysis:
         analysis.problems.append(f"the guards split the inputs into more than {MAX_WORLDS} regions")
     else:
         analysis.worlds = worlds
-    return analysis
 
 
 def _local_branches(d: Decision) -> tuple[list[Edge], bool]:
@@ -354,4 +357,4 @@ def _rename(formula: Formula, renames: dict[str, str]) -> Formula:
     return formula
 
 
-__all__ = ["Analysis", "Outcome", "World", "WorldPlan", "analyse", "holds", "solve", "witness_formula", "FALSE"]
+__all__ = ["Analysis", "Outcome", "World", "WorldPlan", "analyse", "classify", "holds", "solve", "witness_formula", "FALSE"]
