@@ -79,7 +79,40 @@ def test_uncovered_output_values_give_a_witness_per_reading(library):
     (finding,) = _verify(library, "force_check_model").findings
     assert finding.kind == "no_branch" and finding.elements == ["judge"]
     (reading,) = finding.witness["outputs"]
-    assert reading["name"] == "force" and reading["read_by"] == "judge" and 20 <= reading["value"] <= 30
+    assert reading["name"] == "force" and 20 <= reading["value"] <= 30 and "read_by" not in reading  # written once
+
+
+def test_loop_on_an_output_written_once_before_it_is_a_livelock(library):
+    (finding,) = _verify(library, "settled_loop_model").findings
+    assert finding.kind == "livelock" and finding.elements == ["again", "more", "work"]
+    assert finding.witness["outputs"] == [{"name": "ok", "node": "check", "value": True}]
+
+
+def test_output_a_loop_tests_without_writing_it_again_falls_back(tmp_path):
+    path = tmp_path / "inner.yaml"  # the outer loop checks again, the inner one tests ok without it
+    path.write_text("""activity: inner_loop
+layer: primitive
+lanes: [robot]
+nodes:
+  - {id: start, kind: initial, lane: robot}
+  - {id: outer, kind: merge, lane: robot}
+  - {id: check, kind: action, lane: robot, op: vacuum_check, outputs: [{name: ok, type: bool}]}
+  - {id: gate, kind: decision, lane: robot}
+  - {id: inner, kind: merge, lane: robot}
+  - {id: work, kind: action, lane: robot, op: noop}
+  - {id: more, kind: decision, lane: robot}
+  - {id: done, kind: final, lane: robot}
+flow:
+  - [start, outer, check, gate]
+  - [inner, work, more]
+edges:
+  - {from: gate, to: inner, guard: "check.ok"}
+  - {from: gate, to: done, guard: else}
+  - {from: more, to: inner, guard: "check.ok"}
+  - {from: more, to: outer, guard: else}
+""")
+    result = Verifier(Library.load(path)).verify("inner_loop")
+    assert "free choice at decisions: decision more reads check.ok, which a loop through it does not write again" in result.note
 
 
 # --- every witness is reproduced by the executor -------------------------------------------------

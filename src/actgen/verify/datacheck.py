@@ -125,18 +125,24 @@ def _witness(analysis: Analysis, world: World, finding: Finding, library: Any, a
     model = result.model
     inputs = {p.name: _value(model[p.name], variables[p.name]) for p in activity.parameters if p.name in variables and p.name in model}
     witness: dict = {"inputs": inputs}
-    if outputs:
-        witness["outputs"] = [_reading(key, qid, _value(model[key], variables[key])) for key, qid in outputs if key in model]
+    settled = [(k, "") for k in sorted(variables) if ("." in k or "~" in k) and "#" not in k and k in model]
+    readings = [_reading(key, qid, _value(model[key], variables[key])) for key, qid in settled + outputs if key in model]
+    if readings:
+        witness["outputs"] = readings
     return witness
 
 
 def _reading(key: str, qid: str, value: Any) -> dict:
     """One output value a decision reads: ``{"name": pin, "node": writer (when one), ...}``."""
     symbol = key.split("#")[0]
-    if "~" in symbol:  # a bare pin name: whichever node wrote it last
-        return {"name": symbol.split("~")[-1], "read_by": qid, "value": value}
-    node, _, pin = symbol.rpartition(".")
-    return {"name": pin, "node": node, "read_by": qid, "value": value}
+    reading: dict = {"name": symbol.split("~")[-1]}
+    if "~" not in symbol:  # a bare pin name is whichever node wrote it last
+        node, _, reading["name"] = symbol.rpartition(".")
+        reading["node"] = node
+    if qid:  # fresh at every firing: the value this decision reads (else: written once)
+        reading["read_by"] = qid
+    reading["value"] = value
+    return reading
 
 
 def witness_text(model: dict, variables: dict[str, Var]) -> str:
@@ -155,7 +161,8 @@ def _value(value: Any, var: Var) -> Any:
 
 def _inputs_text(witness: dict) -> str:
     inputs = ", ".join(f"{k} = {_show(v)}" for k, v in witness.get("inputs", {}).items())
-    outputs = ", ".join(f"{o['name']} = {_show(o['value'])} at {o['read_by']}" for o in witness.get("outputs", []))
+    outputs = ", ".join(f"{o.get('node', '') and o['node'] + '.'}{o['name']} = {_show(o['value'])}{' at ' + o['read_by'] if 'read_by' in o else ''}"
+                        for o in witness.get("outputs", []))
     return "; ".join(p for p in (inputs, outputs) if p) or "every input"
 
 

@@ -220,6 +220,10 @@ def classify(analysis: Analysis) -> None:
     decisions = analysis.recorder.decisions
     net = analysis.free_net
     cyclic = _cyclic_nodes(net)
+    for d in decisions.values():
+        _settle(d, cyclic, net, analysis.problems)
+    if analysis.problems:
+        return
     readers: dict[str, set[str]] = {}
     for d in decisions.values():
         analysis.variables.update(d.variables)
@@ -240,6 +244,19 @@ def classify(analysis: Analysis) -> None:
         analysis.worlds = worlds
 
 
+def _settle(d: Decision, cyclic: set[str], net: Net, problems: list[str]) -> None:
+    """An output whose writers are on no cycle is written once: from then on it is a constant, so
+    it is read like a parameter (a loop testing it never sees it change). An output a loop tests
+    without writing it again is beyond this reading: ``problems`` says so (free choice)."""
+    for key, symbol in list(d.symbols.items()):
+        if not symbol.fresh:
+            continue
+        if not any(w in cyclic for w in symbol.writers):
+            d.symbols[key] = Symbol(symbol.var, False, symbol.writers)
+        elif d.qid in _cyclic_nodes(net, avoiding=set(symbol.writers)):
+            problems.append(f"decision {d.qid} reads {key.split('~')[-1]}, which a loop through it does not write again")
+
+
 def _local_branches(d: Decision) -> tuple[list[Edge], bool]:
     variables = d.variables
     taken = [e for e, f in d.branches if solve(d.taken(e), variables).possible]
@@ -247,12 +264,15 @@ def _local_branches(d: Decision) -> tuple[list[Edge], bool]:
     return taken, stuck
 
 
-def _cyclic_nodes(net: Net) -> set[str]:
+def _cyclic_nodes(net: Net, avoiding: set[str] = frozenset()) -> set[str]:  # type: ignore[assignment]
+    """Nodes with a transition on a cycle (of transitions not belonging to ``avoiding`` nodes)."""
     graph = nx.DiGraph()
     consumers = net.consumers()
     for t, tr in enumerate(net.transitions):
+        if tr.node in avoiding:
+            continue
         graph.add_node(t)
-        graph.add_edges_from((t, u) for p in tr.post for u in consumers[p])
+        graph.add_edges_from((t, u) for p in tr.post for u in consumers[p] if net.transitions[u].node not in avoiding)
     cyclic: set[str] = set()
     for component in nx.strongly_connected_components(graph):
         if len(component) > 1 or any(graph.has_edge(t, t) for t in component):

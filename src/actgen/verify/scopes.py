@@ -79,7 +79,7 @@ def with_outputs(library: Library, activity: Activity, env: Env, prefix: str) ->
     for node in activity.nodes:
         for name, type_name, bounds in _pins(library, node):
             var = variable(f"{prefix}{node.id}.{name}", type_name, bounds)
-            entry: Entry = Symbol(var, True) if var else Opaque(f"output {node.id}.{name} has type {type_name} (no declared domain)")
+            entry: Entry = Symbol(var, True, (prefix + node.id,)) if var else Opaque(f"output {node.id}.{name} has type {type_name} (no declared domain)")
             env[f"{node.id}.{name}"] = entry
             bare.setdefault(name, []).append(entry)
     for name, entries in bare.items():
@@ -97,7 +97,8 @@ def _bare(prefix: str, name: str, entries: list[Entry]) -> Entry:
         return Opaque(f"output name {name!r} is written with different types")
     first = symbols[0].var
     same = all(s.var.low == first.low and s.var.high == first.high for s in symbols)
-    return Symbol(Var(f"{prefix}~{name}", first.kind, first.low if same else None, first.high if same else None), True)
+    writers = tuple(w for s in symbols for w in s.writers)
+    return Symbol(Var(f"{prefix}~{name}", first.kind, first.low if same else None, first.high if same else None), True, writers)
 
 
 def _pins(library: Library, node: Node) -> list[tuple[str, str, tuple[float, float] | None]]:

@@ -26,6 +26,7 @@ class NoDomain(Exception):
 class Symbol:
     var: Var
     fresh: bool  # an output pin: a new value each time its node fires
+    writers: tuple[str, ...] = ()  # the nodes (qualified ids) whose firing gives an output its value
 
 
 @dataclass(frozen=True)
