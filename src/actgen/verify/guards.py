@@ -25,12 +25,12 @@ from typing import Iterator
 import networkx as nx
 
 from actgen.library import Library
-from actgen.model.elements import Activity, Edge, Node, NodeKind
+from actgen.model.elements import Activity, Edge, Node
 from actgen.model.expr import ExpressionError, Literal, free_names, parse
 from actgen.verify.build import build_net, decision_branches
 from actgen.verify.net import Net
 from actgen.verify.scopes import Env, callee_env, decision_value, top_env
-from actgen.verify.solver import FALSE, TRUE, Formula, Outcome, Var, conj, disj, holds, keys_of, neg, solve
+from actgen.verify.solver import TRUE, Formula, Var, conj, disj, keys_of, neg, solve
 from actgen.verify.terms import NoDomain, Opaque, Symbol, translate
 
 MAX_WORLDS = 512
@@ -376,5 +376,3 @@ def _rename(formula: Formula, renames: dict[str, str]) -> Formula:
         return ("not", _rename(formula[1], renames))
     return formula
 
-
-__all__ = ["Analysis", "Outcome", "World", "WorldPlan", "analyse", "classify", "holds", "solve", "witness_formula", "FALSE"]
