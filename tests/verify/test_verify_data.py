@@ -284,3 +284,18 @@ def test_the_witness_gives_every_input_simulate_needs(tmp_path):
     (finding,) = Verifier(library).verify("no_branch_model").findings
     assert finding.witness["inputs"]["n"] == 3  # read by no guard, still needed to run
     assert execute(library, "no_branch_model", inputs=finding.witness["inputs"]).status == "deadlock"
+
+
+def test_random_models_witnesses_reproduce_deadlocks_and_livelocks(random_libraries):
+    """The generator's guards read its int parameter c: every deadlock and livelock found with a
+    witness happens when the model runs with it (an improper completion also needs the one
+    interleaving the trace shows, which the executor's policy may not pick: not asserted)."""
+    checked = 0
+    for number, lib in enumerate(random_libraries[:250]):
+        for finding in Verifier(lib, max_states=20_000).verify("main").findings:
+            if finding.witness is None or finding.kind not in ("deadlock", "no_branch", "livelock"):
+                continue
+            run = execute(lib, "main", inputs=finding.witness["inputs"], max_steps=20_000)
+            assert run.status == EXPECTED[finding.kind], (number, finding.kind, finding.witness, run.message)
+            checked += 1
+    assert checked >= 40
