@@ -26,9 +26,9 @@ class SourceLocation:
     xmi_id: str | None = None
 
     def __str__(self) -> str:
-        if self.line is not None:
+        if self.line is not None and self.file:
             return f"{self.file}:{self.line}"
-        return self.file or "<unknown>"
+        return self.file
 
 
 @dataclass(frozen=True)
@@ -41,12 +41,14 @@ class Diagnostic:
     element: str | None = None
     severity: Severity = Severity.ERROR
     activity: str | None = None  # the activity it was found in, when known (scopes checks)
+    hint: str | None = None  # how to fix it, when a rule knows
 
     def format(self) -> str:
-        where = str(self.location)
+        where = str(self.location) or "actgen"  # never "<unknown>": no file means a whole-run problem
         element = f' element "{self.element}":' if self.element else ""
         tag = "" if self.severity is Severity.ERROR else f" {self.severity.value}:"
-        return f"{where}:{tag}{element} {self.message}"
+        hint = f"\n    hint: {self.hint}" if self.hint else ""
+        return f"{where}:{tag}{element} {self.message}{hint}"
 
     def to_json(self) -> dict:
         return {
@@ -56,6 +58,7 @@ class Diagnostic:
             "file": self.location.file,
             "line": self.location.line,
             "element": self.element,
+            **({"hint": self.hint} if self.hint else {}),
         }
 
 

@@ -19,6 +19,7 @@ from actgen.model.elements import PURE_OPS, Activity, EdgeKind, Layer, Node, Nod
 from actgen.model.types import ValueType, parse_type, value_matches
 from actgen.model.wellformed import check_activity, check_guard_names
 from actgen.stdlib import standard_activity
+from actgen.suggest import did_you_mean
 
 # Sub-directories of a model tree that hold other documents (cells, recipes, CAD sessions).
 NON_MODEL_DIRS = frozenset({"cells", "recipes", "sessions", "cad"})
@@ -35,6 +36,7 @@ class Library:
     activities: dict[str, Activity] = field(default_factory=dict)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     files: list[str] = field(default_factory=list)
+    failed_files: list[str] = field(default_factory=list)  # files with load errors (activities lost)
 
     # --- access -------------------------------------------------------------------------------
 
@@ -126,6 +128,8 @@ class Library:
         result = load_file(path)
         self.files.append(str(path))
         self.diagnostics.extend(result.diagnostics)
+        if has_errors(result.diagnostics):
+            self.failed_files.append(str(path))
         for activity in result.activities:
             self._record(activity.name, check_activity(activity))
             self._add(activity)
@@ -141,9 +145,11 @@ class Library:
 
     def check(self) -> None:
         self._add_standard_behaviours()
+        calls: list[Diagnostic] = []
         for activity in self.activities.values():
-            self._record(activity.name, check_calls(self, activity))
+            calls.extend(d if d.activity else replace(d, activity=activity.name) for d in check_calls(self, activity))
             self._record(activity.name, check_guard_names(activity, self.call_outputs(activity)))
+        self.diagnostics.extend(fold_cascade(self, calls))
         self.diagnostics.extend(check_call_cycles(self))
 
 
@@ -169,8 +175,44 @@ def model_files(path: Path) -> list[Path]:
     return found
 
 
-def _diag(code: str, message: str, node: Node) -> Diagnostic:
-    return Diagnostic(code, message, node.loc, node.id)
+def _diag(code: str, message: str, node: Node, hint: str | None = None) -> Diagnostic:
+    return Diagnostic(code, message, node.loc, node.id, hint=hint)
+
+
+def fold_cascade(library: "Library", diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    """No error cascade: a call to a behaviour that a file failed to load (its name appears in
+    that file's text) is not an error of its own; the calls are folded into one note per file."""
+    texts = {path: _text(path) for path in library.failed_files}
+    waiting: dict[str, list[tuple[str, Diagnostic]]] = {}
+    kept: list[Diagnostic] = []
+    for d in diagnostics:
+        name = _missing_behaviour(library, d)
+        home = next((path for path, text in texts.items() if name and name in text), None)
+        if home is None or name is None:
+            kept.append(d)
+        else:
+            waiting.setdefault(home, []).append((name, d))
+    for path, folded in waiting.items():
+        names = sorted({name for name, _ in folded})
+        callers = sorted({d.activity or "?" for _, d in folded})
+        kept.append(Diagnostic("unresolved-calls", f"{len(folded)} call(s) to {', '.join(map(repr, names))} (from {', '.join(callers)}) "
+                               "wait for this file, which failed to load; they resolve once its errors are fixed",
+                               SourceLocation(path), None, Severity.WARNING))
+    return kept
+
+
+def _missing_behaviour(library: "Library", diagnostic: Diagnostic) -> str | None:
+    if diagnostic.code != "unknown-behavior" or diagnostic.activity not in library.activities:
+        return None
+    node = library.activities[diagnostic.activity].node_map.get(diagnostic.element or "")
+    return node.behavior if node is not None else None
+
+
+def _text(path: str) -> str:
+    try:
+        return Path(path).read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return ""
 
 
 def check_calls(library: Library, activity: Activity) -> Iterator[Diagnostic]:
@@ -191,7 +233,8 @@ def check_calls(library: Library, activity: Activity) -> Iterator[Diagnostic]:
         callee = library.callee(node)
         if callee is None:
             known = ", ".join(sorted(library.activities)) or "none"
-            yield _diag("unknown-behavior", f"call to unknown behaviour {node.behavior!r}; known activities: {known}", node)
+            yield _diag("unknown-behavior", f"call to unknown behaviour {node.behavior!r}{did_you_mean(node.behavior, library.activities)}",
+                        node, f"known activities: {known}")
             continue
         allowed = ALLOWED_CALLEES[activity.layer]
         if callee.layer not in allowed:
@@ -211,7 +254,7 @@ def _check_arguments(activity: Activity, node: Node, callee: Activity, fed: set[
         param = params.get(name)
         if param is None:
             known = ", ".join(params) or "none"
-            yield _diag("unknown-argument", f"{callee.name!r} has no parameter {name!r}; its parameters: {known}", node)
+            yield _diag("unknown-argument", f"{callee.name!r} has no parameter {name!r}{did_you_mean(name, params)}; its parameters: {known}", node)
             continue
         expected = parse_type(param.type)
         if expected is None:

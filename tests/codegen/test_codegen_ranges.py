@@ -33,6 +33,7 @@ from actgen.codegen.skilltable import (
 )
 from actgen.codegen.support import Context, RobotConfig, RunError
 from actgen.codegen.units import pack
+from actgen.errors import ModelError
 from actgen.library import Library
 from actgen.sim.controller import VirtualController
 
@@ -121,18 +122,18 @@ def test_a_parameter_feeding_two_operations_gets_the_intersection(tmp_path):
     "nodes,params,message",
     [
         ("  - {id: a, kind: call, lane: robot, behavior: move_lin, args: {target: $target, speed: -0.05}}\n", None,
-         r"motion.yaml:\d+: element \"move\": probe: move_lin.speed at a_move: -0.05 is outside \[0.001, 0.5\]"),
-        ("  - {id: a, kind: call, lane: robot, behavior: dwell, args: {seconds: 7200}}\n", None, r"probe: dwell.seconds at a_wait: 7200 is outside \[0, 60\]"),
+         r"skill.yaml:\d+: element \"a\": argument 'speed' = -0.05: move_lin.speed must lie in \[0.001, 0.5\] m/s"),
+        ("  - {id: a, kind: call, lane: robot, behavior: dwell, args: {seconds: 7200}}\n", None, r"element \"a\": argument 'seconds' = 7200: dwell.seconds must lie in \[0, 60\] s"),
         ("  - {id: a, kind: call, lane: robot, behavior: move_lin, args: {target: $target, speed: $speed}}\n",
          "  - {name: target, type: Pose, unit: m}\n  - {name: speed, type: float, default: 2.0}\n",
-         r"probe: default speed = 2 is outside \[0.001, 0.5\]: the robot would refuse it"),
+         r"skill.yaml:\d+: element \"probe\": default of parameter 'speed' = 2.0: move_lin.speed must lie in \[0.001, 0.5\]"),
         ("  - {id: a, kind: call, lane: robot, behavior: move_ptp, args: {target: {position: [0.4, 0.0, -0.5], quaternion: [0, 1, 0, 0]}}}\n", None,
-         r"probe: move_ptp.target at a_move: position \[0.4, 0.0, -0.5\] is outside the cell's workspace"),
+         r"element \"a\": argument 'target' = .*: move_ptp.target position \[0.4, 0.0, -0.5\] is outside the cell's workspace"),
     ],
 )
 def test_literals_and_defaults_the_robot_would_refuse_are_errors_naming_the_element(tmp_path, nodes, params, message):
     library = _library(tmp_path, _skill(nodes, params or "  - {name: target, type: Pose, unit: m}\n") + "flow: [start, a, done]\n")
-    with pytest.raises(CodegenError, match=message):
+    with pytest.raises(ModelError, match=message):  # the catalogue's rules, at the call site
         generate(library, ["krl"])
 
 

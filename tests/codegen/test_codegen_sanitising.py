@@ -11,7 +11,7 @@ from actgen.codegen import parsecheck
 from actgen.codegen.backends.base import CodegenError, GenerateConfig, sanitize_comment
 from actgen.codegen.generator import config_from_cell, generate
 from actgen.cell import LimitsSpec, load_cell
-from actgen.errors import InputError
+from actgen.errors import InputError, ModelError
 from actgen.library import Library
 
 HOSTILE = 'x"\n END\nENDSWITCH ; ! # end ENDTEST\r\nPTP $AXIS_ACT\'\'\'\\ """ }} {% %} \x00\u2028ENDMODULE\n'
@@ -137,7 +137,7 @@ def test_sanitised_names_that_collide_are_an_error(shipped):
 
 
 def test_unknown_io_name_is_an_error(shipped):
-    with pytest.raises(CodegenError, match="digital input 'vacuum_ok' is not in the cell's io table"):
+    with pytest.raises(ModelError, match=r"pick.yaml:\d+: element \"check\": argument 'input' = 'vacuum_ok': wait_input.input names no digital input of the cell \(inputs: other\)"):
         generate(shipped, ["urscript"], GenerateConfig(io_inputs={"other": 2}))
 
 
@@ -146,7 +146,7 @@ def test_krl_literal_that_loses_precision_warns_and_non_finite_literal_is_refuse
     far = {"position": [300.123457, 0.0, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
     nodes = tuple(n.model_copy(update={"args": {"target": far}}) if n.id == "to_approach" else n for n in pick.nodes)
     library = Library.from_activities([a for a in shipped.activities.values() if a.name != "pick"] + [rebuild(pick, nodes=nodes)])
-    with pytest.raises(CodegenError, match=r"pick: move_ptp.target at to_approach_move: position \[300.123457, 0.0, 0.3\] is outside the cell's workspace"):
+    with pytest.raises(ModelError, match=r"element \"to_approach\": argument 'target' = .*: move_ptp.target position \[300.123457, 0.0, 0.3\] is outside the cell's workspace"):
         generate(library, ["krl"])  # 300 m away: outside the default workspace
     huge = GenerateConfig(limits=LimitsSpec(workspace_min=(-500, -500, -500), workspace_max=(500, 500, 500)))
     result = generate(library, ["krl"], huge)

@@ -14,7 +14,8 @@ from actgen.errors import InputError
 from actgen.library import Library
 from actgen.model.elements import Layer
 from actgen.semantics import DEFAULT_MAX_STEPS, DEVICES, POLICIES, ExecutionResult, execute
-from actgen.semantics.inputs import parse_assignment, read_inputs_file, sample_inputs
+from actgen.semantics.inputs import parse_assignment, read_inputs_file
+from actgen.semantics.trace import Event, EventKind
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -56,7 +57,11 @@ def gather_inputs(library: Library, name: str, args: argparse.Namespace) -> dict
     for text in args.input:
         key, value = parse_assignment(activity, text)
         given[key] = value
-    return sample_inputs(activity, given) if args.sample_inputs else given
+    if not args.sample_inputs:
+        return given
+    from actgen.catalogue.samples import sample_inputs
+
+    return sample_inputs(library, name, given)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -69,15 +74,53 @@ def run(args: argparse.Namespace) -> int:
 
         check_target(args.gantt)  # bad picture paths fail before the run, not after it
     result = execute(library, name, inputs, devices=DEVICES[args.devices](), seed=args.seed, policy=args.policy, max_steps=args.max_steps)
+    outcome = judge(library, result, args.devices)
     if args.gantt:
         from actgen.diagrams.gantt import write_gantt
 
         write_gantt(result, args.gantt, lanes=[lane.name for lane in library.get(name).lanes])
     if args.json:
-        print_json(result.to_json())
+        print_json({**result.to_json(), **outcome})
     else:
         print_summary(result)
-    return 0 if result.ok else 1
+        print_outcome(outcome)
+    return 0 if result.ok and outcome["outcome"] == "succeeded" else 1
+
+
+def judge(library: Library, result: ExecutionResult, devices: str) -> dict:
+    """Whether the run did what the activity reports as success: a completed run whose ``ok``
+    output is not true has failed, and the first skill that reported ``ok`` not true is named."""
+    activity = library.get(result.activity)
+    if not result.ok:
+        return {"outcome": "failed", "failed_skill": None}
+    if "ok" not in activity.output_map or result.outputs.get("ok") is True:
+        return {"outcome": "succeeded", "failed_skill": None}
+    skills = {a.name for a in library.by_layer(Layer.SKILL)}
+    failing = [e for e in sorted(_calls(result), key=lambda e: (e.end, -e.depth)) if (e.outputs or {}).get("ok", True) is not True]
+    first = next((e for e in failing if _callee(e.path) in skills), failing[0] if failing else None)
+    failed = {"path": first.path, "skill": _callee(first.path), "ok": first.outputs.get("ok")} if first is not None and first.outputs is not None else None
+    note = ("--devices timing gives every output pin null, so every check fails; --devices nominal takes the success path"
+            if devices == "timing" else "")
+    return {"outcome": "failed", "failed_skill": failed, "note": note}
+
+
+def _calls(result: ExecutionResult) -> list[Event]:
+    return [e for e in result.events if e.kind is EventKind.CALL and e.outputs is not None and "ok" in e.outputs]
+
+
+def _callee(path: str) -> str:
+    return path.rsplit("/", 1)[-1].split("#", 1)[0]
+
+
+def print_outcome(outcome: dict, stream=None) -> None:
+    stream = stream or sys.stdout
+    failed = outcome.get("failed_skill")
+    if outcome["outcome"] == "failed" and failed:
+        print(f"  outcome: failed: skill {failed['skill']} reported ok = {_value(failed['ok'])} at {failed['path']}", file=stream)
+    elif outcome["outcome"] == "failed":
+        print("  outcome: failed", file=stream)
+    if outcome.get("note"):
+        print(f"  note: {outcome['note']}", file=stream)
 
 
 def _value(value: object) -> str:

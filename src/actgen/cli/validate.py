@@ -1,30 +1,58 @@
-"""``actgen validate PATH... [--json]``: load model files and trees and report every problem."""
+"""``actgen validate PATH... [--cell FILE] [--json]``: load models and report every problem.
+
+Besides loading (syntax, well-formedness, calls, layers) it checks the catalogue of rules that
+later stages enforce (``actgen.catalogue``): where each device operation may run, argument
+types, units and the ranges the robot side accepts, I/O names, what can cross the robot
+protocol, and what the code generator would refuse; with ``--cell`` against that cell's
+deployment, I/O table and limits (as ``generate --cell`` would), else against the defaults.
+"""
 
 from __future__ import annotations
 
 import argparse
 from collections import Counter
+from pathlib import Path
 
 from actgen.cli.output import print_diagnostics, print_json
-from actgen.errors import Severity
+from actgen.errors import Diagnostic, Severity, has_errors
 from actgen.library import Library
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("paths", nargs="+", metavar="PATH", help="model files or directories")
+    parser.add_argument("--cell", type=Path, help="cell file whose deployment, I/O names and limits the models must fit")
     parser.add_argument("--json", action="store_true", help="print a machine-readable report")
 
 
 def run(args: argparse.Namespace) -> int:
     library = Library.load(args.paths)
+    diagnostics = [*library.diagnostics, *deployment_checks(library, args.cell)]
     if args.json:
-        print_json(report(library))
+        print_json(report(library, diagnostics))
     else:
-        print_summary(library)
-    return 0 if library.ok else 2
+        print_summary(library, diagnostics)
+    return 2 if has_errors(diagnostics) else 0
 
 
-def report(library: Library) -> dict:
+def deployment_checks(library: Library, cell: Path | None) -> list[Diagnostic]:
+    """The catalogue's rules and the generator's refusals; skipped for files that did not load."""
+    from actgen.cell import load_cell
+    from actgen.codegen.generator import config_from_cell, preflight
+
+    config = config_from_cell(load_cell(cell) if cell else None)
+    if not library.ok:  # rules on a half-loaded library would only repeat the load errors' effects
+        from actgen.catalogue.constraints import Deployment, check
+
+        return [d for d in check(library, Deployment.of_cell(load_cell(cell) if cell else None)) if _loaded(library, d)]
+    return preflight(library, config)
+
+
+def _loaded(library: Library, diagnostic: Diagnostic) -> bool:
+    failed = {d.location.file for d in library.diagnostics if d.severity is Severity.ERROR}
+    return diagnostic.location.file not in failed
+
+
+def report(library: Library, diagnostics: list[Diagnostic]) -> dict:
     return {
         "activities": [
             {
@@ -37,15 +65,15 @@ def report(library: Library) -> dict:
             }
             for a in library.activities.values()
         ],
-        "diagnostics": [d.to_json() for d in library.diagnostics],
+        "diagnostics": [d.to_json() for d in diagnostics],
     }
 
 
-def print_summary(library: Library) -> None:
+def print_summary(library: Library, diagnostics: list[Diagnostic]) -> None:
     layers = Counter(a.layer.value for a in library.activities.values())
     parts = ", ".join(f"{layers[name]} {name}{'s' if layers[name] != 1 else ''}" for name in ("primitive", "skill", "task") if layers[name])
     print(f"{len(library.files)} file(s), {len(library.activities)} activities ({parts or 'none'})")
-    errors = sum(d.severity is Severity.ERROR for d in library.diagnostics)
-    warnings = len(library.diagnostics) - errors
-    print_diagnostics(library.diagnostics)
-    print(f"{errors} error(s), {warnings} warning(s)" if library.diagnostics else "no problems found")
+    errors = sum(d.severity is Severity.ERROR for d in diagnostics)
+    warnings = len(diagnostics) - errors
+    print_diagnostics(diagnostics)
+    print(f"{errors} error(s), {warnings} warning(s)" if diagnostics else "no problems found")

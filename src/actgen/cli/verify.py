@@ -49,7 +49,7 @@ def print_result(result: Result) -> None:
 
 
 def print_finding(finding: Finding) -> None:
-    where = f"{finding.file}:{finding.line}" if finding.line is not None else (finding.file or "<unknown>")
+    where = str(SourceLocation(finding.file, finding.line)) or f"call path {finding.call_path or '(top)'}"
     lane = f" [lane {finding.lane}]" if finding.lane else ""
     via = f" (via {finding.call_path})" if "/" in finding.call_path else ""
     print(f"  {where}: {finding.kind}{lane}: {finding.message}{via}")

@@ -12,12 +12,14 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Mapping
 
+from actgen.catalogue.constraints import ROBOT_LANGUAGES, Deployment, runs_on_robot, wire_problem
+from actgen.catalogue.constraints import check as check_constraints
 from actgen.cell import Cell, ControllerKind
 from actgen.codegen.backends import BACKENDS
 from actgen.codegen.backends.base import GenerateConfig, codegen_error
 from actgen.codegen.lowering import lower
 from actgen.codegen.skilltable import previous_ids, table_json
-from actgen.errors import Diagnostic, InputError
+from actgen.errors import Diagnostic, InputError, ModelError, has_errors
 from actgen.library import Library
 
 TARGETS = tuple(BACKENDS)
@@ -57,6 +59,29 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
     return config
 
 
+def deployment(config: GenerateConfig, targets: Iterable[str] = TARGETS) -> Deployment:
+    """The catalogue's view of a generation run: robot lane, I/O names, limits, robot targets."""
+    languages = tuple(t for t in targets if t in ROBOT_LANGUAGES)
+    return Deployment(config.robot_lane, languages, dict(config.io_inputs), dict(config.io_outputs), config.limits)
+
+
+def preflight(library: Library, config: GenerateConfig | None = None, targets: Iterable[str] = TARGETS) -> list[Diagnostic]:
+    """What ``generate`` would refuse, as diagnostics (``validate`` reports them): the catalogue's
+    rules first; when they all hold, the generator's own checks (program structure, identifiers
+    per language) by generating without writing. Warnings of the catalogue are kept."""
+    config = config or GenerateConfig()
+    if not any(runs_on_robot(a, config.robot_lane) and wire_problem(a) is None for a in library.activities.values()):
+        targets = [t for t in targets if t not in ROBOT_LANGUAGES]  # no case: no robot program to check
+    found = check_constraints(library, deployment(config, targets))
+    if has_errors(found) or not library.ok:
+        return found
+    try:
+        generate(library, targets, config, check=False)
+    except ModelError as exc:
+        found.extend(exc.diagnostics)
+    return found
+
+
 def generate(
     library: Library,
     targets: Iterable[str] = TARGETS,
@@ -73,6 +98,10 @@ def generate(
     if unknown:
         raise InputError(f"unknown target(s) {', '.join(unknown)}; known: {', '.join(TARGETS)}, all")
     config = config or GenerateConfig()
+    library.raise_for_errors()
+    problems = [d for d in check_constraints(library, deployment(config, targets)) if d.severity.value == "error"]
+    if problems:  # the catalogue's rules, all at once, as validate reports them
+        raise ModelError(problems)
     program = lower(library, config.robot_lane, previous_ids(previous_table), config.limits)
     config.warnings.extend(program.warnings)
     if not program.cases and any(t != "python" for t in targets):

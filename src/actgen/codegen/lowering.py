@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any, Mapping
 
+from actgen.catalogue.constraints import runs_on_robot, wire_problem
 from actgen.cell import LimitsSpec
 from actgen.codegen import ir
 from actgen.codegen.ranges import bound_signature
@@ -41,9 +42,7 @@ def _where(node_or_activity: Any) -> str:
     return str(node_or_activity.loc)
 
 
-def is_robot_activity(activity: Activity, robot_lane: str) -> bool:
-    lanes = {n.lane or (activity.lanes[0].name if len(activity.lanes) == 1 else None) for n in activity.nodes}
-    return bool(activity.nodes) and lanes == {robot_lane}
+is_robot_activity = runs_on_robot  # the catalogue's rule: every node in the robot lane
 
 
 def _slot(param) -> Slot | None:
@@ -52,19 +51,15 @@ def _slot(param) -> Slot | None:
 
 
 def signature_slots(activity: Activity) -> tuple[tuple[Slot, ...], tuple[Slot, ...]] | str:
-    """The wire layout of an activity, or the reason it cannot cross the wire."""
+    """The wire layout of an activity, or the reason it cannot cross the wire (the catalogue's)."""
+    problem = wire_problem(activity)
+    if problem is not None:
+        return problem
     params = [_slot(p) for p in activity.parameters]
     outputs = [_slot(p) for p in activity.outputs]
-    for slot, param in zip(params + outputs, activity.parameters + activity.outputs):
-        if slot is None:
-            return f"{param.name!r} has type {param.type}, which the protocol cannot carry"
-    paths = [s for s in params if s.kind is SlotKind.POSE_LIST]
-    if len(paths) > 1:
-        return "at most one PoseList parameter can cross the wire"
-    if any(s.kind in (SlotKind.POSE, SlotKind.POSE_LIST) for s in outputs):
-        return "robot cases reply with numbers and flags only (no pose outputs)"
-    fixed = tuple(s for s in params if s.kind is not SlotKind.POSE_LIST)
-    return fixed + tuple(paths), tuple(outputs)
+    paths = [s for s in params if s is not None and s.kind is SlotKind.POSE_LIST]
+    fixed = tuple(s for s in params if s is not None and s.kind is not SlotKind.POSE_LIST)
+    return fixed + tuple(paths), tuple(s for s in outputs if s is not None)
 
 
 # --- expressions ---------------------------------------------------------------------------------

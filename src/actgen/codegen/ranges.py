@@ -1,8 +1,8 @@
 """The valid range of every number a robot command carries, decided in one place.
 
 A selector case's parameters get their ranges from what they feed: a parameter that reaches
-``move_lin``'s ``speed`` may only carry speeds the cell allows (``OP_RANGES``, bounded by the cell
-file's ``limits``); a parameter feeding two operations gets both ranges' intersection; a number
+``move_lin``'s ``speed`` may only carry speeds the cell allows (the range the operation catalogue,
+``actgen.catalogue.operations``, declares, bounded by the cell file's ``limits``); a parameter feeding two operations gets both ranges' intersection; a number
 that feeds no ranged operation keeps the wire's range. Every pose parameter must lie in the cell's
 workspace box. Literals and defaults that the robot would refuse are errors here, at generation
 time, naming the model element; a value the robot cannot check before the case starts (computed
@@ -14,26 +14,25 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any, Callable, Mapping
 
+from actgen.catalogue.operations import argument_ranges, motion_targets
 from actgen.cell import LimitsSpec
 from actgen.codegen import ir
 from actgen.codegen.backends.base import codegen_error
 from actgen.codegen.protocol import VALUE_LIMIT
 from actgen.codegen.skilltable import Box, Interval, Signature, SlotKind
 
-MIN_PTP_SPEED = 0.01  # 1 % of the joint speed: a slower PTP is a fault, not a motion
-MIN_TCP_SPEED = 0.001  # 1 mm/s
 WIRE = Interval(-VALUE_LIMIT, VALUE_LIMIT)
 
-# (operation, argument) -> its valid range for a cell's limits. Filled here and nowhere else.
-OP_RANGES: dict[tuple[str, str], Callable[[LimitsSpec], Interval]] = {
-    ("move_ptp", "speed"): lambda lim: Interval(MIN_PTP_SPEED, lim.ptp_speed),
-    ("move_lin", "speed"): lambda lim: Interval(MIN_TCP_SPEED, lim.tcp_speed),
-    ("follow_path", "speed"): lambda lim: Interval(MIN_TCP_SPEED, lim.tcp_speed),
-    ("dwell", "seconds"): lambda lim: Interval(0.0, lim.dwell_s),
-    ("wait_input", "timeout"): lambda lim: Interval(0.0, lim.timeout_s),
-}
+
+def _interval(key: tuple[str, str]) -> Callable[[LimitsSpec], Interval]:
+    declared = argument_ranges()[key]
+    return lambda limits: Interval(*declared.bounds(limits))
+
+
+# (operation, argument) -> its valid range for a cell's limits, from the operation catalogue.
+OP_RANGES: dict[tuple[str, str], Callable[[LimitsSpec], Interval]] = {key: _interval(key) for key in argument_ranges()}
 # Pose arguments the robot moves to: literals there must lie in the workspace.
-MOTION_TARGETS = frozenset({("move_ptp", "target"), ("move_lin", "target"), ("follow_path", "path")})
+MOTION_TARGETS = motion_targets()
 
 
 def workspace(limits: LimitsSpec) -> Box:

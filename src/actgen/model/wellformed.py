@@ -19,7 +19,7 @@ from actgen.model.elements import (
     is_boundary_ref,
 )
 from actgen.model.expr import ExpressionError, free_names, parse
-from actgen.model.types import known_type_names, parse_type
+from actgen.model.types import known_type_names, parse_type, value_matches
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
 
@@ -59,6 +59,18 @@ def check_types(activity: Activity) -> Iterator[Diagnostic]:
                 item.loc,
                 item.name,
             )
+
+
+def check_defaults(activity: Activity) -> Iterator[Diagnostic]:
+    """A default must be a value of its parameter's type: ``{type: float, default: fast}`` would
+    otherwise pass every check and reach the robot as the string 'fast'."""
+    for param in activity.parameters:
+        expected = parse_type(param.type)
+        if not param.has_default or param.default is None or expected is None or value_matches(param.default, expected):
+            continue
+        shown = repr(param.default)[:60]
+        yield Diagnostic("bad-default", f"default {shown} of parameter {param.name!r} is not a {expected.value}", param.loc, param.name,
+                         hint=f"give a {expected.value} default (or none, making the parameter required)")
 
 
 def check_edges(activity: Activity) -> Iterator[Diagnostic]:
@@ -260,6 +272,7 @@ def check_guard_names(activity: Activity, call_outputs: dict[str, list[str]]) ->
 CHECKS: tuple[Check, ...] = (
     check_duplicate_ids,
     check_types,
+    check_defaults,
     check_edges,
     check_lanes,
     check_node_fields,

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
+from actgen.catalogue.operations import OUTPUT_OPS, ROBOT_OPS
 from actgen.cell import IoSpec
 from actgen.errors import SourceLocation
 from actgen.geometry import Pose
@@ -22,8 +23,8 @@ from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpRe
 if TYPE_CHECKING:
     from actgen.robotcode.core import Interpreter
 
-# What an output switched on/off means to the cell: the cell's io names map to device ops.
-OUTPUT_OPS: dict[str, tuple[str, str]] = {"vacuum": ("vacuum_on", "vacuum_off")}
+# What an output switched on/off means to the cell: ``OUTPUT_OPS`` (the operation catalogue)
+# maps the cell's io names to device ops.
 TOOL_TOLERANCE_M = 1e-4  # a program's tool data may differ from the cell's TCP by rounding only
 TOOL_TOLERANCE_Q = 1e-6
 
@@ -178,7 +179,7 @@ def _name_of(table: Mapping[str, int], index: int) -> str | None:
 def nominal_durations(library: Any) -> dict[str, float]:
     """Each device op's nominal duration from the primitives of a loaded library."""
     result: dict[str, float] = {}
-    for name in ("move_ptp", "move_lin", "follow_path", "dwell", "vacuum_on", "vacuum_off", "wait_input"):
+    for name in sorted(ROBOT_OPS):
         try:
             activity = library.get(name)
         except Exception:  # noqa: BLE001 - a library without that primitive: no nominal time

@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from actgen.catalogue.operations import CELL_DEVICE_OPS
 from actgen.cell import load_cell
 from actgen.codegen import support
 from actgen.codegen.generator import config_from_cell, generate
@@ -22,7 +23,7 @@ from actgen.library import Library
 from actgen.recipe.model import Recipe
 
 PROGRAM_SUFFIX = {"krl": ".src", "urscript": ".script", "rapid": ".mod"}
-DEVICE_OPS = frozenset({"move_ptp", "move_lin", "follow_path", "move_joints", "vacuum_on", "vacuum_off"})
+DEVICE_OPS = CELL_DEVICE_OPS  # motions and gripper operations, for the comparison table
 
 
 def write_program(library: Library, cell_path: str, language: str, port: int, folder: Path) -> Path:

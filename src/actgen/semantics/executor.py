@@ -277,6 +277,7 @@ class Run:
         index = execution.call_node
         node = parent.compiled.nodes[index]
         self.events[execution.call_event].end = self.now
+        self.events[execution.call_event].outputs = dict(execution.outputs)
         parent.busy[index] = False
         parent.active -= 1
         parent.children.pop(index, None)

@@ -44,6 +44,7 @@ class Event:
     depth: int = 0
     after: int | None = None
     cancelled: bool = False
+    outputs: dict[str, Any] | None = None  # a call's: the callee's outputs when it ended
 
     @property
     def duration(self) -> float:

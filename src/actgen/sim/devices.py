@@ -14,6 +14,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from actgen.catalogue.operations import MOTION_OPS
 from actgen.errors import InputError
 from actgen.geometry import FRAME_OPS, Pose
 from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpResult
@@ -242,7 +243,6 @@ OPERATIONS: dict[str, Operation] = {
     "estimate_pose": SimDevices.estimate_pose,
     **{name: SimDevices.frame_op for name in FRAME_OPS},
 }
-MOTION_OPS = frozenset({"move_ptp", "move_lin", "follow_path"})
 
 
 def _gap(a: Pose, b: Pose) -> float:

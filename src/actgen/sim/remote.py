@@ -10,10 +10,11 @@ import json
 import socket
 from typing import Any
 
+from actgen.catalogue.operations import PC_OPS
 from actgen.geometry import FRAME_OPS
 from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpResult
 
-VISION_OPS = frozenset({"capture_point_cloud", "estimate_pose"})
+VISION_OPS = PC_OPS - set(FRAME_OPS)  # the PC-side operations only the cell can answer
 
 
 class CellClient:

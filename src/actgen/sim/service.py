@@ -15,13 +15,14 @@ import socket
 import threading
 from typing import Any, Callable
 
+from actgen.catalogue.operations import PC_OPS
 from actgen.model.elements import Node, NodeKind
 from actgen.semantics.devices import DeviceError, OpRequest
 from actgen.sim.devices import SimDevices
 from actgen.sim.vision import PointCloud
 
 MAX_LINE = 1 << 20
-SERVICE_OPS = frozenset({"capture_point_cloud", "estimate_pose", "pose_in_frame", "path_in_frame"})
+SERVICE_OPS = PC_OPS  # the PC lanes' operations (vision, frame arithmetic)
 
 
 class CellService:

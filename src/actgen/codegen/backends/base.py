@@ -30,7 +30,9 @@ class CodegenError(ModelError):
     """A model that cannot become legal code in a target (bad name, unsupported construct)."""
 
 
-def codegen_error(message: str, where: str = "", element: str | None = None) -> CodegenError:
+def codegen_error(message: str, where: str | SourceLocation = "", element: str | None = None) -> CodegenError:
+    if isinstance(where, SourceLocation):
+        return CodegenError([Diagnostic("codegen", message, where, element)])
     file, _, line = where.rpartition(":")
     loc = SourceLocation(file, int(line)) if line.isdigit() else SourceLocation(where)
     return CodegenError([Diagnostic("codegen", message, loc, element)])
@@ -129,10 +131,11 @@ def number(value: Any, digits: int = 6) -> str:
 
 
 class ExprRenderer:
-    """Renders IR expressions for one dialect; ``leaf`` spells parameters and variables."""
+    """Renders IR expressions for one dialect; ``leaf`` spells parameters and variables.
+    ``where``/``element`` (the case or function being rendered) locate its errors."""
 
-    def __init__(self, dialect: Dialect, leaf: Callable[[ir.Expr], str]):
-        self.dialect, self.leaf = dialect, leaf
+    def __init__(self, dialect: Dialect, leaf: Callable[[ir.Expr], str], where: str = "", element: str | None = None):
+        self.dialect, self.leaf, self.where, self.element = dialect, leaf, where, element
 
     def __call__(self, expr: ir.Expr) -> str:
         if isinstance(expr, ir.Lit):
@@ -141,7 +144,7 @@ class ExprRenderer:
                 return self.dialect.true if value else self.dialect.false
             if isinstance(value, (int, float)):
                 return number(value)
-            raise codegen_error(f"literal {str(value)[:60]!r} cannot appear in a {self.dialect.name} expression")
+            raise codegen_error(f"literal {str(value)[:60]!r} cannot appear in a {self.dialect.name} expression", self.where, self.element)
         if isinstance(expr, ir.Unary):
             inner = self(expr.operand)
             return f"({self.op('not')} {inner})" if expr.op == "not" else f"(-{inner})"
@@ -153,7 +156,7 @@ class ExprRenderer:
         try:
             return self.dialect.operators[op]
         except KeyError:
-            raise codegen_error(f"operator {op!r} has no {self.dialect.name} equivalent") from None
+            raise codegen_error(f"operator {op!r} has no {self.dialect.name} equivalent", self.where, self.element) from None
 
 
 def environment(folder: str, filters: Mapping[str, Callable]) -> jinja2.Environment:

@@ -40,6 +40,15 @@ def literal(value: Any) -> str:
     raise codegen_error(f"value {str(value)[:60]!r} cannot be written as a Python literal")
 
 
+class PyExprRenderer(ExprRenderer):
+    """Python holds every model literal (strings, poses, lists): ``literal`` spells them all."""
+
+    def __call__(self, expr: ir.Expr) -> str:
+        if isinstance(expr, ir.Lit):
+            return literal(expr.value)
+        return super().__call__(expr)
+
+
 class PythonBackend:
     files = (("task_controller.py.j2", "task_controller.py"),)
 
@@ -52,7 +61,7 @@ class PythonBackend:
 
     def filters(self) -> dict[str, Callable]:
         return {
-            "expr": ExprRenderer(DIALECT, self.leaf).__call__,
+            "expr": PyExprRenderer(DIALECT, self.leaf).__call__,
             "lit": literal,
             "args": lambda args: "{" + ", ".join(f"{literal(k)}: {self.expr(v)}" for k, v in args.items()) + "}",
             "fn": lambda name: self.functions[name],
@@ -61,7 +70,7 @@ class PythonBackend:
         }
 
     def expr(self, expr: ir.Expr) -> str:
-        return ExprRenderer(DIALECT, self.leaf)(expr)
+        return PyExprRenderer(DIALECT, self.leaf)(expr)
 
     def leaf(self, expr: ir.Expr) -> str:
         if isinstance(expr, ir.Param):

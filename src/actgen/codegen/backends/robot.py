@@ -134,7 +134,7 @@ class RobotBackend:
         raise codegen_error(f"parameter {expr.name!r} ({expr.kind}) cannot be used as a number in {self.dialect.name}")
 
     def scalar(self, expr: ir.Expr, view: CaseView) -> str:
-        return ExprRenderer(self.dialect, self.leaf(view))(expr)
+        return ExprRenderer(self.dialect, self.leaf(view), view.case.where, view.case.signature.name)(expr)
 
     condition = scalar
 
