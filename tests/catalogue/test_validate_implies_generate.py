@@ -1,10 +1,11 @@
 """Property: a model ``validate`` passes without errors, ``generate --target all`` generates.
 
 Variants of the shipped library (lanes, operations, argument values, defaults, names and calls
-mutated at random) are checked twice: with ``validate``'s full check (the catalogue's rules and
-the generator's own refusals), and with the catalogue's rules alone, which must by themselves
-catch everything the generator refuses. Every error either check reports names a file, a line
-and an element; ``<unknown>`` appears in no message.
+mutated at random) are checked as ``validate`` checks them: the catalogue's rules, then the
+generator's own refusals (found by generating without writing). What the catalogue passes, only
+the generator's identifier and structure checks may refuse; what validate passes generates with
+every grammar check. Every error names a file, a line and an element; ``<unknown>`` appears in
+no message.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ VALUES = st.one_of(
               st.floats(-3, 3), st.floats(-1, 3)),
     st.none(),
 )
+BACKSTOP = {"codegen", "codegen-structure"}  # docs/model-format.md, "The catalogue"
 IDENTS = st.sampled_from(["pick2", "p" * 30, "END", "def", "move-ptp", "pick up", "Pick", "x" * 70, "vacuum_on", "MoveJ", "if"])
 
 
@@ -69,6 +71,22 @@ def _mutate_node(activity: Activity, data, field: str) -> Activity:
     return rebuild(activity, nodes=tuple(nodes))
 
 
+def _insert_call(activity: Activity, data) -> Activity:
+    """A new call node spliced into a control edge: any activity, in any lane (the issue's case:
+    wait_input called from the robot lane of a three-lane skill)."""
+    controls = [e for e in activity.edges if e.kind.value == "control" and not e.guard]
+    if not controls:
+        return activity
+    edge = data.draw(st.sampled_from(controls))
+    callee = SHIPPED.activities[data.draw(st.sampled_from(NAMES))]
+    lane = data.draw(st.sampled_from([lane.name for lane in activity.lanes]))
+    args = {p.name: data.draw(VALUES) for p in callee.parameters if not p.has_default}
+    node = rebuild(activity.node(edge.source), id="inserted", kind=NodeKind.CALL, lane=lane, behavior=callee.name, args=args,
+                   op=None, outputs=(), duration=None, signal=None, decision_input=None)
+    edges = [e for e in activity.edges if e is not edge] + [rebuild(edge, target="inserted"), rebuild(edge, source="inserted")]
+    return rebuild(activity, nodes=activity.nodes + (node,), edges=tuple(edges))
+
+
 def _mutate_parameter(activity: Activity, data) -> Activity:
     if not activity.parameters:
         return activity
@@ -95,8 +113,10 @@ def variants(draw) -> Library:
     activities = dict(SHIPPED.activities)
     for _ in range(draw(st.integers(1, 3))):
         name = draw(st.sampled_from(sorted(activities)))
-        kind = draw(st.sampled_from(["lane", "op", "arg", "arg", "behavior", "id", "parameter", "rename"]))
-        if kind == "rename":
+        kind = draw(st.sampled_from(["lane", "op", "arg", "arg", "behavior", "id", "parameter", "rename", "call", "call"]))
+        if kind == "call":
+            activities[name] = _insert_call(activities[name], _Draw(draw))
+        elif kind == "rename":
             activities = _rename(activities, name, draw(IDENTS))
         elif kind == "parameter":
             activities[name] = _mutate_parameter(activities[name], _Draw(draw))
@@ -137,7 +157,11 @@ def test_what_validate_passes_generates(library):
         event("refused at load" if has_errors(library.diagnostics) else "refused by the catalogue")
         return
     event("generated")
-    assert not has_errors(found), "\n".join(d.format() for d in found)  # the catalogue alone caught it all
+    # what only the generator itself finds: identifiers per language, control-flow structure
+    assert {d.code for d in found if d.severity is Severity.ERROR} <= BACKSTOP, "\n".join(d.format() for d in found)
+    if has_errors(found):
+        event("refused by the generator's own checks")
+        return
     _generates(library)
 
 

@@ -10,26 +10,31 @@ names, limits); none re-declares what an operation takes.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Iterator, Mapping
 
 from actgen.catalogue.feeds import Feeds
 from actgen.catalogue.operations import OPERATIONS, Argument, Operation, Placement
-from actgen.cell import Cell, ControllerKind, LimitsSpec
+from actgen.cell import LimitsSpec
 from actgen.errors import Diagnostic, Severity, SourceLocation
 from actgen.library import Library
 from actgen.model import expr as mexpr
 from actgen.model.elements import PURE_OPS, Activity, EdgeKind, Node, NodeKind
 from actgen.model.types import ValueType, is_pose_literal, parse_type, value_matches
+from actgen.semantics.builtins import BUILTINS
 from actgen.suggest import did_you_mean
 
 ROBOT_LANGUAGES = ("krl", "urscript", "rapid")
+UNSUPPORTED = "unsupported:"
+_IDENT_UNSAFE = re.compile(r"[^A-Za-z0-9_]")  # the XMI loader's placeholder ops (already reported there)
 WIRE_TYPES = frozenset({ValueType.POSE, ValueType.POSE_LIST, ValueType.FLOAT, ValueType.INT, ValueType.BOOL})
 
 
 @dataclass(frozen=True)
 class Deployment:
-    """What the rules need to know of the cell (defaults: ``generate`` without ``--cell``)."""
+    """What the rules need to know of the cell (defaults: ``generate`` without ``--cell``);
+    ``actgen.codegen.generator.deployment`` builds it from a cell's generation config."""
 
     robot_lane: str = "robot"
     languages: tuple[str, ...] = ROBOT_LANGUAGES  # robot targets the program must exist in
@@ -37,12 +42,12 @@ class Deployment:
     io_outputs: Mapping[str, int] = field(default_factory=lambda: {"vacuum": 1})
     limits: LimitsSpec = field(default_factory=LimitsSpec)
 
-    @classmethod
-    def of_cell(cls, cell: Cell | None, languages: tuple[str, ...] = ROBOT_LANGUAGES) -> "Deployment":
-        if cell is None:
-            return cls(languages=languages)
-        robot = sorted(lane for lane, d in cell.deployment.items() if d.controller is not ControllerKind.PYTHON)
-        return cls(robot[0] if robot else "robot", languages, dict(cell.io.inputs), dict(cell.io.outputs), cell.limits)
+
+def identifier(seed: str) -> str:
+    """The identifier every generator derives from a model name: unsafe characters become ``_``,
+    and a name not starting with a letter gets an ``x`` in front."""
+    name = _IDENT_UNSAFE.sub("_", seed)
+    return name if name and name[0].isalpha() else "x" + name
 
 
 def lane_of(activity: Activity, node: Node) -> str | None:
@@ -94,6 +99,11 @@ def check_operations(ctx: _Context, activity: Activity) -> Iterator[Diagnostic]:
         if node.kind is not NodeKind.ACTION or not node.op or node.op in PURE_OPS:
             continue
         op, lane = OPERATIONS.get(node.op), lane_of(activity, node)
+        if op is None and (node.op in BUILTINS or node.op.startswith(UNSUPPORTED)):
+            if lane == lane_name:  # fUML library functions are computed on the PC only
+                yield _diag("op-placement", f"{node.op} is computed by the executor and the PC, not by a robot program", node,
+                            "put the node in a PC lane such as 'task_controller'")
+            continue  # on a PC lane: the executor computes it (placeholders are the loader's warning)
         if op is None:
             on_robot = lane == lane_name
             yield _diag("unknown-op", f"unknown device operation {node.op!r}{did_you_mean(node.op, OPERATIONS)}", node,
@@ -261,6 +271,19 @@ def _short(value: Any) -> str:
     return repr(value)[:60]
 
 
+def check_names(ctx: _Context) -> Iterator[Diagnostic]:
+    """Activities become Python functions ``act_<name>``: two names that differ only in
+    punctuation would be one function."""
+    seen: dict[str, str] = {}
+    for name in sorted(ctx.library.activities):
+        ident = identifier(f"act_{name}")
+        if ident in seen:
+            yield replace(_diag("identifier-clash", f"activities {seen[ident]!r} and {name!r} both become the Python function {ident}",
+                                ctx.library.activities[name], "rename one of them (names that differ only in punctuation collide)"),
+                          activity=name)
+        seen.setdefault(ident, name)
+
+
 Rule = Callable[[_Context, Activity], Iterator[Diagnostic]]
 RULES: tuple[Rule, ...] = (check_operations, check_calls, check_signals, check_values)
 
@@ -273,4 +296,5 @@ def check(library: Library, deployment: Deployment | None = None) -> list[Diagno
         activity = library.activities[name]
         for rule in RULES:
             found.extend(d if d.activity else replace(d, activity=name) for d in rule(ctx, activity))
+    found.extend(check_names(ctx))
     return found

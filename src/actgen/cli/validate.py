@@ -36,14 +36,13 @@ def run(args: argparse.Namespace) -> int:
 
 def deployment_checks(library: Library, cell: Path | None) -> list[Diagnostic]:
     """The catalogue's rules and the generator's refusals; skipped for files that did not load."""
+    from actgen.catalogue.constraints import check
     from actgen.cell import load_cell
-    from actgen.codegen.generator import config_from_cell, preflight
+    from actgen.codegen.generator import config_from_cell, deployment, preflight
 
     config = config_from_cell(load_cell(cell) if cell else None)
-    if not library.ok:  # rules on a half-loaded library would only repeat the load errors' effects
-        from actgen.catalogue.constraints import Deployment, check
-
-        return [d for d in check(library, Deployment.of_cell(load_cell(cell) if cell else None)) if _loaded(library, d)]
+    if not library.ok:  # only the catalogue's rules, and none in files that failed to load
+        return [d for d in check(library, deployment(config)) if _loaded(library, d)]
     return preflight(library, config)
 
 

@@ -16,13 +16,13 @@ from typing import Any, Callable, Mapping
 
 import jinja2
 
+from actgen.catalogue.constraints import identifier
 from actgen.cell import IDENTITY, LimitsSpec, PoseSpec
 from actgen.codegen import ir
 from actgen.errors import Diagnostic, ModelError, Severity, SourceLocation
 
 TEMPLATE_ROOT = Path(__file__).resolve().parent.parent.parent / "templates"
 _COMMENT_SAFE = re.compile(r"[^A-Za-z0-9 .,:()/+\-=_%*'?]")
-_IDENT_UNSAFE = re.compile(r"[^A-Za-z0-9_]")
 COMMENT_WIDTH = 90
 
 
@@ -92,9 +92,7 @@ class Names:
         if seed in self.by_seed:
             return self.by_seed[seed]
         element = repr(element or seed)[1:-1][:120]
-        name = _IDENT_UNSAFE.sub("_", seed)
-        if not name or not (name[0].isalpha()):
-            name = "x" + name
+        name = identifier(seed)  # the catalogue's derivation, which validate checks too
         d = self.dialect
         if len(name) > d.max_ident:
             raise codegen_error(
