@@ -132,8 +132,8 @@ def test_sanitised_names_that_collide_are_an_error(shipped):
     activities = [rebuild(a, doc="") for a in activities]
     extra = rebuild(next(a for a in activities if a.name == "pick-x"), name="pick_x")
     library = Library.from_activities(activities + [extra])
-    with pytest.raises(CodegenError, match="collides"):
-        generate(library, ["python"])
+    with pytest.raises(ModelError, match="activities 'pick-x' and 'pick_x' both become the Python function act_pick_x"):
+        generate(library, ["python"])  # the catalogue's identifier rule, before any rendering
 
 
 def test_unknown_io_name_is_an_error(shipped):
