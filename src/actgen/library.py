@@ -46,7 +46,7 @@ class Library:
             return self.activities[name]
         except KeyError:
             known = ", ".join(sorted(self.activities)) or "none"
-            raise InputError(f"unknown activity {name!r}; known activities: {known}") from None
+            raise InputError(f"unknown activity {name!r}{did_you_mean(name, self.activities)}; known activities: {known}") from None
 
     def callee(self, node: Node) -> Activity | None:
         return self.activities.get(node.behavior or "")

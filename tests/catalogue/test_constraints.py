@@ -140,3 +140,14 @@ def test_simulate_with_timing_devices_says_which_skill_failed_and_exits_1(capsys
 def test_sample_inputs_fit_what_the_parameters_feed(name, expected):
     library = Library.load(ROOT / "activity_models")
     assert sample_inputs(library, name) == expected
+
+
+def test_an_unknown_activity_on_the_command_line_suggests_the_close_one(capsys):
+    assert main(["simulate", str(ROOT / "activity_models"), "--activity", "pik"]) == 2
+    assert "unknown activity 'pik'; did you mean 'pick'" in capsys.readouterr().err
+
+
+def test_a_camera_the_cell_does_not_have_is_refused(tmp_path, capsys):
+    code, found = _validate(tmp_path, capsys, "  - {id: a, kind: call, lane: vision, behavior: capture_point_cloud, args: {camera: camra}}\n")
+    d = _only(found, "argument-value")
+    assert code == 2 and "capture_point_cloud.camera must be one of 'camera'; did you mean 'camera'?" in d["message"]

@@ -64,3 +64,10 @@ def test_the_shipped_primitives_agree_with_their_operations():
                 assert param.has_default == arg.has_default and (not arg.has_default or param.default == arg.default), (node.op, param.name)
                 assert param.unit in (None, arg.unit), (node.op, param.name)
     assert checked == len(OPERATIONS)
+
+
+def test_the_path_limit_is_the_protocols():
+    from actgen.catalogue.operations import MAX_PATH_POSES
+    from actgen.codegen import protocol
+
+    assert OPERATIONS["follow_path"].argument_map["path"].max_items == MAX_PATH_POSES == protocol.MAX_PATH_POSES

@@ -22,6 +22,7 @@ PC_TARGETS = frozenset({"python"})
 
 MIN_PTP_SPEED = 0.01  # 1 % of the joint speed: a slower PTP is a fault, not a motion
 MIN_TCP_SPEED = 0.001  # 1 mm/s
+MAX_PATH_POSES = 32  # poses in one follow_path command (the protocol's limit; a test holds them equal)
 
 
 class Placement(str, Enum):
@@ -55,6 +56,8 @@ class Argument:
     range: Range | None = None
     motion_target: bool = False  # poses the robot moves to: must lie in the cell's workspace
     io_input: bool = False  # names a digital input of the cell; robot programs need a literal
+    choices: tuple[Any, ...] | None = None  # the only values the cell knows (its one camera)
+    max_items: int | None = None  # longest list one command carries (the protocol's path limit)
     doc: str = ""
 
 
@@ -105,7 +108,7 @@ OPERATIONS: dict[str, Operation] = {
         _robot("move_lin", "straight-line TCP motion to a target",
                   arguments=(_pose("target"), _speed(0.1, "m/s", MIN_TCP_SPEED, "tcp_speed")), motion=True, nominal_duration=1.0),
         _robot("follow_path", "continuous linear motion through a list of poses",
-                  arguments=(Argument("path", ValueType.POSE_LIST, "m", motion_target=True), _speed(0.05, "m/s", MIN_TCP_SPEED, "tcp_speed")),
+                  arguments=(Argument("path", ValueType.POSE_LIST, "m", motion_target=True, max_items=MAX_PATH_POSES), _speed(0.05, "m/s", MIN_TCP_SPEED, "tcp_speed")),
                   motion=True, nominal_duration=4.0),
         _robot("dwell", "stand still for a while",
                   arguments=(Argument("seconds", ValueType.FLOAT, "s", 0.5, True, Range(0.0, "dwell_s")),), nominal_duration=None),
@@ -119,7 +122,7 @@ OPERATIONS: dict[str, Operation] = {
                              Argument("timeout", ValueType.FLOAT, "s", 1.0, True, Range(0.0, "timeout_s"))),
                   outputs=(Output("ok", ValueType.BOOL),), nominal_duration=0.3),
         Operation("capture_point_cloud", "one depth image as a point cloud in the robot base frame", Placement.PC,
-                  arguments=(Argument("camera", ValueType.STR, default="camera", has_default=True),),
+                  arguments=(Argument("camera", ValueType.STR, default="camera", has_default=True, choices=("camera",)),),
                   outputs=(Output("cloud", ValueType.POINT_CLOUD),), nominal_duration=0.6),
         Operation("estimate_pose", "a part's pose from a point cloud and its localisation features", Placement.PC,
                   arguments=(Argument("cloud", ValueType.POINT_CLOUD), Argument("features", ValueType.FEATURES)),
