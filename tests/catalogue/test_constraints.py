@@ -151,3 +151,14 @@ def test_a_camera_the_cell_does_not_have_is_refused(tmp_path, capsys):
     code, found = _validate(tmp_path, capsys, "  - {id: a, kind: call, lane: vision, behavior: capture_point_cloud, args: {camera: camra}}\n")
     d = _only(found, "argument-value")
     assert code == 2 and "capture_point_cloud.camera must be one of 'camera'; did you mean 'camera'?" in d["message"]
+
+
+def test_an_identifier_too_long_for_krl_names_the_node_that_made_it(tmp_path, capsys):
+    shutil.copytree(ROOT / "activity_models", tmp_path / "models")
+    pick = tmp_path / "models" / "skills" / "pick.yaml"
+    pick.write_text(pick.read_text().replace("check", "check_the_vacuum_switch"))
+    assert main(["validate", str(tmp_path / "models"), "--json"]) == 2
+    [d] = json.loads(capsys.readouterr().out)["diagnostics"]
+    line = next(n for n, t in enumerate(pick.read_text().splitlines(), 1) if "id: check_the_vacuum_switch," in t)
+    assert (d["file"], d["line"], d["element"]) == (str(pick), line, "check_the_vacuum_switch")
+    assert "is longer than KRL's limit of 24 characters" in d["message"]

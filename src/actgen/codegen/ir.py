@@ -159,6 +159,7 @@ class Case:
     outputs: tuple[tuple[str, Expr | None], ...]  # output name -> value at the end of the case
     variables: tuple[Var, ...]
     where: str
+    origins: tuple[tuple[str, tuple[str, str]], ...] = ()  # variable -> (file:line, node id) of its node
 
 
 @dataclass(frozen=True)

@@ -158,11 +158,16 @@ class _CaseBuilder:
     def __init__(self, library: Library, robot_lane: str, structures: _Structures):
         self.library, self.robot_lane, self.structures = library, robot_lane, structures
         self.variables: dict[str, ir.Var] = {}
+        self.origins: dict[str, tuple[str, str]] = {}  # variable -> (file:line, node id) it comes from
+        self.top: Node | None = None  # the case activity's node being inlined (names start with its id)
         self.loops = 0
 
-    def var(self, name: str, kind: str) -> ir.Var:
+    def var(self, name: str, kind: str, node: Node | None = None) -> ir.Var:
         variable = ir.Var(name, kind)
         self.variables.setdefault(name, variable)
+        origin = self.top or node
+        if origin is not None:
+            self.origins.setdefault(name, (_where(origin), origin.id))
         return variable
 
     def inline(self, activity: Activity, params: Mapping[str, ir.Expr], prefix: str, depth: int = 0):
@@ -199,6 +204,8 @@ class _CaseBuilder:
 
     def step(self, activity: Activity, node: Node, scope: _Scope, prefix: str, depth: int) -> list[ir.Stmt]:
         path = f"{prefix}{node.id}"
+        if depth == 0:
+            self.top = node
         if node.kind is NodeKind.CALL:
             callee = self.library.callee(node)
             if callee is None:
@@ -216,13 +223,13 @@ class _CaseBuilder:
                 value = args.get("value", ir.Lit(None))
                 stmts: list[ir.Stmt] = []
                 for pin in pins:
-                    target = self.var(f"{path}_{pin}", _kind_of(value))
+                    target = self.var(f"{path}_{pin}", _kind_of(value), node)
                     scope.values[(node.id, pin)] = target
                     stmts.append(ir.Assign(target, value))
                 return stmts
             if node.op in PURE_OPS or not node.op:
                 return []
-            outputs = {p.name: self.var(f"{path}_{p.name}", _pin_kind(p.type)) for p in node.outputs}
+            outputs = {p.name: self.var(f"{path}_{p.name}", _pin_kind(p.type), node) for p in node.outputs}
             for pin, variable in outputs.items():
                 scope.values[(node.id, pin)] = variable
             return [ir.DeviceOp(node.op, args, outputs, self.robot_lane, path, _where(node), node.id)]
@@ -332,7 +339,8 @@ def lower(library: Library, robot_lane: str = "robot", previous: Mapping[str, in
         builder = _CaseBuilder(library, robot_lane, structures)
         params: dict[str, ir.Expr] = {s.name: ir.Param(s.name, s.kind) for s in signature.params}
         body, outputs = builder.inline(activity, params, "")
-        case = ir.Case(signature, activity.doc, body, outputs, tuple(builder.variables.values()), _where(activity))
+        case = ir.Case(signature, activity.doc, body, outputs, tuple(builder.variables.values()), _where(activity),
+                       tuple(sorted(builder.origins.items())))
         defaults = {p.name: p.default for p in activity.parameters if p.has_default}
         case = replace(case, signature=bound_signature(case, limits or LimitsSpec(), defaults))
         program.signatures[index] = case.signature

@@ -12,6 +12,7 @@ from typing import Any, Callable
 
 from actgen.codegen import ir, parsecheck, protocol
 from actgen.codegen.backends.base import (
+    CodegenError,
     Dialect,
     ExprRenderer,
     GenerateConfig,
@@ -83,7 +84,8 @@ class RobotBackend:
                 ranges.append((index, number(slot.range.lo), number(slot.range.hi)))
             index += slot.size(self.language)
         signature = case.signature
-        idents = {v.name: self.names.ident(f"v{signature.id}_{v.name}", f"{signature.name}/{v.name}", case.where) for v in case.variables}
+        origins = dict(case.origins)
+        idents = {v.name: self._variable(signature.id, v.name, origins.get(v.name, (case.where, signature.name))) for v in case.variables}
         kinds = {s.name: s.kind.value for s in signature.outputs}
         return CaseView(
             case,
@@ -100,6 +102,14 @@ class RobotBackend:
             [(idents[v.name], v.kind) for v in case.variables],
             idents,
         )
+
+    def _variable(self, case_id: int, name: str, origin: tuple[str, str]) -> str:
+        """A case variable's identifier; a problem names the model node the variable comes from."""
+        where, node = origin
+        try:
+            return self.names.ident(f"v{case_id}_{name}", f"{node} ({name})", where)
+        except CodegenError as exc:
+            raise CodegenError([replace(d, element=node) for d in exc.diagnostics]) from None
 
     # --- filters ----------------------------------------------------------------------------
 
