@@ -162,3 +162,31 @@ def test_an_identifier_too_long_for_krl_names_the_node_that_made_it(tmp_path, ca
     line = next(n for n, t in enumerate(pick.read_text().splitlines(), 1) if "id: check_the_vacuum_switch," in t)
     assert (d["file"], d["line"], d["element"]) == (str(pick), line, "check_the_vacuum_switch")
     assert "is longer than KRL's limit of 24 characters" in d["message"]
+
+
+def test_a_cell_without_the_vacuum_output_is_refused_at_the_valve(tmp_path, capsys):
+    cell = tmp_path / "cell.yaml"
+    text = (ROOT / "activity_models" / "cells" / "iiwa_cell.yaml").read_text()
+    cell.write_text(text.replace("vacuum: 1", "suction: 1", 1))
+    assert "suction: 1" in cell.read_text()
+    assert main(["validate", str(ROOT / "activity_models"), "--cell", str(cell), "--json"]) == 2
+    found = [d for d in json.loads(capsys.readouterr().out)["diagnostics"] if d["code"] == "io-name"]
+    assert {(Path(d["file"]).name, d["element"]) for d in found} == {("io.yaml", "valve")}
+    assert "add 'vacuum' to the cell's io outputs (it has: suction)" in found[0]["hint"]
+
+
+def test_a_rendering_problem_is_placed_at_the_case_it_arose_in():
+    """A guard that uses a pose as a number: only the robot renderer sees it; its error gets the
+    case's file and line instead of none."""
+    from actgen.codegen.generator import generate
+
+    library = Library.load(ROOT / "activity_models")
+    pick = library.activities["pick"]
+    edges = tuple(e.model_copy(update={"guard": "approach > 1"}) if e.guard == "check.ok" else e for e in pick.edges)
+    broken = type(pick)(**{k: getattr(pick, k) for k in type(pick).model_fields} | {"edges": edges})
+    library = Library.from_activities([*(a for a in library.activities.values() if a.name != "pick"), broken])
+    with pytest.raises(Exception) as info:
+        generate(library, ["krl"])
+    [d] = info.value.diagnostics
+    assert d.location.file.endswith("pick.yaml") and d.location.line == 1 and d.element == "pick"
+    assert "cannot be used as a number" in d.message

@@ -119,6 +119,10 @@ def check_operations(ctx: _Context, activity: Activity) -> Iterator[Diagnostic]:
         elif op.placement is Placement.ROBOT and activity.name not in ctx.robot:
             yield _diag("robot-op-multilane", f"robot operation {op.name} in an activity that also uses other lanes", node,
                         f"move the node into a primitive whose only lane is {lane_name!r} and call that primitive")
+        elif op.io_output is not None and op.io_output[0] not in ctx.deployment.io_outputs:
+            known = ctx.deployment.io_outputs
+            yield _diag("io-name", f"{op.name} switches digital output {op.io_output[0]!r}, which the cell's io table lacks", node,
+                        f"add {op.io_output[0]!r} to the cell's io outputs (it has: {', '.join(sorted(known)) or 'none'})")
         elif activity.name in ctx.inlined:
             missing = [t for t in ctx.deployment.languages if t not in op.targets]
             if missing:

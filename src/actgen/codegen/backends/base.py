@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import re
 from functools import lru_cache
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
@@ -36,6 +36,15 @@ def codegen_error(message: str, where: str | SourceLocation = "", element: str |
     file, _, line = where.rpartition(":")
     loc = SourceLocation(file, int(line)) if line.isdigit() else SourceLocation(where)
     return CodegenError([Diagnostic("codegen", message, loc, element)])
+
+
+def located(exc: CodegenError, where: str, element: str | None) -> CodegenError:
+    """``exc`` with the unit being rendered (a case, a function) as the place of every problem
+    that had none: a filter deep in a template knows the value, the renderer knows the element."""
+    if all(d.location.file for d in exc.diagnostics):
+        return exc
+    loc = codegen_error("", where).diagnostics[0].location
+    return CodegenError([d if d.location.file else replace(d, location=loc, element=d.element or element) for d in exc.diagnostics])
 
 
 # Operator spellings: Python and URScript share one table; KRL and RAPID spell the logic words.

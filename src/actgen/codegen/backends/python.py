@@ -12,7 +12,20 @@ from typing import Any, Callable
 
 from actgen.codegen import ir, protocol
 from actgen.codegen.parsecheck import GeneratedCodeError
-from actgen.codegen.backends.base import PY_OPERATORS, Dialect, ExprRenderer, GenerateConfig, Names, codegen_error, environment, finite, sanitize_comment, tidy
+from actgen.codegen.backends.base import (
+    PY_OPERATORS,
+    CodegenError,
+    Dialect,
+    ExprRenderer,
+    GenerateConfig,
+    Names,
+    codegen_error,
+    environment,
+    finite,
+    located,
+    sanitize_comment,
+    tidy,
+)
 
 DIALECT = Dialect(
     name="Python",
@@ -56,6 +69,8 @@ class PythonBackend:
         self.program, self.config = program, config
         self.names = Names(DIALECT)
         self.functions = {f.name: self.names.ident(f"act_{f.name}", f.name, f.where) for f in program.functions}
+        self.where = {f.name: f.where for f in program.functions}
+        self.current: str | None = None  # the function being rendered (``fn`` opens each one)
         self.branches: dict[int, list[str]] = {}
         self.env = environment("python", self.filters())
 
@@ -64,10 +79,14 @@ class PythonBackend:
             "expr": PyExprRenderer(DIALECT, self.leaf).__call__,
             "lit": literal,
             "args": lambda args: "{" + ", ".join(f"{literal(k)}: {self.expr(v)}" for k, v in args.items()) + "}",
-            "fn": lambda name: self.functions[name],
+            "fn": self.function_name,
             "comment": sanitize_comment,
             "branch_names": self.branch_names,
         }
+
+    def function_name(self, name: str) -> str:
+        self.current = name
+        return self.functions[name]
 
     def expr(self, expr: ir.Expr) -> str:
         return PyExprRenderer(DIALECT, self.leaf)(expr)
@@ -101,7 +120,10 @@ class PythonBackend:
         out = {}
         for template, name in self.files:
             self.branches.clear()
-            out[name] = tidy(self.env.get_template(template).render(context), max_blank=2)
+            try:
+                out[name] = tidy(self.env.get_template(template).render(context), max_blank=2)
+            except CodegenError as exc:
+                raise located(exc, self.where.get(self.current or "", ""), self.current) from None
             if check:
                 try:
                     compile(out[name], name, "exec")

@@ -19,6 +19,7 @@ from actgen.codegen.backends.base import (
     Names,
     codegen_error,
     environment,
+    located,
     number,
     sanitize_comment,
     tidy,
@@ -64,6 +65,7 @@ class RobotBackend:
         self.names = Names(replace(self.dialect, reserved=self.dialect.reserved | TEMPLATE_NAMES))
         self.pose_size = POSE_SIZE[self.language]
         self.program_name = self.names.ident(config.program, "program name (cell deployment)", config.cell)
+        self.current: CaseView | None = None  # the case a filter last rendered for (error locations)
         self.views = [self.view(case) for case in program.cases]
         self.env = environment(self.folder, self.filters())
 
@@ -122,7 +124,7 @@ class RobotBackend:
             "io_in": self.io_in,
             "comment": sanitize_comment,
             "number": number,
-            "var": lambda var, view: view.idents[var.name],
+            "var": lambda var, view: self._at(view).idents[var.name],
         }
 
     def leaf(self, view: CaseView) -> Callable[[ir.Expr], str]:
@@ -143,12 +145,18 @@ class RobotBackend:
             return self.value_ref(index)
         raise codegen_error(f"parameter {expr.name!r} ({expr.kind}) cannot be used as a number in {self.dialect.name}")
 
+    def _at(self, view: CaseView) -> CaseView:
+        self.current = view
+        return view
+
     def scalar(self, expr: ir.Expr, view: CaseView) -> str:
+        self._at(view)
         return ExprRenderer(self.dialect, self.leaf(view), view.case.where, view.case.signature.name)(expr)
 
     condition = scalar
 
     def pose(self, expr: ir.Expr, view: CaseView) -> str:
+        self._at(view)
         if isinstance(expr, ir.Param) and expr.kind is SlotKind.POSE:
             return self.pose_ref(str(view.offsets[expr.name]))
         if isinstance(expr, ir.Lit):
@@ -192,6 +200,10 @@ class RobotBackend:
                     known = ", ".join(sorted(n[3:] for n in dir(ops) if n.startswith("op_")))
                     raise codegen_error(f"device operation {stmt.op!r} has no {self.dialect.name} template; known: {known}", stmt.where, stmt.path)
 
+    def _where(self) -> tuple[str, str | None]:
+        view = self.current or (self.views[0] if self.views else None)
+        return (view.case.where, view.case.signature.name) if view is not None else (self.config.cell, None)
+
     def context(self) -> dict[str, Any]:
         return {
             "program": self.program_name,
@@ -228,7 +240,10 @@ class RobotBackend:
         context = self.context()
         files = {}
         for template, name, start in self.files:
-            text = tidy(self.env.get_template(template).render(context))
+            try:
+                text = tidy(self.env.get_template(template).render(context))
+            except CodegenError as exc:
+                raise located(exc, *self._where()) from None
             filename = name.format(program=self.program_name)
             if check and start is not None:
                 tree = parsecheck.parse(self.language, text, start, filename)
