@@ -190,3 +190,8 @@ def test_a_rendering_problem_is_placed_at_the_case_it_arose_in():
     [d] = info.value.diagnostics
     assert d.location.file.endswith("pick.yaml") and d.location.line == 1 and d.element == "pick"
     assert "cannot be used as a number" in d.message
+
+
+def test_an_unknown_input_name_on_the_command_line_suggests_the_parameter(capsys):
+    assert main(["simulate", str(ROOT / "activity_models"), "--activity", "move_lin", "--input", "sped=0.1"]) == 2
+    assert "has no parameter 'sped'; did you mean 'speed'?" in capsys.readouterr().err

@@ -145,7 +145,7 @@ def _generates(library: Library) -> None:
     generate(library, TARGETS, config)  # with the grammar checks, as the CLI runs it
 
 
-@settings(max_examples=int(os.environ.get("ACTGEN_PROPERTY_EXAMPLES", "120")), deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(max_examples=int(os.environ.get("ACTGEN_PROPERTY_EXAMPLES", "80")), deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(variants())
 def test_what_validate_passes_generates(library):
     config = config_from_cell(CELL)

@@ -15,6 +15,7 @@ from actgen.loaders.documents import plain, read_yaml_mapping
 from actgen.loaders.yaml_tree import YamlTreeError, load_tree
 from actgen.model.elements import Activity, Parameter
 from actgen.model.types import ValueType, parse_type, value_matches
+from actgen.suggest import did_you_mean
 
 IDENTITY_QUATERNION = [1.0, 0.0, 0.0, 0.0]
 
@@ -64,7 +65,8 @@ def parse_assignment(activity: Activity, text: str) -> tuple[str, Any]:
     param = activity.parameter_map.get(name)
     if param is None:
         names = ", ".join(activity.parameter_map) or "none"
-        raise InputError(f"--input {name}: activity {activity.name!r} has no parameter {name!r}; its parameters: {names}")
+        raise InputError(f"--input {name}: activity {activity.name!r} has no parameter {name!r}{did_you_mean(name, activity.parameter_map)}; "
+                         f"its parameters: {names}")
     expected = parse_type(param.type) or ValueType.ANY
     if expected is ValueType.STR:
         return name, raw
