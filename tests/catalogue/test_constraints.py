@@ -195,3 +195,12 @@ def test_a_rendering_problem_is_placed_at_the_case_it_arose_in():
 def test_an_unknown_input_name_on_the_command_line_suggests_the_parameter(capsys):
     assert main(["simulate", str(ROOT / "activity_models"), "--activity", "move_lin", "--input", "sped=0.1"]) == 2
     assert "has no parameter 'sped'; did you mean 'speed'?" in capsys.readouterr().err
+
+
+def test_a_verification_finding_without_a_file_is_not_unknown(capsys):
+    from actgen.cli.verify import print_finding
+    from actgen.verify.findings import Finding
+
+    print_finding(Finding("deadlock", "nothing can move", ["j"], call_path="assembly/pick"))
+    out = capsys.readouterr().out
+    assert "<unknown>" not in out and out.startswith("  call path assembly/pick: deadlock")
