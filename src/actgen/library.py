@@ -148,7 +148,8 @@ class Library:
         calls: list[Diagnostic] = []
         for activity in self.activities.values():
             calls.extend(d if d.activity else replace(d, activity=activity.name) for d in check_calls(self, activity))
-            self._record(activity.name, check_guard_names(activity, self.call_outputs(activity)))
+            unresolved = frozenset(n.id for n in activity.calls() if self.callee(n) is None)
+            self._record(activity.name, check_guard_names(activity, self.call_outputs(activity), unresolved))
         self.diagnostics.extend(fold_cascade(self, calls))
         self.diagnostics.extend(check_call_cycles(self))
 

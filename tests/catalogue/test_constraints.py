@@ -204,3 +204,18 @@ def test_a_verification_finding_without_a_file_is_not_unknown(capsys):
     print_finding(Finding("deadlock", "nothing can move", ["j"], call_path="assembly/pick"))
     out = capsys.readouterr().out
     assert "<unknown>" not in out and out.startswith("  call path assembly/pick: deadlock")
+
+
+def test_a_mistyped_callee_is_one_error_not_one_per_guard_reading_its_outputs(tmp_path, capsys):
+    shutil.copytree(ROOT / "activity_models", tmp_path / "models")
+    pick = tmp_path / "models" / "skills" / "pick.yaml"
+    pick.write_text(pick.read_text().replace("behavior: wait_input", "behavior: wait_inptu"))
+    assert main(["validate", str(tmp_path / "models"), "--json"]) == 2
+    found = json.loads(capsys.readouterr().out)["diagnostics"]
+    assert [(d["code"], d["element"]) for d in found] == [("unknown-behavior", "check")]  # the guard check.ok is not a second error
+    assert "did you mean 'wait_input'?" in found[0]["message"]
+
+
+def test_a_mistyped_lane_suggests_the_declared_one(tmp_path, capsys):
+    _, found = _validate(tmp_path, capsys, "  - {id: a, kind: call, lane: robto, behavior: move_ptp, args: {target: $target}}\n")
+    assert "unknown lane 'robto'; did you mean 'robot'?" in _only(found, "unknown-lane")["message"]

@@ -20,6 +20,7 @@ from actgen.model.elements import (
 )
 from actgen.model.expr import ExpressionError, free_names, parse
 from actgen.model.types import known_type_names, parse_type, value_matches
+from actgen.suggest import did_you_mean
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
 
@@ -80,12 +81,13 @@ def check_edges(activity: Activity) -> Iterator[Diagnostic]:
             if is_boundary_ref(end):
                 yield from _check_boundary(activity, edge, end[1:], role)
             elif end not in nodes:
-                yield _diag("unknown-node", f"edge {edge.describe()} names unknown {role} node {end!r}", edge.loc, end)
+                yield _diag("unknown-node", f"edge {edge.describe()} names unknown {role} node {end!r}{did_you_mean(end, nodes)}", edge.loc, end)
             elif pin and role == "source":
                 node = nodes[end]
                 if node.kind is NodeKind.ACTION and pin not in {p.name for p in node.outputs}:
                     known = ", ".join(p.name for p in node.outputs) or "none"
-                    yield _diag("unknown-pin", f"action {end!r} has no output pin {pin!r} (it has: {known})", edge.loc, end)
+                    yield _diag("unknown-pin", f"action {end!r} has no output pin {pin!r}{did_you_mean(pin, known.split(', '))} (it has: {known})",
+                                edge.loc, end)
 
 
 def _check_boundary(activity: Activity, edge: Edge, name: str, role: str) -> Iterator[Diagnostic]:
@@ -93,7 +95,8 @@ def _check_boundary(activity: Activity, edge: Edge, name: str, role: str) -> Ite
     what = "parameter" if role == "source" else "output"
     if name not in table:
         known = ", ".join(table) or "none"
-        yield _diag("unknown-parameter", f"edge {edge.describe()}: the activity has no {what} {name!r} (it has: {known})", edge.loc, f"${name}")
+        yield _diag("unknown-parameter", f"edge {edge.describe()}: the activity has no {what} {name!r}{did_you_mean(name, table)} (it has: {known})",
+                    edge.loc, f"${name}")
 
 
 def check_lanes(activity: Activity) -> Iterator[Diagnostic]:
@@ -101,7 +104,7 @@ def check_lanes(activity: Activity) -> Iterator[Diagnostic]:
     for node in activity.nodes:
         if node.lane is not None and node.lane not in lanes:
             known = ", ".join(lanes) or "none declared"
-            yield _diag("unknown-lane", f"node is in unknown lane {node.lane!r}; lanes: {known}", node.loc, node.id)
+            yield _diag("unknown-lane", f"node is in unknown lane {node.lane!r}{did_you_mean(node.lane, lanes)}; lanes: {known}", node.loc, node.id)
 
 
 def check_node_fields(activity: Activity) -> Iterator[Diagnostic]:
@@ -117,7 +120,8 @@ def check_node_fields(activity: Activity) -> Iterator[Diagnostic]:
         for name, value in node.args.items():
             if isinstance(value, str) and value.startswith("$") and value[1:] not in activity.parameter_map:
                 known = ", ".join(activity.parameter_map) or "none"
-                yield _diag("unknown-parameter", f"argument {name!r} refers to unknown parameter {value!r} (parameters: {known})", node.loc, node.id)
+                hint = did_you_mean(value[1:], activity.parameter_map)
+                yield _diag("unknown-parameter", f"argument {name!r} refers to unknown parameter {value!r}{hint} (parameters: {known})", node.loc, node.id)
 
 
 def check_initial(activity: Activity) -> Iterator[Diagnostic]:
@@ -249,8 +253,9 @@ def guard_names(activity: Activity, call_outputs: dict[str, list[str]]) -> set[s
     return names
 
 
-def check_guard_names(activity: Activity, call_outputs: dict[str, list[str]]) -> Iterator[Diagnostic]:
-    """Guards that read names nothing provides fail at load time, not mid-run."""
+def check_guard_names(activity: Activity, call_outputs: dict[str, list[str]], unresolved: frozenset[str] = frozenset()) -> Iterator[Diagnostic]:
+    """Guards that read names nothing provides fail at load time, not mid-run. ``unresolved``:
+    call nodes whose callee is unknown; their pins are that error's, not a second one (no cascade)."""
     known = guard_names(activity, call_outputs)
     for edge in activity.edges:
         if edge.guard is None or edge.is_else:
@@ -259,7 +264,7 @@ def check_guard_names(activity: Activity, call_outputs: dict[str, list[str]]) ->
             expr = parse(edge.guard)
         except ExpressionError:
             continue  # reported by check_guards
-        unknown = sorted(name for name in free_names(expr) if name not in known)
+        unknown = sorted(name for name in free_names(expr) if name not in known and name.split(".", 1)[0] not in unresolved)
         if unknown:
             yield _diag(
                 "guard-unknown-name",
