@@ -30,6 +30,7 @@ from actgen.model.elements import Activity, NodeKind
 
 ROOT = Path(__file__).resolve().parents[2]
 CELL = load_cell(ROOT / "activity_models" / "cells" / "iiwa_cell.yaml")
+CELLS = [CELL, load_cell(ROOT / "activity_models" / "cells" / "ur5e_cell.yaml")]
 SHIPPED = Library.load(ROOT / "activity_models")
 NAMES = sorted(SHIPPED.activities)
 LANES = ["robot", "vision", "task_controller"]
@@ -140,15 +141,14 @@ def _assert_located(diagnostics) -> None:
             assert d.location.file and d.location.line is not None and d.element, text
 
 
-def _generates(library: Library) -> None:
-    config = config_from_cell(CELL)
-    generate(library, TARGETS, config)  # with the grammar checks, as the CLI runs it
+def _generates(library: Library, cell=CELL) -> None:
+    generate(library, TARGETS, config_from_cell(cell))  # with the grammar checks, as the CLI runs it
 
 
 @settings(max_examples=int(os.environ.get("ACTGEN_PROPERTY_EXAMPLES", "80")), deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(variants())
-def test_what_validate_passes_generates(library):
-    config = config_from_cell(CELL)
+@given(variants(), st.sampled_from(CELLS))
+def test_what_validate_passes_generates(library, cell):
+    config = config_from_cell(cell)
     found = [*library.diagnostics, *preflight(library, config)]
     _assert_located(found)
     rules = check_constraints(library, deployment(config))
@@ -162,7 +162,7 @@ def test_what_validate_passes_generates(library):
     if has_errors(found):
         event("refused by the generator's own checks")
         return
-    _generates(library)
+    _generates(library, cell)
 
 
 def test_the_shipped_library_validates_and_generates():

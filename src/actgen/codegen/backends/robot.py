@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any, Callable
 
+from actgen.catalogue.operations import OPERATIONS
 from actgen.codegen import ir, parsecheck, protocol
 from actgen.codegen.backends.base import (
     CodegenError,
@@ -197,7 +198,7 @@ class RobotBackend:
         for view in self.views:
             for stmt in ir.walk(view.body):
                 if isinstance(stmt, ir.DeviceOp) and not hasattr(ops, f"op_{stmt.op}"):
-                    known = ", ".join(sorted(n[3:] for n in dir(ops) if n.startswith("op_")))
+                    known = ", ".join(sorted(n for n, op in OPERATIONS.items() if self.language in op.targets))
                     raise codegen_error(f"device operation {stmt.op!r} has no {self.dialect.name} template; known: {known}", stmt.where, stmt.path)
 
     def _where(self) -> tuple[str, str | None]:
