@@ -8,6 +8,7 @@ rules of the paper (task -> skill -> primitive) and recursive call cycles.
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Iterator, Sequence
@@ -188,7 +189,7 @@ def fold_cascade(library: "Library", diagnostics: list[Diagnostic]) -> list[Diag
     kept: list[Diagnostic] = []
     for d in diagnostics:
         name = _missing_behaviour(library, d)
-        home = next((path for path, text in texts.items() if name and name in text), None)
+        home = next((path for path, text in texts.items() if name and _names(text, name)), None)
         if home is None or name is None:
             kept.append(d)
         else:
@@ -207,6 +208,11 @@ def _missing_behaviour(library: "Library", diagnostic: Diagnostic) -> str | None
         return None
     node = library.activities[diagnostic.activity].node_map.get(diagnostic.element or "")
     return node.behavior if node is not None else None
+
+
+def _names(text: str, name: str) -> bool:
+    """``name`` occurs in ``text`` as a whole name (``pick`` not inside ``pick_localized``)."""
+    return re.search(rf"(?<![\w-]){re.escape(name)}(?![\w-])", text) is not None
 
 
 def _text(path: str) -> str:

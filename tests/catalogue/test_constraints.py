@@ -219,3 +219,15 @@ def test_a_mistyped_callee_is_one_error_not_one_per_guard_reading_its_outputs(tm
 def test_a_mistyped_lane_suggests_the_declared_one(tmp_path, capsys):
     _, found = _validate(tmp_path, capsys, "  - {id: a, kind: call, lane: robto, behavior: move_ptp, args: {target: $target}}\n")
     assert "unknown lane 'robto'; did you mean 'robot'?" in _only(found, "unknown-lane")["message"]
+
+
+def test_a_typo_elsewhere_is_not_folded_into_a_broken_file_that_only_contains_it_inside_a_longer_name(tmp_path, capsys):
+    shutil.copytree(ROOT / "activity_models", tmp_path / "models")
+    place = tmp_path / "models" / "skills" / "place_localized.yaml"
+    place.write_text(place.read_text() + "  - [broken\n")  # fails to load; its text holds 'place_localized', 'place'
+    task = tmp_path / "models" / "tasks" / "assembly.yaml"
+    task.write_text(task.read_text().replace("behavior: place,", "behavior: plac,"))
+    assert main(["validate", str(tmp_path / "models"), "--json"]) == 2
+    found = json.loads(capsys.readouterr().out)["diagnostics"]
+    assert any(d["file"] == str(place) and d["severity"] == "error" for d in found)  # the broken file
+    assert sum(d["code"] == "unknown-behavior" and "'plac'" in d["message"] for d in found) == 3  # not hidden
