@@ -186,7 +186,7 @@ def test_the_reported_case_is_caught_by_validate_with_its_location(tmp_path, cap
     out = capsys.readouterr().out
     line = next(n for n, t in enumerate(skill.read_text().splitlines(), 1) if "id: chk" in t)
     assert f'pick_localized.yaml:{line}: element "chk": \'wait_input\' runs only on the robot but cannot be a skill-selector case' in out
-    assert "hint: call 'wait_input' from a skill whose nodes are all in lane 'robot'" in out
+    assert "hint: call 'wait_input' from a skill whose nodes are all in lane 'robot' (as 'pick' does)" in out
     assert main(["generate", str(tmp_path / "models"), "--target", "all", "--out", str(tmp_path / "gen"), "--cell", cell]) == 2
     err = capsys.readouterr().err
     assert f'pick_localized.yaml:{line}: element "chk"' in err and "<unknown>" not in err

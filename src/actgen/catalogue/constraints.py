@@ -164,9 +164,11 @@ def check_calls(ctx: _Context, activity: Activity) -> Iterator[Diagnostic]:
                         f"a robot-lane activity may only call activities whose nodes are all in lane {lane!r}")
         if activity.name not in ctx.robot and callee.name in ctx.robot and callee.name not in ctx.cases:
             reason = wire_problem(callee)
+            users = sorted(n for n in ctx.cases if any(c.behavior == callee.name for c in ctx.library.activities[n].calls()))
+            example = f" (as {users[0]!r} does)" if users else ""
             yield _diag("not-deployable", f"{callee.name!r} runs only on the robot but cannot be a skill-selector case ({reason}), "
                         f"so the task controller cannot call it from {activity.name!r}", node,
-                        f"call {callee.name!r} from a skill whose nodes are all in lane {lane!r} (as 'pick' calls wait_input), "
+                        f"call {callee.name!r} from a skill whose nodes are all in lane {lane!r}{example}, "
                         "where it is inlined into that skill's case")
 
 
