@@ -4,4 +4,6 @@
 nominal duration, where it runs, which targets have it). ``constraints``: the rules that code
 generation, the generated controllers and the cell would enforce, checked on a library with the
 cell's deployment facts, each problem a diagnostic with file, line, element and a fix hint.
+``feeds``: which operation arguments a parameter reaches through the calls. ``samples``: inputs
+for ``simulate --sample-inputs`` that the operations accept.
 """
