@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any, Mapping
 
+from actgen.catalogue.constraints import runs_on_robot, wire_problem
 from actgen.cell import LimitsSpec
 from actgen.codegen import ir
 from actgen.codegen.ranges import bound_signature
@@ -41,9 +42,7 @@ def _where(node_or_activity: Any) -> str:
     return str(node_or_activity.loc)
 
 
-def is_robot_activity(activity: Activity, robot_lane: str) -> bool:
-    lanes = {n.lane or (activity.lanes[0].name if len(activity.lanes) == 1 else None) for n in activity.nodes}
-    return bool(activity.nodes) and lanes == {robot_lane}
+is_robot_activity = runs_on_robot  # the catalogue's rule: every node in the robot lane
 
 
 def _slot(param) -> Slot | None:
@@ -52,19 +51,15 @@ def _slot(param) -> Slot | None:
 
 
 def signature_slots(activity: Activity) -> tuple[tuple[Slot, ...], tuple[Slot, ...]] | str:
-    """The wire layout of an activity, or the reason it cannot cross the wire."""
+    """The wire layout of an activity, or the reason it cannot cross the wire (the catalogue's)."""
+    problem = wire_problem(activity)
+    if problem is not None:
+        return problem
     params = [_slot(p) for p in activity.parameters]
     outputs = [_slot(p) for p in activity.outputs]
-    for slot, param in zip(params + outputs, activity.parameters + activity.outputs):
-        if slot is None:
-            return f"{param.name!r} has type {param.type}, which the protocol cannot carry"
-    paths = [s for s in params if s.kind is SlotKind.POSE_LIST]
-    if len(paths) > 1:
-        return "at most one PoseList parameter can cross the wire"
-    if any(s.kind in (SlotKind.POSE, SlotKind.POSE_LIST) for s in outputs):
-        return "robot cases reply with numbers and flags only (no pose outputs)"
-    fixed = tuple(s for s in params if s.kind is not SlotKind.POSE_LIST)
-    return fixed + tuple(paths), tuple(outputs)
+    paths = [s for s in params if s is not None and s.kind is SlotKind.POSE_LIST]
+    fixed = tuple(s for s in params if s is not None and s.kind is not SlotKind.POSE_LIST)
+    return fixed + tuple(paths), tuple(s for s in outputs if s is not None)
 
 
 # --- expressions ---------------------------------------------------------------------------------
@@ -163,11 +158,16 @@ class _CaseBuilder:
     def __init__(self, library: Library, robot_lane: str, structures: _Structures):
         self.library, self.robot_lane, self.structures = library, robot_lane, structures
         self.variables: dict[str, ir.Var] = {}
+        self.origins: dict[str, tuple[str, str]] = {}  # variable -> (file:line, node id) it comes from
+        self.top: Node | None = None  # the case activity's node being inlined (names start with its id)
         self.loops = 0
 
-    def var(self, name: str, kind: str) -> ir.Var:
+    def var(self, name: str, kind: str, node: Node | None = None) -> ir.Var:
         variable = ir.Var(name, kind)
         self.variables.setdefault(name, variable)
+        origin = self.top or node
+        if origin is not None:
+            self.origins.setdefault(name, (_where(origin), origin.id))
         return variable
 
     def inline(self, activity: Activity, params: Mapping[str, ir.Expr], prefix: str, depth: int = 0):
@@ -204,6 +204,8 @@ class _CaseBuilder:
 
     def step(self, activity: Activity, node: Node, scope: _Scope, prefix: str, depth: int) -> list[ir.Stmt]:
         path = f"{prefix}{node.id}"
+        if depth == 0:
+            self.top = node
         if node.kind is NodeKind.CALL:
             callee = self.library.callee(node)
             if callee is None:
@@ -221,13 +223,13 @@ class _CaseBuilder:
                 value = args.get("value", ir.Lit(None))
                 stmts: list[ir.Stmt] = []
                 for pin in pins:
-                    target = self.var(f"{path}_{pin}", _kind_of(value))
+                    target = self.var(f"{path}_{pin}", _kind_of(value), node)
                     scope.values[(node.id, pin)] = target
                     stmts.append(ir.Assign(target, value))
                 return stmts
             if node.op in PURE_OPS or not node.op:
                 return []
-            outputs = {p.name: self.var(f"{path}_{p.name}", _pin_kind(p.type)) for p in node.outputs}
+            outputs = {p.name: self.var(f"{path}_{p.name}", _pin_kind(p.type), node) for p in node.outputs}
             for pin, variable in outputs.items():
                 scope.values[(node.id, pin)] = variable
             return [ir.DeviceOp(node.op, args, outputs, self.robot_lane, path, _where(node), node.id)]
@@ -354,7 +356,8 @@ def lower(library: Library, robot_lane: str = "robot", previous: Mapping[str, in
         builder = _CaseBuilder(library, robot_lane, structures)
         params: dict[str, ir.Expr] = {s.name: ir.Param(s.name, s.kind) for s in signature.params}
         body, outputs = builder.inline(activity, params, "")
-        case = ir.Case(signature, activity.doc, body, outputs, tuple(builder.variables.values()), _where(activity))
+        case = ir.Case(signature, activity.doc, body, outputs, tuple(builder.variables.values()), _where(activity),
+                       tuple(sorted(builder.origins.items())))
         defaults = {p.name: p.default for p in activity.parameters if p.has_default}
         case = replace(case, signature=bound_signature(case, limits or LimitsSpec(), defaults))
         program.signatures[index] = case.signature

@@ -10,19 +10,19 @@ from __future__ import annotations
 import math
 import re
 from functools import lru_cache
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
 import jinja2
 
+from actgen.catalogue.constraints import identifier
 from actgen.cell import IDENTITY, LimitsSpec, PoseSpec
 from actgen.codegen import ir
 from actgen.errors import Diagnostic, ModelError, Severity, SourceLocation
 
 TEMPLATE_ROOT = Path(__file__).resolve().parent.parent.parent / "templates"
 _COMMENT_SAFE = re.compile(r"[^A-Za-z0-9 .,:()/+\-=_%*'?]")
-_IDENT_UNSAFE = re.compile(r"[^A-Za-z0-9_]")
 COMMENT_WIDTH = 90
 
 
@@ -30,10 +30,21 @@ class CodegenError(ModelError):
     """A model that cannot become legal code in a target (bad name, unsupported construct)."""
 
 
-def codegen_error(message: str, where: str = "", element: str | None = None) -> CodegenError:
+def codegen_error(message: str, where: str | SourceLocation = "", element: str | None = None) -> CodegenError:
+    if isinstance(where, SourceLocation):
+        return CodegenError([Diagnostic("codegen", message, where, element)])
     file, _, line = where.rpartition(":")
     loc = SourceLocation(file, int(line)) if line.isdigit() else SourceLocation(where)
     return CodegenError([Diagnostic("codegen", message, loc, element)])
+
+
+def located(exc: CodegenError, where: str, element: str | None) -> CodegenError:
+    """``exc`` with the unit being rendered (a case, a function) as the place of every problem
+    that had none: a filter deep in a template knows the value, the renderer knows the element."""
+    if all(d.location.file for d in exc.diagnostics):
+        return exc
+    loc = codegen_error("", where).diagnostics[0].location
+    return CodegenError([d if d.location.file else replace(d, location=loc, element=d.element or element) for d in exc.diagnostics])
 
 
 # Operator spellings: Python and URScript share one table; KRL and RAPID spell the logic words.
@@ -90,9 +101,7 @@ class Names:
         if seed in self.by_seed:
             return self.by_seed[seed]
         element = repr(element or seed)[1:-1][:120]
-        name = _IDENT_UNSAFE.sub("_", seed)
-        if not name or not (name[0].isalpha()):
-            name = "x" + name
+        name = identifier(seed)  # the catalogue's derivation, which validate checks too
         d = self.dialect
         if len(name) > d.max_ident:
             raise codegen_error(
@@ -129,10 +138,11 @@ def number(value: Any, digits: int = 6) -> str:
 
 
 class ExprRenderer:
-    """Renders IR expressions for one dialect; ``leaf`` spells parameters and variables."""
+    """Renders IR expressions for one dialect; ``leaf`` spells parameters and variables.
+    ``where``/``element`` (the case or function being rendered) locate its errors."""
 
-    def __init__(self, dialect: Dialect, leaf: Callable[[ir.Expr], str]):
-        self.dialect, self.leaf = dialect, leaf
+    def __init__(self, dialect: Dialect, leaf: Callable[[ir.Expr], str], where: str = "", element: str | None = None):
+        self.dialect, self.leaf, self.where, self.element = dialect, leaf, where, element
 
     def __call__(self, expr: ir.Expr) -> str:
         if isinstance(expr, ir.Lit):
@@ -141,7 +151,7 @@ class ExprRenderer:
                 return self.dialect.true if value else self.dialect.false
             if isinstance(value, (int, float)):
                 return number(value)
-            raise codegen_error(f"literal {str(value)[:60]!r} cannot appear in a {self.dialect.name} expression")
+            raise codegen_error(f"literal {str(value)[:60]!r} cannot appear in a {self.dialect.name} expression", self.where, self.element)
         if isinstance(expr, ir.Unary):
             inner = self(expr.operand)
             return f"({self.op('not')} {inner})" if expr.op == "not" else f"(-{inner})"
@@ -153,7 +163,7 @@ class ExprRenderer:
         try:
             return self.dialect.operators[op]
         except KeyError:
-            raise codegen_error(f"operator {op!r} has no {self.dialect.name} equivalent") from None
+            raise codegen_error(f"operator {op!r} has no {self.dialect.name} equivalent", self.where, self.element) from None
 
 
 def environment(folder: str, filters: Mapping[str, Callable]) -> jinja2.Environment:

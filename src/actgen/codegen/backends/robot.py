@@ -10,14 +10,17 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any, Callable
 
+from actgen.catalogue.operations import OPERATIONS
 from actgen.codegen import ir, parsecheck, protocol
 from actgen.codegen.backends.base import (
+    CodegenError,
     Dialect,
     ExprRenderer,
     GenerateConfig,
     Names,
     codegen_error,
     environment,
+    located,
     number,
     sanitize_comment,
     tidy,
@@ -63,6 +66,7 @@ class RobotBackend:
         self.names = Names(replace(self.dialect, reserved=self.dialect.reserved | TEMPLATE_NAMES))
         self.pose_size = POSE_SIZE[self.language]
         self.program_name = self.names.ident(config.program, "program name (cell deployment)", config.cell)
+        self.current: CaseView | None = None  # the case a filter last rendered for (error locations)
         self.views = [self.view(case) for case in program.cases]
         self.env = environment(self.folder, self.filters())
 
@@ -83,7 +87,8 @@ class RobotBackend:
                 ranges.append((index, number(slot.range.lo), number(slot.range.hi)))
             index += slot.size(self.language)
         signature = case.signature
-        idents = {v.name: self.names.ident(f"v{signature.id}_{v.name}", f"{signature.name}/{v.name}", case.where) for v in case.variables}
+        origins = dict(case.origins)
+        idents = {v.name: self._variable(signature.id, v.name, origins.get(v.name, (case.where, signature.name))) for v in case.variables}
         kinds = {s.name: s.kind.value for s in signature.outputs}
         return CaseView(
             case,
@@ -101,6 +106,14 @@ class RobotBackend:
             idents,
         )
 
+    def _variable(self, case_id: int, name: str, origin: tuple[str, str]) -> str:
+        """A case variable's identifier; a problem names the model node the variable comes from."""
+        where, node = origin
+        try:
+            return self.names.ident(f"v{case_id}_{name}", f"{node} ({name})", where)
+        except CodegenError as exc:
+            raise CodegenError([replace(d, element=node) for d in exc.diagnostics]) from None
+
     # --- filters ----------------------------------------------------------------------------
 
     def filters(self) -> dict[str, Callable]:
@@ -112,7 +125,7 @@ class RobotBackend:
             "io_in": self.io_in,
             "comment": sanitize_comment,
             "number": number,
-            "var": lambda var, view: view.idents[var.name],
+            "var": lambda var, view: self._at(view).idents[var.name],
         }
 
     def leaf(self, view: CaseView) -> Callable[[ir.Expr], str]:
@@ -133,12 +146,18 @@ class RobotBackend:
             return self.value_ref(index)
         raise codegen_error(f"parameter {expr.name!r} ({expr.kind}) cannot be used as a number in {self.dialect.name}")
 
+    def _at(self, view: CaseView) -> CaseView:
+        self.current = view
+        return view
+
     def scalar(self, expr: ir.Expr, view: CaseView) -> str:
-        return ExprRenderer(self.dialect, self.leaf(view))(expr)
+        self._at(view)
+        return ExprRenderer(self.dialect, self.leaf(view), view.case.where, view.case.signature.name)(expr)
 
     condition = scalar
 
     def pose(self, expr: ir.Expr, view: CaseView) -> str:
+        self._at(view)
         if isinstance(expr, ir.Param) and expr.kind is SlotKind.POSE:
             return self.pose_ref(str(view.offsets[expr.name]))
         if isinstance(expr, ir.Lit):
@@ -179,8 +198,12 @@ class RobotBackend:
         for view in self.views:
             for stmt in ir.walk(view.body):
                 if isinstance(stmt, ir.DeviceOp) and not hasattr(ops, f"op_{stmt.op}"):
-                    known = ", ".join(sorted(n[3:] for n in dir(ops) if n.startswith("op_")))
+                    known = ", ".join(sorted(n for n, op in OPERATIONS.items() if self.language in op.targets))
                     raise codegen_error(f"device operation {stmt.op!r} has no {self.dialect.name} template; known: {known}", stmt.where, stmt.path)
+
+    def _where(self) -> tuple[str, str | None]:
+        view = self.current or (self.views[0] if self.views else None)
+        return (view.case.where, view.case.signature.name) if view is not None else (self.config.cell, None)
 
     def context(self) -> dict[str, Any]:
         return {
@@ -218,7 +241,10 @@ class RobotBackend:
         context = self.context()
         files = {}
         for template, name, start in self.files:
-            text = tidy(self.env.get_template(template).render(context))
+            try:
+                text = tidy(self.env.get_template(template).render(context))
+            except CodegenError as exc:
+                raise located(exc, *self._where()) from None
             filename = name.format(program=self.program_name)
             if check and start is not None:
                 tree = parsecheck.parse(self.language, text, start, filename)
