@@ -70,7 +70,11 @@ MODULE actgen_selector
     last_seq := 0;
     ClearTx;
     tx_v{1} := LIB_HASH;
-    SendHeader 3, 0, 1, 1;
+    tx_v{2} := 0;
+    tx_v{3} := 0;
+    tx_v{4} := 0;
+    tx_v{5} := 0;
+    SendHeader 3, 0, 1, 5;
     SendData 1;
   ERROR
     conn_ok := FALSE;

@@ -11,19 +11,64 @@ from __future__ import annotations
 from enum import Enum
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
 
 from actgen.errors import InputError, ModelError
+from actgen.linktoken import token_groups
 from actgen.loaders.documents import plain, read_yaml_mapping, validation_diagnostics
 
 
+# A cell is a room, not a planet: every coordinate and size is bounded, so 1e308 never reaches
+# pybullet or the code generator (where it overflowed or hung).
+MAX_COORD_M = 1000.0
+MAX_SIZE_M = 10.0
+MAX_JOINT_RAD = 4 * 3.141592653589793
+
+# The digital I/O numbers each robot language accepts (its controller's standard I/O range).
+# KRL: $OUT[1..4096] / $IN[1..4096] (KSS 8); URScript: standard digital out/in 0..7; RAPID: the
+# number names the EIO signal DO_n / DI_n, kept to 0..65535 so the name stays a short identifier.
+IO_RANGES: dict[str, tuple[int, int]] = {"krl": (1, 4096), "urscript": (0, 7), "rapid": (0, 65535)}
+IO_ANY = (0, 65535)
+
+Coord = Field(ge=-MAX_COORD_M, le=MAX_COORD_M)
+
+
 class _Strict(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    # allow_inf_nan=False: NaN and Inf in any float field are refused with their line (a NaN joint
+    # angle used to hang pybullet's IK in C code, where Ctrl-C cannot reach it).
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
+
+
+def _bounded(values: tuple[float, ...], limit: float, what: str) -> tuple[float, ...]:
+    for value in values:
+        if not -limit <= value <= limit:
+            raise ValueError(f"{what} {value!r} is outside +-{limit:g}")
+    return values
+
+
+def _positive_size(values: tuple[float, ...]) -> tuple[float, ...]:
+    for value in values:
+        if not 0 < value <= MAX_SIZE_M:
+            raise ValueError(f"every size must be in (0, {MAX_SIZE_M:g}] m, got {value!r}")
+    return values
 
 
 class PoseSpec(_Strict):
     position: tuple[float, float, float]
     quaternion: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+
+    @field_validator("position")
+    @classmethod
+    def _position(cls, value: tuple[float, float, float]) -> tuple[float, float, float]:
+        return _bounded(value, MAX_COORD_M, "coordinate (m)")  # type: ignore[return-value]
+
+    @field_validator("quaternion")
+    @classmethod
+    def _quaternion(cls, value: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+        _bounded(value, 1e3, "quaternion component")
+        if sum(v * v for v in value) < 1e-12:
+            raise ValueError("a quaternion must not be zero (w, x, y, z; [1, 0, 0, 0] is no turn)")
+        return value
 
 
 IDENTITY = PoseSpec(position=(0.0, 0.0, 0.0))
@@ -43,6 +88,13 @@ class LaneDeployment(_Strict):
     host: str = "127.0.0.1"
     port: int = Field(default=0, ge=0, le=65535)
     program: str | None = None
+    token: str | None = Field(default=None, description="pre-shared robot-link token (docs/security.md)")
+
+    @field_validator("token")
+    @classmethod
+    def _token(cls, value: str | None) -> str | None:
+        token_groups(value)  # TokenError is a ValueError: reported with the line
+        return value
 
 
 class RobotSpec(_Strict):
@@ -53,32 +105,64 @@ class RobotSpec(_Strict):
     home_joints: tuple[float, ...] = ()
     end_effector_link: int | None = None
     flange_link: str = "lbr_iiwa_link_7"
-    max_joint_speed: float = Field(default=1.5, gt=0, description="rad/s at speed 1.0")
+    max_joint_speed: float = Field(default=1.5, gt=0, le=100, description="rad/s at speed 1.0")
+
+    @field_validator("home_joints")
+    @classmethod
+    def _joints(cls, value: tuple[float, ...]) -> tuple[float, ...]:
+        return _bounded(value, MAX_JOINT_RAD, "joint angle (rad)")
 
 
 class ToolSpec(_Strict):
     kind: str = "suction"
     tcp: PoseSpec = IDENTITY
-    cup_radius: float = 0.015
-    length: float = 0.08
-    grip_distance: float = 0.004
+    cup_radius: float = Field(default=0.015, gt=0, le=1)
+    length: float = Field(default=0.08, gt=0, le=MAX_SIZE_M)
+    grip_distance: float = Field(default=0.004, gt=0, le=0.1)
 
 
 class IoSpec(_Strict):
     outputs: dict[str, int] = Field(default_factory=lambda: {"vacuum": 1})
     inputs: dict[str, int] = Field(default_factory=lambda: {"vacuum_ok": 1})
 
+    @field_validator("outputs", "inputs")
+    @classmethod
+    def _numbers(cls, value: dict[str, int]) -> dict[str, int]:
+        low, high = IO_ANY
+        for name, number in value.items():
+            if not low <= number <= high:
+                raise ValueError(f"I/O {name!r}: number {number} is outside {low}..{high}")
+        return value
+
+
+def io_range_errors(io: IoSpec, language: str) -> list[str]:
+    """The I/O numbers that ``language``'s controller has no such signal for (IO_RANGES)."""
+    if language not in IO_RANGES:
+        return []
+    low, high = IO_RANGES[language]
+    return [
+        f"io.{kind}.{name}: {language} has no digital {kind[:-1]} {number} (its range is {low}..{high})"
+        for kind, table in (("outputs", io.outputs), ("inputs", io.inputs))
+        for name, number in sorted(table.items())
+        if not low <= number <= high
+    ]
+
 
 class PartSpec(_Strict):
     id: str
     shape: str = "box"
     size: tuple[float, float, float]
-    mass: float = Field(gt=0)
+    mass: float = Field(gt=0, le=10_000)
     start: PoseSpec
     target: PoseSpec | None = None
     color: tuple[float, float, float, float] = (0.8, 0.3, 0.2, 1.0)
     fixed: bool = False
     jitter: bool = True
+
+    @field_validator("size")
+    @classmethod
+    def _size(cls, value: tuple[float, float, float]) -> tuple[float, float, float]:
+        return _positive_size(value)  # type: ignore[return-value]
 
 
 class TableSpec(_Strict):
@@ -88,26 +172,42 @@ class TableSpec(_Strict):
     top: tuple[float, float, float] = (0.6, 0.0, 0.0)
     color: tuple[float, float, float, float] = (0.75, 0.75, 0.7, 1.0)
 
+    @field_validator("size")
+    @classmethod
+    def _size(cls, value: tuple[float, float, float]) -> tuple[float, float, float]:
+        return _positive_size(value)  # type: ignore[return-value]
+
+    @field_validator("top")
+    @classmethod
+    def _top(cls, value: tuple[float, float, float]) -> tuple[float, float, float]:
+        return _bounded(value, MAX_COORD_M, "coordinate (m)")  # type: ignore[return-value]
+
 
 class SimSpec(_Strict):
     """Simulator settings: step, seeded randomisation of part start poses, motion tolerances."""
 
     seed: int = 0
-    time_step: float = Field(default=1.0 / 240.0, gt=0, le=0.05)
+    time_step: float = Field(default=1.0 / 240.0, ge=1e-4, le=0.05)
     start_jitter_m: float = Field(default=0.02, ge=0, le=0.2)
     start_jitter_deg: float = Field(default=25.0, ge=0, le=180)
     lin_step_m: float = Field(default=0.01, gt=0, le=0.1)
     ik_tolerance_m: float = Field(default=1e-5, gt=0)
-    settle_seconds: float = Field(default=0.3, ge=0)
+    settle_seconds: float = Field(default=0.3, ge=0, le=60)
 
 
 class CameraSpec(_Strict):
     width: int = Field(default=320, gt=0, le=4096)
     height: int = Field(default=240, gt=0, le=4096)
     fov_deg: float = Field(default=60.0, gt=0, lt=180)
-    near: float = 0.05
-    far: float = 3.0
+    near: float = Field(default=0.05, gt=0, le=MAX_COORD_M)
+    far: float = Field(default=3.0, gt=0, le=MAX_COORD_M)
     pose: PoseSpec = IDENTITY
+
+    @model_validator(mode="after")
+    def _clip(self) -> "CameraSpec":
+        if not self.near < self.far:
+            raise ValueError(f"camera near ({self.near:g} m) must be less than far ({self.far:g} m)")
+        return self
 
 
 class LimitsSpec(_Strict):
@@ -120,6 +220,14 @@ class LimitsSpec(_Strict):
     timeout_s: float = Field(default=60.0, ge=0, le=3600, description="longest wait_input timeout, s")
     workspace_min: tuple[float, float, float] = (-1.1, -1.1, -0.02)
     workspace_max: tuple[float, float, float] = (1.1, 1.1, 1.45)
+
+    @model_validator(mode="after")
+    def _box(self) -> "LimitsSpec":
+        _bounded(self.workspace_min + self.workspace_max, MAX_COORD_M, "workspace coordinate (m)")
+        inverted = [axis for axis, lo, hi in zip("xyz", self.workspace_min, self.workspace_max) if not lo < hi]
+        if inverted:
+            raise ValueError(f"workspace_min must be below workspace_max on every axis (not on {', '.join(inverted)})")
+        return self
 
 
 class Cell(_Strict):
@@ -135,6 +243,24 @@ class Cell(_Strict):
     camera: CameraSpec = CameraSpec()
     frames: dict[str, PoseSpec] = Field(default_factory=dict)
     sim: SimSpec = SimSpec()
+
+    @field_validator("io")
+    @classmethod
+    def _io_in_range(cls, value: IoSpec, info: ValidationInfo) -> IoSpec:
+        for deployment in (info.data.get("deployment") or {}).values():
+            errors = io_range_errors(value, deployment.controller.value)
+            if errors:
+                raise ValueError("; ".join(errors))
+        return value
+
+    @field_validator("parts")
+    @classmethod
+    def _unique_ids(cls, value: tuple[PartSpec, ...]) -> tuple[PartSpec, ...]:
+        ids = [spec.id for spec in value]
+        twice = sorted({i for i in ids if ids.count(i) > 1})
+        if twice:
+            raise ValueError(f"part id(s) {', '.join(map(repr, twice))} appear more than once; ids must be unique")
+        return value
 
     def lane(self, name: str) -> LaneDeployment:
         return self.deployment.get(name, LaneDeployment())

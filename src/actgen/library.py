@@ -103,8 +103,12 @@ class Library:
                 if not path.exists():
                     library.diagnostics.append(Diagnostic("not-found", "no such file or directory", SourceLocation(str(path))))
                     continue
-                files = model_files(path)
-                if not files:  # else a mistyped or empty folder validates as "no problems found"
+                unreadable: list[OSError] = []
+                files = model_files(path, unreadable)
+                for problem in unreadable:  # a permission error is an error, not "no model files"
+                    library.diagnostics.append(Diagnostic("unreadable", f"cannot read directory: {problem.strerror}",
+                                                          SourceLocation(str(problem.filename or path))))
+                if not files and not unreadable:  # else a mistyped or empty folder validates as "no problems found"
                     library.diagnostics.append(Diagnostic("no-models", f"no model files ({', '.join(sorted(LOADERS))}) in this directory",
                                                           SourceLocation(str(path)), severity=Severity.WARNING))
                 for file in files:
@@ -156,12 +160,14 @@ class Library:
                 self.activities[name] = activity
 
 
-def model_files(path: Path) -> list[Path]:
-    """Model files under ``path`` in a stable order; a file given by name is always taken."""
-    if path.is_file():
+def model_files(path: Path, unreadable: list[OSError] | None = None) -> list[Path]:
+    """Model files under ``path`` in a stable order; anything given by name that is not a
+    directory is taken (its reader refuses FIFOs and devices); directories that cannot be listed
+    go to ``unreadable``."""
+    if not path.is_dir():
         return [path]
     found: list[Path] = []
-    for root, dirs, files in os.walk(path):
+    for root, dirs, files in os.walk(path, onerror=unreadable.append if unreadable is not None else None):
         dirs[:] = sorted(d for d in dirs if d not in NON_MODEL_DIRS and not d.startswith("."))
         for name in sorted(files):
             if Path(name).suffix.lower() in LOADERS:

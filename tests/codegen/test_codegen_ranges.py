@@ -140,7 +140,10 @@ def test_limits_without_a_valid_value_and_an_inverted_workspace_are_errors(shipp
     with pytest.raises(CodegenError, match=r"move_ptp.speed at move: the cell's limits leave no valid value \(range \[0.01, 0.005\]\)"):
         lower(shipped, limits=LimitsSpec(ptp_speed=0.005))
     with pytest.raises(CodegenError, match="workspace_min .* must lie below workspace_max"):
-        generate(shipped, ["rapid"], GenerateConfig(limits=LimitsSpec(workspace_min=(0, 0, 0), workspace_max=(1, 1, 0))))
+        # the cell file refuses an inverted box itself; the generator checks again (model_construct skips validation)
+        generate(shipped, ["rapid"], GenerateConfig(limits=LimitsSpec.model_construct(workspace_min=(0, 0, 0), workspace_max=(1, 1, 0))))
+    with pytest.raises(ValueError, match="workspace_min must be below workspace_max on every axis"):
+        LimitsSpec(workspace_min=(0, 0, 0), workspace_max=(1, 1, 0))
 
 
 def test_a_number_computed_on_the_robot_cannot_feed_a_ranged_argument(tmp_path):

@@ -7,6 +7,7 @@ the reference encoder of ``actgen.codegen.protocol`` and never loads pybullet it
 from __future__ import annotations
 
 import json
+import os
 import socket
 import subprocess
 import sys
@@ -18,6 +19,7 @@ from actgen.codegen.lowering import lower
 from actgen.codegen.skilltable import table_json
 from actgen.codegen.units import pack
 from actgen.library import Library
+from actgen.linktoken import CELL_TOKEN_ENV
 from actgen.recipe import load_recipe
 from actgen.sim.remote import CellClient
 from actgen.sim.virtual import run_via_controller
@@ -26,6 +28,7 @@ from sim_helpers import CELL, MODELS, ROOT
 
 pytestmark = pytest.mark.sim
 XML = p.Encoding.XML
+SERVICE_TOKEN = "test-service-token"
 
 
 @pytest.fixture(scope="module")
@@ -44,13 +47,13 @@ def robot(tmp_path, library):
     server = socket.create_server(("127.0.0.1", 0))
     cell = subprocess.Popen([sys.executable, "-m", "actgen.sim.process", "--cell", str(CELL), "--library", str(MODELS),
                              "--pc", f"127.0.0.1:{server.getsockname()[1]}", "--skill-table", str(table), "--language", "krl"],
-                            stdout=subprocess.PIPE, text=True, cwd=ROOT)
+                            stdout=subprocess.PIPE, text=True, cwd=ROOT, env={**os.environ, CELL_TOKEN_ENV: SERVICE_TOKEN})
     ready = json.loads(cell.stdout.readline())
     server.settimeout(30)
     connection, _ = server.accept()
     connection.settimeout(30)
     pc = _Pc(connection, {s.name: s for s in program.signatures}, program.library_hash)
-    service = CellClient("127.0.0.1", ready["service_port"])
+    service = CellClient("127.0.0.1", ready["service_port"], token=SERVICE_TOKEN)
     yield pc, service
     connection.close()
     service.close()
@@ -88,7 +91,7 @@ DOWN = [0.0, 1.0, 0.0, 0.0]
 def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     pc, service = robot
     pc.receive()
-    assert pc.raw == p.encode(p.hello(pc.library_hash), XML) == f'<H T="3" S="0" C="1" N="1"/><D V1="{pc.library_hash}" V2="0" V3="0" V4="0" V5="0"/>'.encode()
+    assert pc.raw == p.encode(p.hello(pc.library_hash), XML) == f'<H T="3" S="0" C="1" N="5"/><D V1="{pc.library_hash}" V2="0" V3="0" V4="0" V5="0"/>'.encode()
     pc.raw = b""
     assert pc.send(1, 0).code == p.Status.OK  # ping
     assert pc.raw == b'<H T="2" S="1" C="0" N="0"/>'
@@ -164,12 +167,13 @@ def test_tcp_cell_runs_the_recipe_against_a_separately_started_controller(tmp_pa
     port = probe.getsockname()[1]
     probe.close()
     cell = subprocess.Popen([sys.executable, "-m", "actgen.sim.process", "--cell", str(CELL), "--library", str(MODELS), "--seed", "2",
-                             "--pc", f"127.0.0.1:{port}", "--skill-table", str(table)], stdout=subprocess.PIPE, text=True, cwd=ROOT)
+                             "--pc", f"127.0.0.1:{port}", "--skill-table", str(table)], stdout=subprocess.PIPE, text=True, cwd=ROOT,
+                            env={**os.environ, CELL_TOKEN_ENV: SERVICE_TOKEN})
     try:
         service = json.loads(cell.stdout.readline())["service_port"]
         done = subprocess.run([sys.executable, "-m", "actgen", "run", str(MODELS / "recipes" / "assembly.json"), "--cell",
                                f"tcp://127.0.0.1:{port}", "--camera", f"127.0.0.1:{service}", "--json"],
-                              capture_output=True, text=True, timeout=120, cwd=ROOT)
+                              capture_output=True, text=True, timeout=120, cwd=ROOT, env={**os.environ, CELL_TOKEN_ENV: SERVICE_TOKEN})
         report = json.loads(done.stdout)
         assert done.returncode == 0, (report, done.stderr)
         assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6

@@ -21,9 +21,9 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Any, Iterator
 
+from actgen.cad.prescan import prescan_step
 from actgen.errors import ActgenError, InputError
 
-STEP_MAGIC = b"ISO-10303-21"
 MM = 0.001  # OCCT works in millimetres; actgen in metres
 # (module, names) pulled into one namespace; the only list of OCP names actgen uses.
 _IMPORTS: dict[str, tuple[str, ...]] = {
@@ -112,14 +112,9 @@ def set_name(label: Any, name: str) -> None:
 
 
 def check_step_file(path: Path) -> None:
-    """Refuse what is not a STEP Part 21 file before OCCT sees it (clear message, no crash)."""
-    try:
-        with path.open("rb") as handle:
-            head = handle.read(4096)
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read STEP file: {exc.strerror}") from None
-    if not head.lstrip(b"\xef\xbb\xbf \t\r\n").startswith(STEP_MAGIC):
-        raise InputError(f"{path}:1: not a STEP file (ISO 10303-21 files start with 'ISO-10303-21;')")
+    """Refuse what is not a safe STEP Part 21 file before OCCT sees it (clear message, no crash):
+    the magic, a size limit, no FIFO or device, bounded nesting and numbers (``cad.prescan``)."""
+    prescan_step(path)
 
 
 _PARSER_ERROR = re.compile(r"Line (?P<line>\d+): (?P<message>[^*\n]+)")

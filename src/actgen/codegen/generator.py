@@ -19,6 +19,7 @@ from actgen.codegen.lowering import lower
 from actgen.codegen.skilltable import previous_ids, table_json
 from actgen.errors import Diagnostic, InputError
 from actgen.library import Library
+from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, robot_token, token_groups
 
 TARGETS = tuple(BACKENDS)
 TABLE_FILE = "skill_table.json"
@@ -52,6 +53,11 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
         config.host = deployment.host
         config.port = deployment.port or config.port
         config.program = deployment.program or config.program
+    try:
+        config.token = robot_token(robots[0][1].token if robots else None)
+        token_groups(config.token)
+    except TokenError as exc:
+        raise InputError(f"cell {cell.cell!r}: robot-link token ({ROBOT_TOKEN_ENV}): {exc}") from None
     if not HOST_RE.fullmatch(config.host):
         raise InputError(f"cell {cell.cell!r}: robot lane host {config.host[:80]!r} is not an IPv4 address or host name")
     return config

@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 from enum import Enum, IntEnum
 from typing import Callable, Iterable, Sequence
 
+from actgen.linktoken import NO_TOKEN
+
 PROTOCOL_VERSION = 1
 VALUES_PER_FRAME = 5
 MAX_VALUES = 256
@@ -24,6 +26,7 @@ MAX_SEQ = 16_777_215  # 2**24 - 1: exact in a 32-bit REAL/num
 VALUE_LIMIT = 1_000_000.0  # |v| on the wire; keeps a data frame within RAPID's 80 characters
 MAX_PATH_POSES = 32
 PING_SKILL_ID = 0
+HELLO_VALUES = 5  # library hash + four token groups: exactly one data frame
 RAPID_FRAME_BYTES = 80
 
 # Timeouts and retry periods in seconds (docs/protocol.md, "Timeouts and reconnecting").
@@ -31,7 +34,7 @@ CONNECT_RETRY_S = 1.0
 HELLO_TIMEOUT_S = 10.0
 IDLE_TIMEOUT_S = 30.0
 KEEPALIVE_S = 10.0
-FRAME_TIMEOUT_S = 2.0
+FRAME_TIMEOUT_S = 2.0  # per frame of a started message, counted from its first byte (not reset per byte)
 REPLY_TIMEOUT_S = 120.0
 
 
@@ -92,8 +95,14 @@ def reply(seq: int, status: Status, values: Iterable[float] = ()) -> Message:
     return Message(MessageType.REPLY, seq, int(status), tuple(float(v) for v in values))
 
 
-def hello(library_hash: int) -> Message:
-    return Message(MessageType.HELLO, 0, PROTOCOL_VERSION, (float(library_hash),))
+def hello(library_hash: int, token: Sequence[int] = NO_TOKEN) -> Message:
+    """The robot's greeting: the library hash, then the four groups of the pre-shared token."""
+    return Message(MessageType.HELLO, 0, PROTOCOL_VERSION, (float(library_hash), *(float(g) for g in token)))
+
+
+def hello_token(message: Message) -> tuple[float, ...]:
+    """The token groups a HELLO carries (after the library hash)."""
+    return tuple(message.values[1:])
 
 
 def next_seq(seq: int) -> int:
@@ -257,6 +266,11 @@ class Decoder:
             message = self._take(numbers)
             if message is not None:
                 messages.append(message)
+
+    @property
+    def frames_expected(self) -> int:
+        """Frames of the message being read: 1 before its header is complete, then 1 + data frames."""
+        return 1 if self._header is None else 1 + data_frame_count(self._header[3])
 
     @property
     def idle(self) -> bool:

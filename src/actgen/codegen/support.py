@@ -22,8 +22,12 @@ from typing import Any, Callable, Mapping, Protocol, Sequence
 
 from actgen.codegen import protocol as p
 from actgen.codegen.skilltable import POSE_SIZE, Signature, value_errors
+from actgen.codegen.handshake import HandshakeError, accept_robot
 from actgen.codegen.units import krl_precision_warnings, pack, unpack
+from actgen.codegen.wire import LinkClosed, LinkTimeout, MessageReader
 from actgen.geometry.frames import FRAME_OPS
+from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, robot_token, token_groups
+from actgen.loaders.limited import read_limited_text
 
 
 class RunError(RuntimeError):
@@ -40,6 +44,7 @@ class RobotConfig:
     host: str
     port: int
     language: str
+    token: str | None = None  # the cell's pre-shared token; ACTGEN_ROBOT_TOKEN overrides it
 
 
 @dataclass(frozen=True)
@@ -79,16 +84,20 @@ class RobotLink:
     def __init__(self, config: RobotConfig, table: Mapping[int, Signature], library_hash: int):
         if config.language not in p.ENCODING_OF:
             raise RunError(f"unknown robot language {config.language!r}; known: {', '.join(sorted(p.ENCODING_OF))}")
+        try:
+            self.token = token_groups(robot_token(config.token))
+        except TokenError as exc:
+            raise RunError(f"robot-link token ({ROBOT_TOKEN_ENV} or the cell's deployment token): {exc}") from None
         self.config, self.table, self.library_hash = config, dict(table), library_hash
         self.encoding = p.ENCODING_OF[config.language]
         self.server: socket.socket | None = None
         self.conn: socket.socket | None = None
-        self.decoder = p.Decoder(self.encoding)
-        self.pending: list[p.Message] = []
+        self.reader: MessageReader | None = None
         self.seq = 0
         self.lock = threading.Lock()
         self.last_io = time.monotonic()
         self.closed = threading.Event()
+        self.rejected: list[str] = []  # clients dropped before the robot's HELLO (peer: why)
 
     @property
     def port(self) -> int:
@@ -97,29 +106,31 @@ class RobotLink:
     def listen(self) -> "RobotLink":
         server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        server.bind((self.config.host, self.config.port))
-        server.listen(1)
+        try:
+            server.bind((self.config.host, self.config.port))
+        except (OSError, OverflowError) as exc:
+            server.close()
+            detail = getattr(exc, "strerror", None) or exc
+            raise RunError(f"cannot listen for the robot on {self.config.host}:{self.config.port}: {detail}") from None
+        server.listen(8)
         self.server = server
         return self
 
     def accept(self, timeout: float | None = None) -> None:
-        """Wait for the robot, check its HELLO (version and library hash), start keep-alives."""
+        """Wait for the robot: the first client whose HELLO carries the token (docs/security.md);
+        silent, malformed or token-less clients are dropped and the listener stays open."""
         assert self.server is not None, "listen() first"
-        self.server.settimeout(timeout)
         try:
-            conn, _ = self.server.accept()
-        except socket.timeout:
-            raise RunError(f"no robot connected to {self.config.host}:{self.port} within {timeout} s") from None
-        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        self.conn, self.decoder, self.pending, self.seq = conn, p.Decoder(self.encoding), [], 0
-        hello = self._receive(p.HELLO_TIMEOUT_S, "HELLO")
-        if hello.type is not p.MessageType.HELLO or hello.code != p.PROTOCOL_VERSION:
+            accepted = accept_robot(self.server, self.encoding, self.token, self.library_hash, timeout, self.rejected)
+        except HandshakeError as exc:
             self.close()
-            raise RunError(f"robot did not greet with HELLO version {p.PROTOCOL_VERSION} (got {hello})")
-        if not hello.values or int(hello.values[0]) != self.library_hash:
-            self.close()
-            got = int(hello.values[0]) if hello.values else None
-            raise RunError(f"robot program was generated from another library (hash {got}, expected {self.library_hash}): regenerate and redeploy")
+            raise RunError(str(exc)) from None
+        if accepted is None:
+            dropped = f" (dropped: {'; '.join(self.rejected)})" if self.rejected else ""
+            raise RunError(f"no robot connected to {self.config.host}:{self.port} within {timeout} s{dropped}")
+        self.conn, self.seq = accepted.sock, 0
+        self.reader = MessageReader(accepted.sock, accepted.decoder)
+        self.reader.pending.extend(accepted.pending)
         self.last_io = time.monotonic()
         threading.Thread(target=self._keepalive, daemon=True).start()
 
@@ -147,30 +158,22 @@ class RobotLink:
         return reply.values
 
     def _receive(self, timeout: float, what: str) -> p.Message:
-        assert self.conn is not None
-        deadline = time.monotonic() + timeout
-        while not self.pending:
-            remaining = deadline - time.monotonic()
-            if remaining <= 0:
-                self.close()
-                raise RunError(f"no {what} from the robot within {timeout:g} s")
-            self.conn.settimeout(remaining)
-            try:
-                data = self.conn.recv(65536)
-            except socket.timeout:
-                continue
-            except OSError as exc:
-                self.close()
+        assert self.reader is not None
+        try:
+            return self.reader.next(timeout, p.FRAME_TIMEOUT_S)
+        except LinkTimeout as exc:
+            self.close()
+            if exc.started:
+                raise RunError(f"the robot's {what} did not complete within the frame deadline ({exc})") from None
+            raise RunError(f"no {what} from the robot within {timeout:g} s") from None
+        except LinkClosed as exc:
+            self.close()
+            if exc.reset:
                 raise RunError(f"robot connection lost waiting for {what}: {exc}") from None
-            if not data:
-                self.close()
-                raise RunError(f"robot closed the connection while the PC waited for {what}")
-            try:
-                self.pending.extend(self.decoder.feed(data))
-            except p.ProtocolError as exc:
-                self.close()
-                raise RunError(f"malformed data from the robot while waiting for {what}: {exc}") from None
-        return self.pending.pop(0)
+            raise RunError(f"robot closed the connection while the PC waited for {what}") from None
+        except p.ProtocolError as exc:
+            self.close()
+            raise RunError(f"malformed data from the robot while waiting for {what}: {exc}") from None
 
     def _keepalive(self) -> None:
         while not self.closed.wait(0.5):
@@ -282,7 +285,7 @@ class Context:
 
 def load_recipe(path: str | Path) -> dict:
     try:
-        recipe = json.loads(Path(path).read_text(encoding="utf-8"))
+        recipe = json.loads(read_limited_text(path))
     except (OSError, ValueError) as exc:
         raise RunError(f"{path}: cannot read the control recipe: {exc}") from None
     if not isinstance(recipe, dict) or not isinstance(recipe.get("skills"), list):

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from actgen.geometry.part import PartGeometry
 from actgen.geometry.rotation import GeometryError
+from actgen.loaders.limited import read_limited
 
 MAX_MESH_BYTES = 32 * 1024 * 1024
 
@@ -16,9 +17,7 @@ MAX_MESH_BYTES = 32 * 1024 * 1024
 def read_obj(path: str | Path, part_id: str, scale: float = 1.0) -> PartGeometry:
     file = Path(path)
     try:
-        if file.stat().st_size > MAX_MESH_BYTES:
-            raise GeometryError(f"{file}: mesh is larger than {MAX_MESH_BYTES} bytes")
-        text = file.read_text(encoding="utf-8", errors="strict")
+        text = read_limited(file, MAX_MESH_BYTES).decode("utf-8", errors="strict")
     except (OSError, UnicodeDecodeError) as exc:
         raise GeometryError(f"{file}: cannot read mesh: {exc}") from None
     vertices: list[list[float]] = []

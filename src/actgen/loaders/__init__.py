@@ -7,6 +7,7 @@ from pathlib import Path
 from actgen.errors import Diagnostic, SourceLocation
 from actgen.loaders.base import LoadResult, Loader
 from actgen.loaders.yaml_loader import load_yaml
+from actgen.loaders.limited import read_limited
 
 
 def _load_xmi(path: str, data: bytes) -> LoadResult:
@@ -44,7 +45,7 @@ def load_file(path: Path | str) -> LoadResult:
             ]
         )
     try:
-        data = path.read_bytes()
+        data = read_limited(path)
     except OSError as exc:
         return LoadResult(diagnostics=[Diagnostic("unreadable", f"cannot read file: {exc.strerror}", SourceLocation(name))])
     return loader(name, data)

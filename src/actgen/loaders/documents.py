@@ -13,13 +13,14 @@ from pydantic import ValidationError
 
 from actgen.errors import Diagnostic, InputError, ModelError, SourceLocation
 from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, read_text
+from actgen.loaders.limited import read_limited
 
 
 def read_yaml_mapping(path: str | Path, what: str) -> YMap:
     """The top-level mapping of a YAML file; ``what`` names the document in errors."""
     name = str(path)
     try:
-        data = Path(path).read_bytes()
+        data = read_limited(path)
     except OSError as exc:
         raise InputError(f"{name}: cannot read {what}: {exc.strerror}") from None
     try:

@@ -20,6 +20,7 @@ from lxml import etree
 from actgen.loaders.xmi_parse import Document, XmiParseError, local, parse_document
 from actgen.loaders.xmi_values import safe_name
 from actgen.stdlib import FUNCTIONS, RESULT, fuml_function, is_standard
+from actgen.loaders.limited import read_limited
 
 MODEL_SUFFIXES = (".uml", ".xmi", ".mdxml")
 INPUT_DIRECTIONS = ("in", "inout")
@@ -151,7 +152,7 @@ class BehaviorResolver:
 
 def _read(path: Path) -> Document | str:
     try:
-        data = path.read_bytes()
+        data = read_limited(path)
     except OSError as exc:
         return f"cannot read {path.name}: {exc.strerror or exc}"
     try:

@@ -18,6 +18,7 @@ from pydantic import ValidationError
 from actgen.errors import Diagnostic, ModelError, Severity, SourceLocation, has_errors
 from actgen.loaders.documents import line_at
 from actgen.loaders.yaml_tree import YamlTreeError, load_tree, read_text
+from actgen.loaders.limited import read_limited
 
 PathParts = Sequence[str | int]
 
@@ -52,7 +53,7 @@ def read_json_document(path: str | Path) -> tuple[Any, LineIndex]:
     """The parsed JSON of a file and its line index; unreadable or malformed files raise ModelError."""
     name = str(path)
     try:
-        data = Path(path).read_bytes()
+        data = read_limited(path)
     except OSError as exc:
         raise ModelError([Diagnostic("unreadable", f"cannot read file: {exc.strerror}", SourceLocation(name))]) from None
     try:

@@ -52,7 +52,7 @@ def _serve(args: argparse.Namespace) -> int:
     scene = build_scene(cell, seed=args.seed)
     devices = SimDevices(scene)
     lock = threading.Lock()
-    service, server = start_service(devices, lock)
+    service, server = start_service(devices, lock, args.record_dir)
     tcp = Pose(tuple(cell.tool.tcp.position), tuple(cell.tool.tcp.quaternion))
     bridge = RobotBridge(Locked(devices, lock), cell.io, nominal=nominal_durations(library), tcp=tcp)
     run = ProgramRun(program, lang, bridge)

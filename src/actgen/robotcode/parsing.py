@@ -17,6 +17,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from actgen.robotcode import ast as A
 from actgen.robotcode.errors import ProgramRefused
+from actgen.loaders.limited import read_limited
 
 GRAMMARS = Path(__file__).parent / "grammars"
 MAX_SOURCE_BYTES = 2_000_000
@@ -32,7 +33,7 @@ def read_source(path: str | Path) -> str:
     """A program file as text: robot controllers store Latin-1 or UTF-8; both are read."""
     p = Path(path)
     try:
-        data = p.read_bytes()
+        data = read_limited(p, MAX_SOURCE_BYTES)
     except OSError as exc:
         raise ProgramRefused(f"cannot read program file: {exc.strerror}", str(p), None, "io") from None
     if len(data) > MAX_SOURCE_BYTES:

@@ -194,6 +194,10 @@ class World:
         upper: Sequence[float],
         rest: Sequence[float],
     ) -> np.ndarray:
+        numbers = np.concatenate([np.asarray(v, dtype=float).ravel() for v in (position, quaternion, lower, upper, rest)])
+        if not np.all(np.isfinite(numbers)):
+            # pybullet's IK loops forever in C on NaN input, where not even Ctrl-C reaches it
+            raise ValueError("inverse kinematics refused: a target, limit or start joint is not a finite number")
         ranges = [u - lo for lo, u in zip(lower, upper)]
         solution = _pb.calculateInverseKinematics(
             body,

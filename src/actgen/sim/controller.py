@@ -13,11 +13,13 @@ from __future__ import annotations
 import socket
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 from actgen.codegen import protocol as p
 from actgen.codegen.skilltable import PING, Signature, check_command
 from actgen.codegen.units import pack, unpack
+from actgen.codegen.wire import LinkClosed, LinkTimeout, MessageReader
+from actgen.linktoken import NO_TOKEN
 from actgen.semantics.devices import DeviceError
 
 CaseRunner = Callable[[str, Mapping[str, Any]], Mapping[str, Any]]
@@ -51,6 +53,7 @@ class VirtualController:
         idle_timeout: float = p.IDLE_TIMEOUT_S,
         frame_timeout: float = p.FRAME_TIMEOUT_S,
         drop_after: int | None = None,
+        token: Sequence[int] = NO_TOKEN,
     ):
         if language not in p.ENCODING_OF:
             raise ValueError(f"unknown robot language {language!r} (known: {', '.join(sorted(p.ENCODING_OF))})")
@@ -62,6 +65,7 @@ class VirtualController:
         self.idle_timeout = idle_timeout
         self.frame_timeout = frame_timeout
         self.drop_after = drop_after  # fault injection: cut the link when this many commands ran
+        self.token = tuple(token)  # the pre-shared token's groups, sent in HELLO
         self.executed = 0
         self.sessions: list[Session] = []
 
@@ -87,7 +91,7 @@ class VirtualController:
         reader = _Reader(connection, p.Decoder(self.encoding))
         previous_seq = 0
         try:
-            self._send(connection, p.hello(self.library_hash))
+            self._send(connection, p.hello(self.library_hash, self.token))
             while True:
                 message = reader.next(self.idle_timeout, self.frame_timeout)
                 status = check_command(message, self.table, self.language, previous_seq)
@@ -134,28 +138,21 @@ class VirtualController:
 
 
 class _Reader:
-    """Reads whole messages: idle timeout before a header, frame timeout once one has started."""
+    """Whole messages: idle timeout before a header, a whole-message frame deadline once one has
+    started (``codegen.wire``: a slow sender cannot stretch it byte by byte)."""
 
     def __init__(self, connection: socket.socket, decoder: p.Decoder):
-        self.connection = connection
-        self.decoder = decoder
-        self.pending: list[p.Message] = []
+        self.reader = MessageReader(connection, decoder)
 
     def next(self, idle_timeout: float, frame_timeout: float) -> p.Message:
-        while not self.pending:
-            self.connection.settimeout(idle_timeout if self.decoder.idle else frame_timeout)
-            try:
-                data = self.connection.recv(65536)
-            except socket.timeout:
-                if self.decoder.idle:
-                    raise RobotSideError("idle", "no command from the PC within the idle timeout") from None
-                raise p.ProtocolError("a started message did not complete within the frame timeout") from None
-            except OSError as exc:
-                raise RobotSideError("reset", f"connection lost: {exc}") from None
-            if not data:
-                raise RobotSideError("closed")
-            self.pending.extend(self.decoder.feed(data))
-        return self.pending.pop(0)
+        try:
+            return self.reader.next(idle_timeout, frame_timeout)
+        except LinkTimeout as exc:
+            if not exc.started:
+                raise RobotSideError("idle", "no command from the PC within the idle timeout") from None
+            raise p.ProtocolError(f"frame timeout: {exc}") from None
+        except LinkClosed as exc:
+            raise RobotSideError("reset" if exc.reset else "closed", str(exc) if exc.reset else "") from None
 
 
 def _try_send(connection: socket.socket, data: bytes) -> None:

@@ -21,8 +21,9 @@ from typing import Any, Callable, Mapping, Sequence
 
 from actgen.cell import Cell, load_cell
 from actgen.codegen.skilltable import library_hash, load_table
-from actgen.errors import ActgenError
+from actgen.errors import ActgenError, InputError
 from actgen.library import Library
+from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, cell_token, robot_token, token_groups
 from actgen.semantics.devices import DeviceError
 from actgen.sim.controller import VirtualController
 from actgen.sim.devices import Faults, SimDevices
@@ -30,6 +31,7 @@ from actgen.sim.record import render_views, write_record
 from actgen.sim.report import cell_report
 from actgen.sim.scene import build_scene
 from actgen.sim.service import CellService
+from actgen.loaders.limited import read_limited_text
 
 
 def case_runner(library: Library, devices: SimDevices, lock: threading.Lock, crash_after: int | None = None):
@@ -53,14 +55,16 @@ def case_runner(library: Library, devices: SimDevices, lock: threading.Lock, cra
     return run_case
 
 
-def start_service(devices: SimDevices, lock: threading.Lock) -> tuple[CellService, socket.socket]:
-    """The camera/report service of a cell process on a free loopback port, in a daemon thread."""
+def start_service(devices: SimDevices, lock: threading.Lock, record_dir: str | None = None) -> tuple[CellService, socket.socket]:
+    """The camera/report service of a cell process on a free loopback port, in a daemon thread.
+    Its token is ``ACTGEN_CELL_TOKEN`` (the PC side sets it for the process it starts); it
+    records only into ``record_dir`` (the run's ``--record`` folder)."""
     start_views = render_views(devices, "start")
 
     def record(folder: str) -> list[str]:
         return write_record(devices, folder, start_views, cell_report(devices))
 
-    service = CellService(devices, lock, lambda: cell_report(devices), record)
+    service = CellService(devices, lock, lambda: cell_report(devices), record, cell_token(), record_dir)
     server = socket.create_server(("127.0.0.1", 0))
     threading.Thread(target=service.serve, args=(server,), daemon=True).start()
     return service, server
@@ -74,6 +78,7 @@ def cell_process_main(parser: argparse.ArgumentParser, serve: Callable[[argparse
     parser.add_argument("--cell", required=True)
     parser.add_argument("--library", action="append", default=[])
     parser.add_argument("--seed", type=int, default=None)
+    parser.add_argument("--record-dir", default=None, help="the run's record folder: the only place the cell service writes")
     args = parser.parse_args(argv)
     try:
         return serve(args)
@@ -106,14 +111,15 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _serve(args: argparse.Namespace) -> int:
     cell, library = load_cell_library(args.cell, args.library)
-    table = load_table(json.loads(Path(args.skill_table).read_text(encoding="utf-8")))
+    table = load_table(json.loads(read_limited_text(args.skill_table)))
     scene = build_scene(cell, seed=args.seed, omit=frozenset(args.omit))
     devices = SimDevices(scene, Faults(taken_away=frozenset(args.take_away)))
     lock = threading.Lock()
-    service, server = start_service(devices, lock)
+    service, server = start_service(devices, lock, args.record_dir)
     language = args.language or cell.lane("robot").controller.value
     controller = VirtualController({s.id: s for s in table}, library_hash(table), language, case_runner(library, devices, lock, args.crash_after),
-                                   drop_after=args.drop_after, **({"idle_timeout": args.idle_timeout} if args.idle_timeout else {}))
+                                   drop_after=args.drop_after, token=_hello_token(cell),
+                                   **({"idle_timeout": args.idle_timeout} if args.idle_timeout else {}))
     print(json.dumps({"ready": True, "service_port": server.getsockname()[1]}), flush=True)
     host, _, port = args.pc.rpartition(":")
     robot = threading.Thread(target=controller.serve, args=(host, int(port)), kwargs={"max_connections": args.connections}, daemon=True)
@@ -125,6 +131,14 @@ def _serve(args: argparse.Namespace) -> int:
     print(json.dumps({"robot_sessions": sessions}), flush=True)
     scene.close()
     return 0
+
+
+def _hello_token(cell: Cell) -> tuple[int, ...]:
+    """The token a program generated for this cell sends (ACTGEN_ROBOT_TOKEN overrides the cell's)."""
+    try:
+        return token_groups(robot_token(cell.lane("robot").token))
+    except TokenError as exc:
+        raise InputError(f"{ROBOT_TOKEN_ENV}: {exc}") from None
 
 
 if __name__ == "__main__":

@@ -6,37 +6,49 @@ process; the task controller's frame arithmetic is computed here, as on a real P
 
 from __future__ import annotations
 
-import json
+import os
 import socket
 from typing import Any
 
 from actgen.geometry import FRAME_OPS
+from actgen.linktoken import CELL_TOKEN_ENV
 from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpResult
+from actgen.sim.jsonlines import LineError, LineReader, LineTimeout, encode_line, parse_object
 
 VISION_OPS = frozenset({"capture_point_cloud", "estimate_pose"})
 
 
 class CellClient:
-    """One JSON-lines connection to a cell process's service port."""
+    """One JSON-lines connection to a cell process's service port, opened with its token."""
 
-    def __init__(self, host: str, port: int, timeout: float = 60.0):
+    def __init__(self, host: str, port: int, timeout: float = 60.0, token: str | None = None):
+        self.timeout = timeout
         try:
             self.socket = socket.create_connection((host, port), timeout=timeout)
-        except OSError as exc:
+        except (OSError, OverflowError) as exc:
             raise DeviceError(f"cannot reach the cell service at {host}:{port}: {exc}") from None
-        self.reader = self.socket.makefile("rb")
+        self.reader = LineReader(self.socket)
+        token = token if token is not None else os.environ.get(CELL_TOKEN_ENV, "")
+        self.call({"token": token})
 
     def call(self, request: dict[str, Any]) -> dict[str, Any]:
+        """Send one request and wait for its reply: ``timeout`` for the whole reply, not per byte."""
         try:
-            self.socket.sendall((json.dumps(request) + "\n").encode("utf-8"))
-            line = self.reader.readline()
-        except OSError as exc:
+            self.socket.settimeout(self.timeout)
+            self.socket.sendall(encode_line(request))
+            line = self.reader.next(self.timeout)
+        except (OSError, LineTimeout, LineError) as exc:
             raise DeviceError(f"the cell process stopped answering: {exc}") from None
-        if not line:
-            raise DeviceError("the cell process closed its service connection (did it crash?)")
-        reply = json.loads(line)
+        except ValueError as exc:  # a request with NaN or Inf in it is never sent
+            raise DeviceError(f"cannot send that request to the cell: {exc}") from None
+        if line is None:
+            raise DeviceError("the cell process closed its service connection (did it crash, or refuse the token?)")
+        try:
+            reply = parse_object(line)
+        except LineError as exc:
+            raise DeviceError(f"the cell process answered with something that is not a reply: {exc}") from None
         if "error" in reply:
-            raise DeviceError(reply["error"])
+            raise DeviceError(str(reply["error"]))
         return reply
 
     def report(self) -> dict[str, Any]:
@@ -51,7 +63,6 @@ class CellClient:
         except DeviceError:
             pass
         finally:
-            self.reader.close()
             self.socket.close()
 
 

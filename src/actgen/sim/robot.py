@@ -19,7 +19,7 @@ from actgen.sim.bullet import JointInfo, World
 from actgen.geometry import Pose
 from actgen.sim.transforms import pose_of, qangle, qslerp
 
-IK_ROUNDS = 60
+IK_ROUNDS = 60  # pybullet IK calls per start posture; each call is bounded (100 iterations)
 ORIENTATION_TOLERANCE = 1e-4  # rad
 MAX_WAYPOINT_JUMP = 0.35  # rad between neighbouring Cartesian waypoints: more means a flip
 
@@ -73,8 +73,13 @@ class Arm:
 
         Starts from ``seed`` (the current joints, so the nearest solution wins); when that ends in
         a local minimum it retries from the home posture, turned towards the target."""
+        if not (np.all(np.isfinite(target.translation)) and np.all(np.isfinite(target.quaternion))):
+            raise MotionError(f"target {_describe(target)} is not a finite pose")
+        seed = np.asarray(seed, dtype=float)
+        if not np.all(np.isfinite(seed)):
+            raise MotionError("the arm's joint angles are not finite numbers; no motion is planned from them")
         best_error = math.inf
-        for start in self._seeds(target, np.asarray(seed, dtype=float)):
+        for start in self._seeds(target, seed):
             solution, error = self._iterate(target, start)
             if solution is not None:
                 return solution
@@ -98,6 +103,8 @@ class Arm:
             kin.reset_joints(body, self.indices, rest)
             q = kin.inverse_kinematics(body, self.b.tcp_link, target.translation, target.quaternion, self.lower, self.upper, rest)
             q = q[: len(self.indices)]
+            if not np.all(np.isfinite(q)):
+                return None, best_error  # the solver diverged; another start may still work
             reached = self.forward(q)
             error = float(np.linalg.norm(reached.translation - target.translation))
             turn = qangle(reached.quaternion, target.quaternion)

@@ -23,6 +23,7 @@ from actgen.sim.robot import Arm, ArmBodies
 from actgen.geometry import Pose
 from actgen.geometry.rotation import quaternion_multiply
 from actgen.sim.transforms import pose_of, qyaw
+from actgen.loaders.limited import read_limited_text
 
 TCP_LINK = "actgen_suction_tcp"
 DEFAULT_HOME = (0.0, 0.35, 0.0, -1.5, 0.0, 1.25, 0.0)
@@ -118,7 +119,7 @@ def _tool_urdf(cell: Cell, folder: Path) -> Path:
     """The robot URDF with the suction cup appended as a fixed link on the flange."""
     source = _urdf_path(cell)
     try:
-        text = source.read_text(encoding="utf-8")
+        text = read_limited_text(source)
     except OSError as exc:
         raise InputError(f"cell {cell.cell}: cannot read robot URDF {source}: {exc.strerror}") from None
     if f'name="{cell.robot.flange_link}"' not in text:

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
+import secrets
 import subprocess
 import sys
 import tempfile
@@ -30,6 +32,7 @@ from actgen.errors import InputError
 from actgen.library import Library
 from actgen.recipe.model import Recipe
 from actgen.runtime.interpreter import SUCCESS_OUTPUTS, resolve_parameters
+from actgen.linktoken import CELL_TOKEN_ENV
 from actgen.semantics.devices import DeviceError
 from actgen.sim.remote import VISION_OPS, CellClient
 
@@ -125,9 +128,12 @@ def drive_cell_process(recipe: Recipe, library: Library, module: ModuleType, lin
     """Start a cell process (``command``), run the recipe against it, stop it; the report
     includes the process's ``robot_sessions``. Any cell process that prints the ready line and
     serves the cell service fits (the virtual controller, the robot-code interpreters)."""
-    cell = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
+    token = secrets.token_hex(16)  # the cell service's token, known to this process and the child only
+    if record:
+        command = [*command, "--record-dir", str(Path(record).resolve())]
+    cell = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env={**os.environ, CELL_TOKEN_ENV: token})
     try:
-        report = _drive(recipe, library, module, link, cell, record)
+        report = _drive(recipe, library, module, link, cell, record, token)
     finally:
         link.close()
         sessions = _finish(cell)
@@ -171,12 +177,13 @@ def _address(text: str, what: str) -> tuple[str, int]:
     return host, int(port)
 
 
-def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, cell: subprocess.Popen, record: str | None) -> dict:
+def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, cell: subprocess.Popen, record: str | None,
+           token: str) -> dict:
     """Wait for the cell process's ready line, then run the recipe with its cell service as the camera."""
     ready = json.loads(cell.stdout.readline() or '{"ready": false, "error": "the cell process ended before it was ready"}')
     if not ready.get("ready"):
         raise InputError(f"cell process: {ready.get('error', 'not ready')}")
-    client = CellClient("127.0.0.1", ready["service_port"])
+    client = CellClient("127.0.0.1", ready["service_port"], token=token)
     try:
         return _drive_with(recipe, library, module, link, client, record, CONNECT_TIMEOUT_S)
     finally:

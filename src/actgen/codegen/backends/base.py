@@ -67,6 +67,7 @@ class GenerateConfig:
     io_inputs: dict[str, int] = field(default_factory=lambda: {"vacuum_ok": 1})
     limits: LimitsSpec = field(default_factory=LimitsSpec)
     tcp: PoseSpec = IDENTITY  # the mounted tool's centre point in the flange frame (cell ``tool.tcp``)
+    token: str | None = None  # the robot link's pre-shared token (cell deployment or ACTGEN_ROBOT_TOKEN)
     warnings: list[Diagnostic] = field(default_factory=list)
 
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any, Callable
 
+from actgen.cell import IO_RANGES
+from actgen.linktoken import token_groups
 from actgen.codegen import ir, parsecheck, protocol
 from actgen.codegen.backends.base import (
     Dialect,
@@ -159,7 +161,15 @@ class RobotBackend:
         if name not in table:
             known = ", ".join(sorted(table)) or "none"
             raise codegen_error(f"digital {what} {name!r} is not in the cell's io table; known: {known}")
-        return int(table[name])
+        number = int(table[name])
+        low, high = IO_RANGES[self.dialect.name.lower()]
+        if not low <= number <= high:  # never emit $OUT[-1] or set_standard_digital_out(99999)
+            raise codegen_error(
+                f"digital {what} {name!r} = {number}: {self.dialect.name} has {what}s {low}..{high} only",
+                f"cell {self.config.cell or '(default)'}",
+                f"io.{what}s.{name}",
+            )
+        return number
 
     # --- language hooks ---------------------------------------------------------------------
 
@@ -188,6 +198,7 @@ class RobotBackend:
             "config": self.config,
             "cases": self.views,
             "library_hash": self.program.library_hash,
+            "hello_token": token_groups(self.config.token),  # the HELLO's pre-shared token (docs/security.md)
             "version": protocol.PROTOCOL_VERSION,
             "p": protocol,
             "pose_size": self.pose_size,
