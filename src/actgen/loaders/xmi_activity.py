@@ -270,6 +270,9 @@ class ActivityReader:
         if key == "duration" and (isinstance(value, bool) or not isinstance(value, (int, float, str))):
             self.diag("bad-value", "actgen annotation 'duration' must be a number or an expression string", element)
             return default
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 1e300:
+            self.diag("bad-value", f"actgen annotation {key!r}: the number {str(value)[:24]}... is out of range", element)
+            return default
         return float(value) if isinstance(value, int) else value
 
     def _opaque_op(self, element: etree._Element) -> str:

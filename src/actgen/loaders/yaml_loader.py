@@ -16,6 +16,7 @@ from actgen.loaders.base import LoadResult
 from actgen.loaders.documents import plain
 from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, read_text
 from actgen.model.elements import Activity, Edge, EdgeKind, Lane, Layer, Node, NodeKind, Parameter, Pin
+from actgen.model.wellformed import MAX_DURATION_S
 
 ACTIVITY_KEYS = ("activity", "layer", "doc", "parameters", "outputs", "lanes", "nodes", "flow", "edges")
 NODE_KEYS = ("id", "kind", "lane", "behavior", "args", "op", "duration", "signal", "name", "doc", "outputs", "decision_input")
@@ -194,6 +195,10 @@ class _Shape:
         duration = entry.get("duration")
         if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float, str))):
             self.error("bad-value", "'duration' must be a number of seconds or an expression", entry.line_of("duration"), node_id)
+            duration = None
+        elif isinstance(duration, int) and abs(duration) > MAX_DURATION_S:  # float() of 401 digits overflows
+            self.error("bad-duration", f"duration {str(duration)[:24]}... is not a number of seconds in 0..{MAX_DURATION_S:g}",
+                       entry.line_of("duration"), node_id)
             duration = None
         if node_id is None or kind is None:
             return None

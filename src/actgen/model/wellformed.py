@@ -15,11 +15,14 @@ from actgen.model.elements import (
     FINAL_KINDS,
     Activity,
     Edge,
+    Node,
     NodeKind,
     is_boundary_ref,
 )
-from actgen.model.expr import ExpressionError, free_names, parse
+from actgen.model.expr import Expr, ExpressionError, evaluate, free_names, parse
 from actgen.model.types import known_type_names, parse_type
+
+MAX_DURATION_S = 1e6  # about 11.6 days: a node's nominal time; NaN, Inf and 1e400 are refused
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
 
@@ -100,8 +103,9 @@ def check_node_fields(activity: Activity) -> Iterator[Diagnostic]:
             yield _diag("missing-op", "an action node needs 'op' naming a device operation (or 'noop')", node.loc, node.id)
         if node.kind in (NodeKind.SEND, NodeKind.ACCEPT) and not node.signal:
             yield _diag("missing-signal", f"a {node.kind.value} node needs 'signal'", node.loc, node.id)
-        if isinstance(node.duration, (int, float)) and node.duration < 0:
-            yield _diag("bad-duration", f"duration {node.duration} is negative", node.loc, node.id)
+        if isinstance(node.duration, (int, float)) and not 0 <= node.duration <= MAX_DURATION_S:  # NaN fails too
+            problem = "is negative" if node.duration < 0 else f"is not a number of seconds in 0..{MAX_DURATION_S:g}"
+            yield _diag("bad-duration", f"duration {node.duration} {problem}", node.loc, node.id)
         for name, value in node.args.items():
             if isinstance(value, str) and value.startswith("$") and value[1:] not in activity.parameter_map:
                 known = ", ".join(activity.parameter_map) or "none"
@@ -220,9 +224,22 @@ def check_durations(activity: Activity) -> Iterator[Diagnostic]:
             except ExpressionError as exc:
                 yield _diag("duration-syntax", f"duration: {exc}", node.loc, node.id)
                 continue
-            unknown = sorted(n for n in free_names(expr) if n not in known)
+            names = free_names(expr)
+            unknown = sorted(n for n in names if n not in known)
             if unknown:
                 yield _diag("duration-unknown-name", f"duration {node.duration!r} reads unknown parameter(s) {', '.join(unknown)}", node.loc, node.id)
+            elif not names:  # a constant such as "1e400" (YAML reads it as text): check its value now
+                yield from _constant_duration(expr, node)
+
+
+def _constant_duration(expr: Expr, node: Node) -> Iterator[Diagnostic]:
+    try:
+        value = evaluate(expr, {})
+    except (ExpressionError, ArithmeticError, TypeError, ValueError) as exc:
+        yield _diag("bad-duration", f"duration {node.duration!r} cannot be computed: {exc}", node.loc, node.id)
+        return
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= MAX_DURATION_S:
+        yield _diag("bad-duration", f"duration {node.duration!r} is not a number of seconds in 0..{MAX_DURATION_S:g}", node.loc, node.id)
 
 
 def guard_names(activity: Activity, call_outputs: dict[str, list[str]]) -> set[str]:
