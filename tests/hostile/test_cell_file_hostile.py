@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from actgen.cell import IO_RANGES, load_cell
 from actgen.errors import ModelError
 
-from hostile_helpers import CELL, RECIPE, actgen, assert_bad_input
+from hostile_helpers import CELL, RECIPE, assert_bad_input, cli
 
 SHIPPED = CELL.read_text(encoding="utf-8")
 
@@ -84,7 +84,7 @@ def test_generate_refuses_an_io_number_the_target_controller_lacks(tmp_path, tar
     cell = tmp_path / "cell.yaml"
     cell.write_text(SHIPPED.replace("controller: krl", "controller: rapid").replace("outputs: {vacuum: 1}", f"outputs: {{vacuum: {number}}}"))
     out = tmp_path / "out"
-    done = actgen("generate", MODELS_ARG, "--target", target, "--cell", cell, "--out", out)
+    done = cli("generate", MODELS_ARG, "--target", target, "--cell", cell, "--out", out)
     assert_bad_input(done, f"digital output 'vacuum' = {number}")
     assert not out.exists() or not any(out.rglob("*.script")) and not any(out.rglob("*.src"))
 
@@ -96,9 +96,9 @@ def test_run_and_generate_refuse_a_nan_cell_at_once(tmp_path):
     cell = tmp_path / "cells" / "nan.yaml"
     cell.parent.mkdir()
     cell.write_text(SHIPPED.replace("home_joints: [1.0,", "home_joints: [.nan,"))
-    done = actgen("run", RECIPE, "--cell", cell, timeout=60)  # used to hang in IK; Ctrl-C could not stop it
+    done = cli("run", RECIPE, "--cell", cell)  # used to hang in IK, where Ctrl-C could not stop it
     assert_bad_input(done, f"{cell}:14", "robot.home_joints.0", "finite number")
-    done = actgen("generate", MODELS_ARG, "--target", "krl", "--cell", cell, "--out", tmp_path / "out")
+    done = cli("generate", MODELS_ARG, "--target", "krl", "--cell", cell, "--out", tmp_path / "out")
     assert_bad_input(done, "robot.home_joints.0")
 
 

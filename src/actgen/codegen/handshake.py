@@ -44,10 +44,11 @@ class Accepted:
 
 
 def accept_robot(server: socket.socket, encoding: p.Encoding, token: Sequence[int], library_hash: int,
-                 timeout: float | None, rejected: list[str], hello_timeout: float = p.HELLO_TIMEOUT_S) -> Accepted | None:
+                 timeout: float | None, rejected: list[str], hello_timeout: float | None = None) -> Accepted | None:
     """The first connection whose HELLO carries ``token``; None when ``timeout`` passes first.
     Every dropped client is noted in ``rejected`` (peer and why)."""
     end = None if timeout is None else time.monotonic() + timeout
+    hello_timeout = p.HELLO_TIMEOUT_S if hello_timeout is None else hello_timeout
     candidates: dict[socket.socket, Candidate] = {}
     server.setblocking(False)
     with selectors.DefaultSelector() as selector:

@@ -26,7 +26,7 @@ from actgen.linktoken import strings_match
 from actgen.model.elements import Node, NodeKind
 from actgen.semantics.devices import DeviceError, OpRequest
 from actgen.sim.devices import SimDevices
-from actgen.sim.jsonlines import MAX_LINE, LineError, LineReader, LineTimeout, encode_line, parse_object
+from actgen.sim.jsonlines import LINE_DEADLINE_S, MAX_LINE, LineError, LineReader, LineTimeout, encode_line, parse_object
 from actgen.sim.vision import PointCloud
 
 __all__ = ["MAX_LINE", "SERVICE_OPS", "CellService"]
@@ -71,7 +71,7 @@ class CellService:
 
     def _authenticated(self, connection: socket.socket, peer: Any) -> LineReader | None:
         """The connection's reader once its first line presented the token; None for a stray."""
-        reader = LineReader(connection)
+        reader = LineReader(connection, line_deadline=HELLO_TIMEOUT_S)  # the token line, whole, in time
         try:
             raw = reader.next(HELLO_TIMEOUT_S)
             request = parse_object(raw) if raw is not None else {}
@@ -82,6 +82,7 @@ class CellService:
             self.dropped.append(f"{peer}: no valid token")
             _send(connection, {"error": "the cell service needs its token first: {\"token\": ...}"})
             return None
+        reader.line_deadline = LINE_DEADLINE_S
         return reader if _send(connection, {"ok": True}) else None
 
     def _session(self, connection: socket.socket, reader: LineReader) -> None:
