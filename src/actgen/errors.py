@@ -6,6 +6,7 @@ Errors a user can act on name a file, a line and an element, as Jinja2's
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -46,7 +47,7 @@ class Diagnostic:
         where = str(self.location)
         element = f' element "{self.element}":' if self.element else ""
         tag = "" if self.severity is Severity.ERROR else f" {self.severity.value}:"
-        return f"{where}:{tag}{element} {self.message}"
+        return printable(f"{where}:{tag}{element} {self.message}")
 
     def to_json(self) -> dict:
         return {
@@ -79,6 +80,15 @@ class ModelError(InputError):
         super().__init__("\n".join(d.format() for d in self.diagnostics))
 
 
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+
+
+def printable(text: str) -> str:
+    """``text`` with control characters shown as ``\\xNN``: a model file's bytes must never reach
+    the user's terminal as escape sequences (a title change, a cursor move, hidden text)."""
+    return _CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}" if ord(m.group()) < 0x100 else f"\\u{ord(m.group()):04x}", text)
+
+
 def source_line(location: SourceLocation) -> str | None:
     """The text of the offending line, for error messages; None when it cannot be read."""
     if not location.file or location.line is None:
@@ -87,7 +97,7 @@ def source_line(location: SourceLocation) -> str | None:
         with Path(location.file).open("rb") as handle:
             for number, raw in enumerate(handle, start=1):
                 if number == location.line:
-                    return raw.decode("utf-8", errors="replace").rstrip("\r\n")[:200]
+                    return printable(raw.decode("utf-8", errors="replace").rstrip("\r\n")[:200])
                 if number > location.line:
                     break
     except OSError:

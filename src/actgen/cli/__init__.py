@@ -14,7 +14,7 @@ import traceback
 from typing import Sequence
 
 from actgen import __version__
-from actgen.errors import ActgenError, ModelError
+from actgen.errors import ActgenError, ModelError, printable
 
 COMMANDS: dict[str, tuple[str, str]] = {
     "validate": ("actgen.cli.validate", "load models and check them (well-formedness, calls, layers)"),
@@ -73,7 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ActgenError as exc:
         if debug:
             traceback.print_exc()
-        print(f"actgen: error: {exc}", file=sys.stderr)
+        print(printable(f"actgen: error: {exc}"), file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("actgen: interrupted", file=sys.stderr)
