@@ -196,6 +196,7 @@ def encode(message: Message, encoding: Encoding) -> bytes:
 _XML_HEADER = re.compile(rb'\s*<H T="([^"]*)" S="([^"]*)" C="([^"]*)" N="([^"]*)"/>')
 _XML_DATA = re.compile(rb'\s*<D V1="([^"]*)" V2="([^"]*)" V3="([^"]*)" V4="([^"]*)" V5="([^"]*)"/>')
 _MAX_FRAME_BYTES = 200
+_DELIMITED_BODY = re.compile(rb"[0-9eE+\-.;]+ *")
 
 
 def _split_ascii(buffer: bytearray, header: bool) -> tuple[list[float], int] | None:
@@ -216,7 +217,10 @@ def _split_delimited(buffer: bytearray, header: bool) -> tuple[list[float], int]
     frame = bytes(buffer[:RAPID_FRAME_BYTES])
     if not frame.endswith(b"\n"):
         raise ProtocolError("delimited frame is not 80 bytes ending in a newline")
-    text = frame[:-1].decode("ascii", errors="replace").rstrip(" ")
+    body = frame[:-1]
+    if not _DELIMITED_BODY.fullmatch(body):  # protocol.md: fields, then spaces only (no tab, no newline)
+        raise ProtocolError(f"delimited frame holds more than ';'-separated numbers padded with spaces: {body.rstrip(b' ')[:40]!r}")
+    text = body.decode("ascii").rstrip(" ")
     return [parse_number(part) for part in text.split(";")], RAPID_FRAME_BYTES
 
 

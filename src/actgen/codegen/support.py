@@ -247,7 +247,10 @@ class Context:
         reply = self.robot_link.call(skill_id, values)
         if len(reply) != sum(s.size(language) for s in signature.outputs):
             raise RunError(f"{signature.name}: robot replied {len(reply)} values for outputs {[s.name for s in signature.outputs]}")
-        return unpack(signature.outputs, reply, language)
+        try:
+            return unpack(signature.outputs, reply, language)
+        except (ValueError, ArithmeticError) as exc:  # a reply the robot should never send: fail, never guess
+            raise RunError(f"{signature.name}: the robot's reply is not valid: {exc}") from None
 
     def device(self, op: str, args: Mapping[str, Any], lane: str, path: str = "", outputs: Sequence[str] = ()) -> dict:
         """Run a PC-side device operation; pins the device did not produce carry None (fUML)."""

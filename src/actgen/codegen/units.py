@@ -118,9 +118,13 @@ def unpack(slots: Sequence, values: Sequence[float], language: str) -> dict[str,
             result[slot.name] = [FROM_LANGUAGE[language](values[i : i + size]) for i in range(offset, len(values), size)]
             offset = len(values)
         elif slot.kind is SlotKind.BOOL:
-            result[slot.name] = values[offset] != 0.0
+            if values[offset] not in (0.0, 1.0):  # "ok = 5" is not a yes
+                raise ValueError(f"{slot.name} = {values[offset]!r} is not a bool (0 or 1)")
+            result[slot.name] = values[offset] == 1.0
             offset += 1
         elif slot.kind is SlotKind.INT:
+            if not float(values[offset]).is_integer():
+                raise ValueError(f"{slot.name} = {values[offset]!r} is not an integer")
             result[slot.name] = int(values[offset])
             offset += 1
         else:
