@@ -186,7 +186,7 @@ class TableSpec(_Strict):
 class SimSpec(_Strict):
     """Simulator settings: step, seeded randomisation of part start poses, motion tolerances."""
 
-    seed: int = 0
+    seed: int = Field(default=0, ge=0, lt=2**32)
     time_step: float = Field(default=1.0 / 240.0, ge=1e-4, le=0.05)
     start_jitter_m: float = Field(default=0.02, ge=0, le=0.2)
     start_jitter_deg: float = Field(default=25.0, ge=0, le=180)

@@ -78,5 +78,8 @@ def cli(*args: object, seconds: int = 30) -> Done:
 
     out, err = io.StringIO(), io.StringIO()
     with time_limit(seconds), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main([str(a) for a in args])
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as exc:  # argparse refusing an argument
+            code = exc.code if isinstance(exc.code, int) else 2
     return Done(code, out.getvalue(), err.getvalue())

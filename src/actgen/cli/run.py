@@ -21,7 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--cell", required=True, metavar="CELL", help="'dry', a cell YAML file (pybullet), or tcp://HOST:PORT")
     parser.add_argument("--library", metavar="DIR", help="model tree (default: the recipe's model tree, else ./activity_models)")
     parser.add_argument("--json", action="store_true", help="print the run report as JSON")
-    parser.add_argument("--seed", type=int, default=0, help="executor seed for the order of simultaneous events; a pybullet cell also seeds the parts' start poses with it")
+    parser.add_argument("--seed", type=_seed, default=0, help="executor seed for the order of simultaneous events; a pybullet cell also seeds the parts' start poses with it")
     parser.add_argument("--record", metavar="DIR", help="pybullet cell: write camera and scene pictures, the cell trace and a Gantt chart to DIR")
     parser.add_argument("--via-controller", action="store_true", help="pybullet cell: run the generated Python task controller against the virtual robot controller over TCP")
     parser.add_argument("--controller", choices=["krl", "urscript", "rapid"], help="pybullet cell: run the generated skill selector of this language in its interpreter (actgen.robotcode) as the robot side")
@@ -115,3 +115,14 @@ def _run_via_controller(args: argparse.Namespace, recipe, library) -> int:
         robot = f"the {args.controller} program in its interpreter" if args.controller else "the virtual robot controller"
         print(f"{report['status']} via {robot}: {report.get('sim_seconds')} s simulated, {report['wall_seconds']} s wall")
     return 0 if report["status"] == "succeeded" else 1
+
+
+def _seed(text: str) -> int:
+    """A seed is 0 .. 2**32 - 1 (numpy's generators refuse negative ones): argparse says so, exit 2."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if not 0 <= value < 2**32:
+        raise argparse.ArgumentTypeError(f"a seed is 0 .. {2**32 - 1}, got {value}")
+    return value

@@ -18,6 +18,7 @@ from enum import Enum
 from typing import Iterable, Mapping, Sequence
 
 from actgen.codegen.protocol import MAX_PATH_POSES, MAX_SEQ, PING_SKILL_ID, Message, MessageType, Status
+from actgen.errors import InputError
 
 TABLE_FORMAT = "actgen-skill-table/1"
 
@@ -186,9 +187,15 @@ def previous_ids(data: Mapping | None) -> dict[str, int]:
     """Name -> id of a checked-in table, retired names included."""
     if not data:
         return {}
-    ids = {str(s["name"]): int(s["id"]) for s in data.get("skills", ())}
-    ids.update({str(k): int(v) for k, v in data.get("retired", {}).items()})
-    return ids
+    skills, retired = data.get("skills", ()), data.get("retired", {})
+    if not isinstance(skills, list) or not isinstance(retired, dict) or not all(isinstance(s, dict) for s in skills):
+        raise InputError("the existing skill table is not a table ('skills' a list of objects, 'retired' an object): fix or delete it")
+    pairs = [(s.get("name"), s.get("id")) for s in skills] + list(retired.items())
+    bad = [f"{name!r}: {number!r}" for name, number in pairs
+           if not isinstance(name, str) or isinstance(number, bool) or not isinstance(number, int) or not 0 < number <= MAX_SEQ]
+    if bad:  # ids are kept forever, so a damaged table must be repaired by hand, never guessed
+        raise InputError(f"the existing skill table has ids that are not integers in 1..{MAX_SEQ}: {', '.join(bad)[:200]}")
+    return dict(pairs)
 
 
 # --- the robot side's checks -------------------------------------------------------------------

@@ -68,8 +68,9 @@ def run_with_program(recipe: Recipe, library: Library, cell_path: str, library_p
     with tempfile.TemporaryDirectory(prefix=f"actgen-{language}-") as scratch:
         folder, note = prepare_code(library, cell_path, generated, Path(scratch) / "pc")
         module = load_controller(folder)
-        port = config_from_cell(load_cell(cell_path)).port if generated else 0
-        link = support.RobotLink(support.RobotConfig("127.0.0.1", port, language), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
+        config = config_from_cell(load_cell(cell_path))
+        port = config.port if generated else 0
+        link = support.RobotLink(support.RobotConfig("127.0.0.1", port, language, config.token), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
         program = deployed_program(generated, language) if generated else write_program(library, cell_path, language, link.port, Path(scratch) / "robot")
         command = cell_process_command("actgen.robotcode.cellprocess", cell_path, library_paths, seed,
                                        "--program", str(program), "--language", language)

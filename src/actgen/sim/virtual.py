@@ -103,7 +103,8 @@ def run_via_controller(
     with tempfile.TemporaryDirectory(prefix="actgen-virtual-") as scratch:
         folder, note = prepare_code(library, cell_path, generated, Path(scratch))
         module = load_controller(folder)
-        link = support.RobotLink(support.RobotConfig("127.0.0.1", 0, module.ROBOT.language), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
+        token = config_from_cell(load_cell(cell_path)).token  # what the virtual controller sends for this cell
+        link = support.RobotLink(support.RobotConfig("127.0.0.1", 0, module.ROBOT.language, token), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
         command = cell_process_command("actgen.sim.process", cell_path, library_paths, seed, "--pc", f"127.0.0.1:{link.port}",
                                        "--skill-table", str(folder / "skill_table.json"), "--language", module.ROBOT.language)
         command += [arg for part in faults.get("take_away", ()) for arg in ("--take-away", part)]
@@ -150,7 +151,11 @@ def run_on_robot(recipe: Recipe, library: Library, address: str, generated: str 
     with tempfile.TemporaryDirectory(prefix="actgen-robot-") as scratch:
         folder, note = prepare_code(library, cell_path, generated, Path(scratch))
         module = load_controller(folder)
-        link = support.RobotLink(support.RobotConfig(host, port, module.ROBOT.language), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
+        try:
+            link = support.RobotLink(support.RobotConfig(host, port, module.ROBOT.language, config_from_cell(load_cell(cell_path)).token), module.SKILL_TABLE,
+                                     module.LIBRARY_HASH).listen()
+        except support.RunError as exc:  # a port in use, a host that does not resolve or is not ours
+            raise InputError(f"--cell {address}: {exc}") from None
         client = CellClient(*_address(camera, "--camera HOST:PORT")) if camera else None
         try:
             report = _drive_with(recipe, library, module, link, client, None, accept_timeout)

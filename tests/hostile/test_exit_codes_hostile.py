@@ -1,0 +1,39 @@
+"""Bad input that used to end as an internal error (exit 3) now exits 2 with a clear message."""
+
+from __future__ import annotations
+
+import json
+import socket
+
+import pytest
+
+from hostile_helpers import MODELS, RECIPE, assert_bad_input, cli
+
+
+def test_a_port_in_use_an_unresolvable_host_and_a_foreign_address_are_bad_input():
+    with socket.create_server(("127.0.0.1", 0)) as busy:
+        port = busy.getsockname()[1]
+        assert_bad_input(cli("run", RECIPE, "--cell", f"tcp://127.0.0.1:{port}"), "Address already in use")
+    assert_bad_input(cli("run", RECIPE, "--cell", "tcp://no.such.host.invalid:5000"), "cannot listen for the robot on no.such.host.invalid")
+    assert_bad_input(cli("run", RECIPE, "--cell", "tcp://192.0.2.1:5000"), "cannot listen for the robot on 192.0.2.1:5000")
+
+
+@pytest.mark.parametrize("seed", ["-1", "4294967296", "x"])
+def test_a_seed_numpy_cannot_take_is_refused_by_the_command_line(seed):
+    assert_bad_input(cli("run", RECIPE, "--cell", "dry", "--seed", seed), "argument --seed")
+
+
+@pytest.mark.parametrize("table", [
+    {"format": "actgen-skill-table/1", "skills": [{"id": "x", "name": "move_ptp"}]},
+    {"format": "actgen-skill-table/1", "skills": [{"id": 1.5, "name": "move_ptp"}]},
+    {"format": "actgen-skill-table/1", "skills": [{"id": -3, "name": "move_ptp"}]},
+    {"format": "actgen-skill-table/1", "skills": "all of them"},
+    {"format": "actgen-skill-table/1", "skills": [], "retired": {"old": "seven"}},
+])
+def test_a_damaged_previous_skill_table_is_bad_input_and_nothing_is_written(tmp_path, table):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "skill_table.json").write_text(json.dumps(table))
+    done = cli("generate", MODELS, "--target", "krl", "--out", out)
+    assert_bad_input(done, "skill table")
+    assert sorted(p.name for p in out.iterdir()) == ["skill_table.json"]
