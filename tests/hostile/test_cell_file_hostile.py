@@ -124,3 +124,17 @@ def test_any_number_in_a_cell_is_finite_and_in_range_or_refused_with_its_line(tm
                cell.camera.far, cell.robot.max_joint_speed, cell.limits.ptp_speed, cell.limits.tcp_speed, cell.limits.dwell_s,
                cell.limits.timeout_s]
     assert all(math.isfinite(n) and 0 <= n <= 3600 for n in numbers)
+
+
+@pytest.mark.parametrize("target, spelling", [("krl", "$OUT[{n}] = TRUE"), ("urscript", "set_standard_digital_out({n}, True)")])
+def test_each_generation_in_one_process_writes_its_own_cells_io_numbers(tmp_path, target, spelling):
+    """Jinja folded ``{{ "vacuum"|io_out }}`` into the cached template: the second cell in a
+    process got the first cell's output number."""
+    for number in (3, 6):
+        cell = tmp_path / f"cell{number}.yaml"
+        cell.write_text(SHIPPED.replace("outputs: {vacuum: 1}", f"outputs: {{vacuum: {number}}}"))
+        out = tmp_path / f"out{number}"
+        assert cli("generate", MODELS_ARG, "--target", target, "--cell", cell, "--out", out).returncode == 0
+        text = "".join(p.read_text() for p in (out / target).iterdir())
+        assert spelling.format(n=number) in text
+        assert spelling.format(n=3 if number == 6 else 6) not in text

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 import traceback
-from typing import Sequence
+from typing import Any, Sequence
 
 from actgen import __version__
 from actgen.errors import ActgenError, ModelError, printable
@@ -54,6 +56,15 @@ def _command_of(argv: Sequence[str]) -> str | None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    previous = _terminate_cleanly()
+    try:
+        return _main(argv)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     command = _command_of(argv)
     debug = "--debug" in argv
@@ -78,6 +89,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("actgen: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("actgen: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:
         return 0
     except OSError as exc:
@@ -91,6 +105,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except Exception as exc:  # noqa: BLE001 - the last line of defence: no traceback for users
         return _internal_error(exc, debug)
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised where Python is, so ``finally`` blocks stop child processes and remove
+    temporary folders (the default action killed the process with both left behind)."""
+
+
+def _terminate_cleanly() -> Any:
+    """Turn SIGTERM into ``Terminated``; returns the handler it replaced (None off the main thread)."""
+
+    def handler(signum: int, frame: object) -> None:  # noqa: ARG001 - the signal handler's signature
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a second SIGTERM ends it the hard way
+        raise Terminated()
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, handler)
 
 
 def _internal_error(exc: Exception, debug: bool) -> int:

@@ -11,6 +11,7 @@ one connection (``--connections``) and then stands still; the process ends when 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import socket
@@ -83,8 +84,21 @@ def cell_process_main(parser: argparse.ArgumentParser, serve: Callable[[argparse
     try:
         return serve(args)
     except ActgenError as exc:
-        print(json.dumps({"ready": False, "error": str(exc)}), flush=True)
+        _say({"ready": False, "error": str(exc)})
         return 2
+    except KeyboardInterrupt:  # Ctrl-C reaches the whole process group: the PC side reports it
+        return 130
+    except BrokenPipeError:  # the PC side is gone; nobody is left to read a report
+        return 1
+
+
+def _say(payload: dict) -> None:
+    """One JSON line to the PC side; quietly nothing when it has gone (no BrokenPipeError trace)."""
+    try:
+        print(json.dumps(payload), flush=True)
+    except BrokenPipeError:
+        with contextlib.suppress(OSError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # the interpreter's final flush too
 
 
 def load_cell_library(cell_path: str, library_paths: Sequence[str]) -> tuple[Cell, Library]:
@@ -128,7 +142,7 @@ def _serve(args: argparse.Namespace) -> int:
     robot.join(timeout=5.0)
     server.close()
     sessions = [{"commands": s.commands, "ended": s.ended, "errors": s.errors} for s in controller.sessions]
-    print(json.dumps({"robot_sessions": sessions}), flush=True)
+    _say({"robot_sessions": sessions})
     scene.close()
     return 0
 

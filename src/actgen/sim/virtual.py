@@ -15,6 +15,7 @@ import importlib.util
 import json
 import os
 import secrets
+import select
 import subprocess
 import sys
 import tempfile
@@ -185,7 +186,7 @@ def _address(text: str, what: str) -> tuple[str, int]:
 def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, cell: subprocess.Popen, record: str | None,
            token: str) -> dict:
     """Wait for the cell process's ready line, then run the recipe with its cell service as the camera."""
-    ready = json.loads(cell.stdout.readline() or '{"ready": false, "error": "the cell process ended before it was ready"}')
+    ready = _ready_line(cell)
     if not ready.get("ready"):
         raise InputError(f"cell process: {ready.get('error', 'not ready')}")
     client = CellClient("127.0.0.1", ready["service_port"], token=token)
@@ -193,6 +194,18 @@ def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.R
         return _drive_with(recipe, library, module, link, client, record, CONNECT_TIMEOUT_S)
     finally:
         client.close()
+
+
+def _ready_line(cell: subprocess.Popen) -> dict[str, Any]:
+    """The cell process's first line, waited for at most READY_TIMEOUT_S (a hung child fails the run)."""
+    readable, _, _ = select.select([cell.stdout], [], [], READY_TIMEOUT_S)
+    if not readable:
+        raise DeviceError(f"the cell process printed no ready line within {READY_TIMEOUT_S:g} s")
+    try:
+        ready = json.loads(cell.stdout.readline() or '{"ready": false, "error": "the cell process ended before it was ready"}')
+    except ValueError:
+        ready = {"ready": False, "error": "the cell process's first line is not its ready line"}
+    return ready if isinstance(ready, dict) else {"ready": False, "error": "bad ready line"}
 
 
 def _drive_with(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, client: CellClient | None,

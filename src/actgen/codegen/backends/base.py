@@ -163,8 +163,20 @@ def environment(folder: str, filters: Mapping[str, Callable]) -> jinja2.Environm
     Filters are looked up when a template renders, so one environment serves every backend
     instance of a folder; rendering is not thread-safe across instances of the same folder."""
     env = _environment(folder)
-    env.filters.update(filters)
+    env.filters.update({name: _unfoldable(f) for name, f in filters.items()})
     return env
+
+
+def _unfoldable(function: Callable) -> Callable:
+    """The filter as a context filter, which Jinja never constant-folds: ``{{ "vacuum"|io_out }}``
+    would otherwise be computed once, when the template is compiled, and the cached template would
+    then write the first cell's I/O number into every later program of the process."""
+
+    @jinja2.pass_context
+    def call(context: Any, *args: Any, **kwargs: Any) -> Any:
+        return function(*args, **kwargs)
+
+    return call
 
 
 @lru_cache(maxsize=None)

@@ -1,0 +1,36 @@
+"""SIGTERM to a ``--via-controller`` run stops it cleanly: the cell process is shut down, no
+``actgen-virtual-*`` folder is left behind, and no traceback (the child's included) is printed."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from hostile_helpers import CELL, RECIPE, ROOT
+
+pytestmark = pytest.mark.sim
+
+
+def test_sigterm_to_a_controller_run_cleans_up_and_exits_143(tmp_path):
+    run = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL), "--via-controller"], cwd=ROOT,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={**os.environ, "TMPDIR": str(tmp_path)})
+    deadline = time.monotonic() + 60
+    while not any(tmp_path.glob("actgen-virtual-*")) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(3.0)  # the cell process is up and the recipe is running
+    run.send_signal(signal.SIGTERM)
+    try:
+        _, err = run.communicate(timeout=40)
+    except subprocess.TimeoutExpired:
+        run.kill()
+        raise AssertionError("the run did not stop within 40 s of SIGTERM")
+    if run.returncode == 0:
+        pytest.fail("the run finished before SIGTERM arrived")
+    assert run.returncode == 143 and "terminated" in err, (run.returncode, err[-2000:])
+    assert "Traceback" not in err and "BrokenPipeError" not in err, err[-3000:]
+    assert not list(tmp_path.glob("actgen-virtual-*"))
