@@ -20,6 +20,8 @@ from actgen.model.types import ValueType, parse_type, value_matches
 from actgen.model.wellformed import check_activity, check_guard_names
 from actgen.stdlib import standard_activity
 
+MAX_CALL_DEPTH = 100  # the paper's hierarchy is 3 deep; 3,000 levels overflowed the verifier's recursion
+
 # Sub-directories of a model tree that hold other documents (cells, recipes, CAD sessions).
 NON_MODEL_DIRS = frozenset({"cells", "recipes", "sessions", "cad"})
 
@@ -272,6 +274,7 @@ def check_call_cycles(library: Library) -> Iterator[Diagnostic]:
     for activity in library.activities.values():
         graph[activity.name] = [(n.behavior, n) for n in activity.calls() if n.behavior in library.activities]
     state: dict[str, int] = {}
+    depth: dict[str, int] = {}  # longest call chain below an activity, itself included
     reported: set[frozenset[str]] = set()
     for start in sorted(graph):
         if state.get(start):
@@ -297,5 +300,11 @@ def check_call_cycles(library: Library) -> Iterator[Diagnostic]:
                     break
             if not advanced:
                 state[name] = 2
+                depth[name] = 1 + max((depth.get(callee, 0) for callee, _ in graph[name] if state.get(callee) == 2), default=0)
                 path.pop()
                 stack.pop()
+    deepest = max(depth, key=lambda n: (depth[n], n), default=None)
+    if deepest is not None and depth[deepest] > MAX_CALL_DEPTH:
+        activity = library.activities[deepest]
+        yield Diagnostic("call-depth", f"call hierarchy {depth[deepest]} levels deep below {deepest!r}; at most {MAX_CALL_DEPTH} "
+                         "(simulation, verification and the generated controllers nest once per level)", activity.loc, deepest)

@@ -37,3 +37,21 @@ def test_a_damaged_previous_skill_table_is_bad_input_and_nothing_is_written(tmp_
     done = cli("generate", MODELS, "--target", "krl", "--out", out)
     assert_bad_input(done, "skill table")
     assert sorted(p.name for p in out.iterdir()) == ["skill_table.json"]
+
+
+def _chain(length: int) -> str:
+    rows = ["activities:"]
+    for i in range(length):
+        node = f"kind: call, lane: pc, behavior: a{i + 1}" if i < length - 1 else "kind: action, lane: pc, op: noop"
+        rows.append(f"  - activity: a{i}\n    layer: skill\n    lanes: [pc]\n    nodes:\n      - {{id: s, kind: initial, lane: pc}}\n"
+                    f"      - {{id: c, {node}}}\n      - {{id: e, kind: final, lane: pc}}\n    edges:\n      - {{from: s, to: c}}\n"
+                    "      - {from: c, to: e}")
+    return "\n".join(rows) + "\n"
+
+
+def test_a_3000_deep_call_chain_is_refused_with_its_line_by_validate_and_verify(tmp_path):
+    (tmp_path / "chain.yaml").write_text(_chain(3000))
+    for command in (["validate", tmp_path], ["verify", tmp_path, "--activity", "a0"]):
+        assert_bad_input(cli(*command, seconds=120), "chain.yaml:2", "call hierarchy 3000 levels deep")
+    (tmp_path / "chain.yaml").write_text(_chain(50))
+    assert cli("validate", tmp_path).returncode == 0
