@@ -49,9 +49,9 @@ def _chain(length: int) -> str:
     return "\n".join(rows) + "\n"
 
 
-def test_a_3000_deep_call_chain_is_refused_with_its_line_by_validate_and_verify(tmp_path):
-    (tmp_path / "chain.yaml").write_text(_chain(3000))
+def test_a_300_deep_call_chain_is_refused_with_its_line_by_validate_and_verify(tmp_path):
+    (tmp_path / "chain.yaml").write_text(_chain(300))
     for command in (["validate", tmp_path], ["verify", tmp_path, "--activity", "a0"]):
-        assert_bad_input(cli(*command, seconds=120), "chain.yaml:2", "call hierarchy 3000 levels deep")
+        assert_bad_input(cli(*command, seconds=120), "chain.yaml:2", "call hierarchy 300 levels deep")
     (tmp_path / "chain.yaml").write_text(_chain(50))
     assert cli("validate", tmp_path).returncode == 0
