@@ -106,7 +106,7 @@ NUMBER_FIELDS = ["grip_distance: 0.004", "cup_radius: 0.012", "length: 0.045", "
                  "max_joint_speed: 1.5", "ptp_speed: 1.0", "tcp_speed: 0.5", "dwell_s: 60", "timeout_s: 60"]
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=60, deadline=5000, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(field=st.sampled_from(NUMBER_FIELDS),
        value=st.one_of(st.sampled_from([".nan", ".inf", "-.inf", "1e400", "-1e400", "1e308", "-1", "0", "1e-300"]),
                        st.floats(allow_nan=False, allow_infinity=False).map(repr)))

@@ -20,7 +20,7 @@ from actgen.sim.jsonlines import LineError, parse_object
 from corpus import CORPUS, MOTION
 from hostile_helpers import MODELS, assert_bad_input, cli
 
-FAST = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FAST = settings(max_examples=150, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
 
 
 @pytest.mark.parametrize("name", sorted(CORPUS))
@@ -92,7 +92,7 @@ def test_the_step_prescan_refuses_or_passes_any_bytes_without_crashing(tmp_path_
 _MUTATIONS = st.sampled_from([".nan", ".inf", "-1", "1e400", "9" * 401, "[]", "{}", "null", "'$nope'", "!!str 1", "*x", "&a 1"])
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=80, deadline=5000)
 @given(st.integers(0, MOTION.count(":") - 1), _MUTATIONS)
 def test_a_mutated_model_file_gives_diagnostics_never_an_exception(position, replacement):
     """Replace the value after one of the file's colons; the loader reports, it never raises."""

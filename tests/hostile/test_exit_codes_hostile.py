@@ -55,3 +55,17 @@ def test_a_300_deep_call_chain_is_refused_with_its_line_by_validate_and_verify(t
         assert_bad_input(cli(*command, seconds=120), "chain.yaml:2", "call hierarchy 300 levels deep")
     (tmp_path / "chain.yaml").write_text(_chain(50))
     assert cli("validate", tmp_path).returncode == 0
+
+
+def test_a_diagram_of_an_activity_with_too_many_nodes_is_refused_at_once(tmp_path):
+    count = 2100
+    nodes = "\n".join(f"      - {{id: n{i}, kind: action, lane: pc, op: noop}}" for i in range(count))
+    edges = "\n".join(f"      - {{from: n{i}, to: n{i + 1}}}" for i in range(count - 1))
+    (tmp_path / "big.yaml").write_text(
+        "activities:\n  - activity: big\n    layer: skill\n    lanes: [pc]\n    nodes:\n      - {id: s, kind: initial, lane: pc}\n"
+        f"{nodes}\n      - {{id: e, kind: final, lane: pc}}\n    edges:\n      - {{from: s, to: n0}}\n{edges}\n"
+        f"      - {{from: n{count - 1}, to: e}}\n")
+    out = tmp_path / "big.svg"
+    done = cli("diagram", tmp_path, "--activity", "big", "--out", out, seconds=60)
+    assert_bad_input(done, "big.yaml:2", "2102 nodes", "at most 2000")
+    assert not out.exists()

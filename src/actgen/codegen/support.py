@@ -30,6 +30,9 @@ from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, robot_token, token_gro
 from actgen.loaders.limited import read_limited_text
 
 
+SEND_TIMEOUT_S = 10.0
+
+
 class RunError(RuntimeError):
     """The run cannot go on: the robot refused or vanished, a device failed, bad recipe."""
 
@@ -143,6 +146,7 @@ class RobotLink:
             self.seq = p.next_seq(self.seq)
             seq = self.seq
             try:
+                self.conn.settimeout(SEND_TIMEOUT_S)  # a robot that stops reading cannot block the PC
                 self.conn.sendall(p.encode(p.command(seq, skill_id, values), self.encoding))
             except OSError as exc:
                 self.close()

@@ -19,7 +19,10 @@ from matplotlib.patches import Circle, FancyArrowPatch, FancyBboxPatch, Polygon,
 
 from actgen.diagrams.layout import HEADER, MARGIN, Layout, Place, layout
 from actgen.diagrams.output import new_figure, save_figure
+from actgen.errors import InputError
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
+
+MAX_DIAGRAM_NODES = 2000
 
 BOX_W, BOX_H = 2.1, 0.62
 PARAM_W, PARAM_H = 1.5, 0.34
@@ -209,6 +212,9 @@ def _edge_labels(painter: _Painter, edge: Edge, points: list[tuple[float, float]
 
 
 def draw_activity(activity: Activity) -> Figure:
+    if len(activity.nodes) > MAX_DIAGRAM_NODES:  # 110,000 nodes took over 240 s and gave an unreadable picture
+        raise InputError(f"{activity.loc}: activity {activity.name!r} has {len(activity.nodes)} nodes; a diagram draws at most "
+                         f"{MAX_DIAGRAM_NODES} (split it into called activities and draw those)")
     plan = layout(activity)
     figure = new_figure(plan.width, plan.height)
     axes = figure.add_axes((0, 0, 1, 1))

@@ -22,6 +22,7 @@ from actgen.codegen.wire import LinkClosed, LinkTimeout, MessageReader
 from actgen.linktoken import NO_TOKEN
 from actgen.semantics.devices import DeviceError
 
+SEND_TIMEOUT_S = 10.0
 CaseRunner = Callable[[str, Mapping[str, Any]], Mapping[str, Any]]
 """Run one activity by name with its parameters; return its outputs; raise DeviceError."""
 
@@ -132,6 +133,7 @@ class VirtualController:
 
     def _send(self, connection: socket.socket, message: p.Message) -> None:
         try:
+            connection.settimeout(SEND_TIMEOUT_S)  # a PC that stops reading cannot block the robot
             connection.sendall(p.encode(message, self.encoding))
         except OSError as exc:
             raise RobotSideError("reply-failed", f"cannot send to the PC: {exc}") from None
