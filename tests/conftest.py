@@ -11,6 +11,13 @@ from actgen.library import Library
 SHIPPED_MODELS = Path(__file__).resolve().parents[1] / "activity_models"
 
 
+@pytest.fixture(autouse=True)
+def _no_link_tokens_from_the_developers_environment(monkeypatch):
+    """ACTGEN_ROBOT_TOKEN / ACTGEN_CELL_TOKEN in a developer's shell would change generated code."""
+    monkeypatch.delenv("ACTGEN_ROBOT_TOKEN", raising=False)
+    monkeypatch.delenv("ACTGEN_CELL_TOKEN", raising=False)
+
+
 @pytest.fixture(scope="session")
 def shipped_library() -> Library:
     """The shipped library, checked clean (tests must not change it: models are immutable)."""

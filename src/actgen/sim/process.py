@@ -14,6 +14,7 @@ import argparse
 import contextlib
 import json
 import os
+import signal
 import socket
 import sys
 import threading
@@ -81,6 +82,8 @@ def cell_process_main(parser: argparse.ArgumentParser, serve: Callable[[argparse
     parser.add_argument("--seed", type=int, default=None)
     parser.add_argument("--record-dir", default=None, help="the run's record folder: the only place the cell service writes")
     args = parser.parse_args(argv)
+    # SIGTERM (the PC side stopping an interrupted run) unwinds like an exit: temp folders go
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(143))
     try:
         return serve(args)
     except ActgenError as exc:

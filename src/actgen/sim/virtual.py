@@ -133,11 +133,17 @@ def drive_cell_process(recipe: Recipe, library: Library, module: ModuleType, lin
     token = secrets.token_hex(16)  # the cell service's token, known to this process and the child only
     if record:
         command = [*command, "--record-dir", str(Path(record).resolve())]
-    cell = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env={**os.environ, CELL_TOKEN_ENV: token})
+    # its own session: a Ctrl-C at the terminal reaches this process only, which then stops the
+    # cell process through its service (no traceback from a child interrupted mid-import)
+    cell = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env={**os.environ, CELL_TOKEN_ENV: token}, start_new_session=True)
+    finished = False
     try:
         report = _drive(recipe, library, module, link, cell, record, token)
+        finished = True
     finally:
         link.close()
+        if not finished:  # interrupted or failed before the service said goodbye: stop it now
+            cell.terminate()
         sessions = _finish(cell)
     report["robot_sessions"] = sessions
     return report
