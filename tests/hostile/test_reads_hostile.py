@@ -132,3 +132,27 @@ def test_a_cell_service_mesh_or_cell_reference_to_a_fifo_is_refused(hostile, tmp
     cell.write_text(CELL.read_text().replace("urdf: kuka_iiwa/model.urdf", f"urdf: {hostile['yaml']['fifo']}"))
     done = actgen("run", RECIPE, "--cell", cell, timeout=60)  # pybullet in its own process
     assert_bad_input(done, "cannot read robot URDF")
+
+
+@pytest.mark.parametrize("kind", ["fifo", "zero", "sparse"])
+def test_a_session_whose_cell_or_mesh_is_a_fifo_device_or_huge_file_is_refused(hostile, tmp_path, kind):
+    session = (MODELS / "sessions" / "assembly.yaml").read_text()
+    bad_cell = tmp_path / "cell_session.yaml"
+    bad_cell.write_text(session.replace("cell: ../cells/iiwa_cell.yaml", f"cell: {hostile['yaml'][kind]}"))
+    assert_bad_input(cli("recipe", "make", bad_cell, "--out", tmp_path / "r1.json"), str(hostile["yaml"][kind]))
+    mesh = hostile["yaml"][kind].with_suffix(".obj")
+    mesh.symlink_to(hostile["yaml"][kind])
+    bad_mesh = tmp_path / "mesh_session.yaml"
+    text = session.replace("cell: ../cells/iiwa_cell.yaml", f"cell: {CELL}")
+    at = text.index("  block:")
+    bad_mesh.write_text(text[:at] + f"  block:\n    mesh: {mesh}\n" + _after_vertices(text[at:]))
+    done = cli("recipe", "make", bad_mesh, "--out", tmp_path / "r2.json")
+    assert_bad_input(done, str(mesh))
+    assert not (tmp_path / "r1.json").exists() and not (tmp_path / "r2.json").exists()
+
+
+def _after_vertices(block: str) -> str:
+    """The session text after the inline ``block`` part (its geometry replaced by a mesh)."""
+    lines = block.splitlines(keepends=True)[1:]
+    rest = [i for i, line in enumerate(lines) if line.strip() and not line.startswith("    ")]
+    return "".join(lines[rest[0]:]) if rest else ""
