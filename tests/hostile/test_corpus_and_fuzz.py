@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from actgen.cad.prescan import prescan_step
 from actgen.codegen import protocol as p
-from actgen.errors import InputError, ModelError
+from actgen.errors import InputError
 from actgen.linktoken import TokenError, token_groups
 from actgen.loaders import LOADERS
 from actgen.sim.jsonlines import LineError, parse_object
