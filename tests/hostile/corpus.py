@@ -43,6 +43,17 @@ CORPUS: dict[str, tuple[str, bytes, list[str], list[str]]] = {
     "duration inf": ("inf.yaml", _duration(".inf"), MODEL, ["inf.yaml:13", "duration inf"]),
     "duration 1e400": ("e400.yaml", _duration("1e400"), MODEL, ["e400.yaml:13", "1e400"]),
     "duration 401 digits": ("digits.yaml", _duration("9" * 401), MODEL, ["digits.yaml:13", "not a number of seconds"]),
+    "nan literal pose": ("pose.yaml", MOTION.encode() + b"""  - activity: far_move
+    layer: skill
+    lanes: [robot]
+    nodes:
+      - {id: start, kind: initial, lane: robot}
+      - {id: go, kind: call, lane: robot, behavior: move_ptp, args: {target: {position: [.nan, 0, 0.3]}}}
+      - {id: end, kind: final, lane: robot}
+    edges:
+      - {from: start, to: go}
+      - {from: go, to: end}
+""", MODEL, [f"pose.yaml:{MOTION.count(chr(10)) + 6}", "expects Pose"]),
     "xmi entity bomb": ("bomb.xmi", ENTITY_BOMB.encode(), MODEL, ["bomb.xmi"]),
     "xmi external entity": ("xxe.xmi", XXE.encode(), MODEL, ["xxe.xmi"]),
     "xmi deep nesting": ("deep.xmi", (b'<xmi:XMI xmlns:xmi="http://www.omg.org/spec/XMI/20131001">' + b"<a>" * 50_000
