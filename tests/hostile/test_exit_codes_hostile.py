@@ -69,3 +69,9 @@ def test_a_diagram_of_an_activity_with_too_many_nodes_is_refused_at_once(tmp_pat
     done = cli("diagram", tmp_path, "--activity", "big", "--out", out, seconds=60)
     assert_bad_input(done, "big.yaml:2", "2102 nodes", "at most 2000")
     assert not out.exists()
+
+
+def test_an_input_written_1e300_is_the_number_and_1e400_is_refused():
+    done = cli("simulate", MODELS, "--activity", "dwell", "--input", "seconds=1e5", "--json")
+    assert done.returncode == 0 and json.loads(done.stdout)["makespan"] == 1e5
+    assert_bad_input(cli("simulate", MODELS, "--activity", "dwell", "--input", "seconds=1e400"), "not a finite number")

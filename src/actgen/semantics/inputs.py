@@ -7,6 +7,7 @@ name or a value of the wrong type is an ``InputError`` that names the parameter 
 from __future__ import annotations
 
 import math
+import re
 from typing import Any, Mapping
 
 
@@ -17,6 +18,9 @@ from actgen.model.elements import Activity, Parameter
 from actgen.model.types import ValueType, parse_type, value_matches
 
 IDENTITY_QUATERNION = [1.0, 0.0, 0.0, 0.0]
+
+
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
 
 def _describe(value: Any) -> str:
@@ -72,6 +76,8 @@ def parse_assignment(activity: Activity, text: str) -> tuple[str, Any]:
         value = plain(load_tree(f"--input {name}", raw)) if raw.strip() else None
     except YamlTreeError:
         raise InputError(f"--input {name}: cannot read {raw[:60]!r} as a value (parameter {name!r} expects {expected.value})") from None
+    if expected is ValueType.FLOAT and isinstance(value, str) and _NUMBER.fullmatch(value.strip()):
+        value = float(value)  # YAML 1.1 reads "1e300" (no dot) as text; it is the number it spells
     if isinstance(value, float) and not math.isfinite(value):
         raise InputError(f"--input {name}: {raw!r} is not a finite number")
     return name, check_value(activity, param, value)
