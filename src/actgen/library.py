@@ -22,6 +22,8 @@ from actgen.model.wellformed import check_activity, check_guard_names
 from actgen.stdlib import standard_activity
 from actgen.suggest import did_you_mean
 
+MAX_CALL_DEPTH = 100  # the paper's hierarchy is 3 deep; 3,000 levels overflowed the verifier's recursion
+
 # Sub-directories of a model tree that hold other documents (cells, recipes, CAD sessions).
 NON_MODEL_DIRS = frozenset({"cells", "recipes", "sessions", "cad"})
 
@@ -106,8 +108,12 @@ class Library:
                 if not path.exists():
                     library.diagnostics.append(Diagnostic("not-found", "no such file or directory", SourceLocation(str(path))))
                     continue
-                files = model_files(path)
-                if not files:  # else a mistyped or empty folder validates as "no problems found"
+                unreadable: list[OSError] = []
+                files = model_files(path, unreadable)
+                for problem in unreadable:  # a permission error is an error, not "no model files"
+                    library.diagnostics.append(Diagnostic("unreadable", f"cannot read directory: {problem.strerror}",
+                                                          SourceLocation(str(problem.filename or path))))
+                if not files and not unreadable:  # else a mistyped or empty folder validates as "no problems found"
                     library.diagnostics.append(Diagnostic("no-models", f"no model files ({', '.join(sorted(LOADERS))}) in this directory",
                                                           SourceLocation(str(path)), severity=Severity.WARNING))
                 for file in files:
@@ -164,12 +170,14 @@ class Library:
                 self.activities[name] = activity
 
 
-def model_files(path: Path) -> list[Path]:
-    """Model files under ``path`` in a stable order; a file given by name is always taken."""
-    if path.is_file():
+def model_files(path: Path, unreadable: list[OSError] | None = None) -> list[Path]:
+    """Model files under ``path`` in a stable order; anything given by name that is not a
+    directory is taken (its reader refuses FIFOs and devices); directories that cannot be listed
+    go to ``unreadable``."""
+    if not path.is_dir():
         return [path]
     found: list[Path] = []
-    for root, dirs, files in os.walk(path):
+    for root, dirs, files in os.walk(path, onerror=unreadable.append if unreadable is not None else None):
         dirs[:] = sorted(d for d in dirs if d not in NON_MODEL_DIRS and not d.startswith("."))
         for name in sorted(files):
             if Path(name).suffix.lower() in LOADERS:
@@ -316,6 +324,7 @@ def check_call_cycles(library: Library) -> Iterator[Diagnostic]:
     for activity in library.activities.values():
         graph[activity.name] = [(n.behavior, n) for n in activity.calls() if n.behavior in library.activities]
     state: dict[str, int] = {}
+    depth: dict[str, int] = {}  # longest call chain below an activity, itself included
     reported: set[frozenset[str]] = set()
     for start in sorted(graph):
         if state.get(start):
@@ -341,5 +350,11 @@ def check_call_cycles(library: Library) -> Iterator[Diagnostic]:
                     break
             if not advanced:
                 state[name] = 2
+                depth[name] = 1 + max((depth.get(callee, 0) for callee, _ in graph[name] if state.get(callee) == 2), default=0)
                 path.pop()
                 stack.pop()
+    deepest = max(depth, key=lambda n: (depth[n], n), default=None)
+    if deepest is not None and depth[deepest] > MAX_CALL_DEPTH:
+        activity = library.activities[deepest]
+        yield Diagnostic("call-depth", f"call hierarchy {depth[deepest]} levels deep below {deepest!r}; at most {MAX_CALL_DEPTH} "
+                         "(simulation, verification and the generated controllers nest once per level)", activity.loc, deepest)

@@ -239,12 +239,14 @@ def test_cli_prints_the_witness_and_simulate_reproduces_it():
 
 
 def test_validate_warns_when_guards_do_not_cover_the_domain():
-    done = _cli("validate", str(HERE / "data" / "no_branch.yaml"), str(GUARDS / "force_check.yaml"), str(GUARDS / "same_value.yaml"))
+    done = _cli("validate", str(HERE / "data" / "no_branch.yaml"), str(GUARDS / "force_check.yaml"))
     assert done.returncode == 0
     assert "no_branch.yaml:9: warning: element \"dec\": decision dec: no guard holds for x = 0" in done.stdout
     assert "element \"judge\": decision judge: no guard holds for force = 20" in done.stdout
-    assert "same_value" not in done.stdout  # guards with else cover everything
-    assert "2 warning(s)" in done.stdout
+    covered = _cli("validate", str(GUARDS / "same_value.yaml"))  # guards with else cover everything
+    assert "no guard holds" not in covered.stdout
+    assert "unknown device operation 'read_force'" in done.stdout  # a PC-lane op the catalogue lacks: a warning
+    assert "3 warning(s)" in done.stdout
 
 
 def test_range_must_be_two_ordered_numbers(tmp_path):

@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
+import secrets
+import select
 import subprocess
 import sys
 import tempfile
@@ -31,6 +34,7 @@ from actgen.library import Library
 from actgen.recipe.model import Recipe
 from actgen.runtime.interpreter import SUCCESS_OUTPUTS, resolve_parameters
 from actgen.runtime.outcome import conclude, judge_parts
+from actgen.linktoken import CELL_TOKEN_ENV
 from actgen.semantics.devices import DeviceError
 from actgen.sim.localisation import check_localised_parts
 from actgen.recipe.source import write_json_atomic
@@ -109,7 +113,8 @@ def run_via_controller(
     with tempfile.TemporaryDirectory(prefix="actgen-virtual-") as scratch:
         folder, note = prepare_code(library, cell_path, generated, Path(scratch))
         module = load_controller(folder)
-        link = support.RobotLink(support.RobotConfig("127.0.0.1", 0, module.ROBOT.language), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
+        token = config_from_cell(load_cell(cell_path)).token  # what the virtual controller sends for this cell
+        link = support.RobotLink(support.RobotConfig("127.0.0.1", 0, module.ROBOT.language, token), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
         command = cell_process_command("actgen.sim.process", cell_path, library_paths, seed, "--pc", f"127.0.0.1:{link.port}",
                                        "--skill-table", str(folder / "skill_table.json"), "--language", module.ROBOT.language)
         command += [arg for part in faults.get("take_away", ()) for arg in ("--take-away", part)]
@@ -140,11 +145,21 @@ def drive_cell_process(recipe: Recipe, library: Library, module: ModuleType, lin
     if cell_file is not None:
         check_localised_parts(cell_file, recipe.skills)  # refused before the cell process starts
     judge = _judge(recipe, library, cell_file)
-    cell_process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
+    token = secrets.token_hex(16)  # the cell service's token, known to this process and the child only
+    if record:
+        command = [*command, "--record-dir", str(Path(record).resolve())]
+    # its own session: a Ctrl-C at the terminal reaches this process only, which then stops the
+    # cell process through its service (no traceback from a child interrupted mid-import)
+    cell_process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env={**os.environ, CELL_TOKEN_ENV: token},
+                                    start_new_session=True)
+    finished = False
     try:
-        report = _drive(recipe, library, module, link, cell_process, record, judge, on_skill)
+        report = _drive(recipe, library, module, link, cell_process, record, token, judge, on_skill)
+        finished = True
     finally:
         link.close()
+        if not finished:  # interrupted or failed before the service said goodbye: stop it now
+            cell_process.terminate()
         sessions = _finish(cell_process)
     report["robot_sessions"] = sessions
     return report
@@ -163,7 +178,11 @@ def run_on_robot(recipe: Recipe, library: Library, address: str, generated: str 
     with tempfile.TemporaryDirectory(prefix="actgen-robot-") as scratch:
         folder, note = prepare_code(library, cell_path, generated, Path(scratch))
         module = load_controller(folder)
-        link = support.RobotLink(support.RobotConfig(host, port, module.ROBOT.language), module.SKILL_TABLE, module.LIBRARY_HASH).listen()
+        try:
+            link = support.RobotLink(support.RobotConfig(host, port, module.ROBOT.language, config_from_cell(cell).token), module.SKILL_TABLE,
+                                     module.LIBRARY_HASH).listen()
+        except support.RunError as exc:  # a port in use, a host that does not resolve or is not ours
+            raise InputError(f"--cell {address}: {exc}") from None
         if notify is not None:
             notify(f"listening on {host}:{link.port} for the robot controller ({module.ROBOT.language}); "
                    f"waiting up to {accept_timeout:g} s for it to connect")
@@ -195,16 +214,28 @@ def _address(text: str, what: str) -> tuple[str, int]:
 
 
 def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, cell: subprocess.Popen, record: str | None,
-           judge: Judge, on_skill: SkillCallback | None) -> dict:
+           token: str, judge: Judge, on_skill: SkillCallback | None) -> dict:
     """Wait for the cell process's ready line, then run the recipe with its cell service as the camera."""
-    ready = json.loads(cell.stdout.readline() or '{"ready": false, "error": "the cell process ended before it was ready"}')
+    ready = _ready_line(cell)
     if not ready.get("ready"):
         raise InputError(f"cell process: {ready.get('error', 'not ready')}")
-    client = CellClient("127.0.0.1", ready["service_port"])
+    client = CellClient("127.0.0.1", ready["service_port"], token=token)
     try:
         return _drive_with(recipe, library, module, link, client, record, CONNECT_TIMEOUT_S, judge, on_skill)
     finally:
         client.close()
+
+
+def _ready_line(cell: subprocess.Popen) -> dict[str, Any]:
+    """The cell process's first line, waited for at most READY_TIMEOUT_S (a hung child fails the run)."""
+    readable, _, _ = select.select([cell.stdout], [], [], READY_TIMEOUT_S)
+    if not readable:
+        raise DeviceError(f"the cell process printed no ready line within {READY_TIMEOUT_S:g} s")
+    try:
+        ready = json.loads(cell.stdout.readline() or '{"ready": false, "error": "the cell process ended before it was ready"}')
+    except ValueError:
+        ready = {"ready": False, "error": "the cell process's first line is not its ready line"}
+    return ready if isinstance(ready, dict) else {"ready": False, "error": "bad ready line"}
 
 
 def _drive_with(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, client: CellClient | None,
