@@ -37,7 +37,7 @@ MODULE actgen_selector
     ConfJ \Off;
     ConfL \Off;
     WHILE TRUE DO
-      Connect;
+      ConnectPc;
       WHILE serving DO
         ReadCommand;
         IF rd = 0 THEN
@@ -53,7 +53,7 @@ MODULE actgen_selector
     ENDWHILE
   ENDPROC
 
-  PROC Connect()
+  PROC ConnectPc()
     ! connect to the PC, retry every 1.0 s without moving, then say HELLO
     serving := FALSE;
     WHILE NOT serving DO
@@ -130,8 +130,8 @@ MODULE actgen_selector
 
   FUNC bool SplitFrame(string s, num count)
     ! fields "v1;v2;..." before the space padding and the newline of an 80-byte frame
-    VAR num pos := 1;
-    VAR num stop := 0;
+    VAR num p_from := 1;
+    VAR num p_end := 0;
     VAR num len := 0;
     VAR num i := 0;
     IF StrLen(s) <> 80 THEN
@@ -148,19 +148,19 @@ MODULE actgen_selector
       ENDIF
     ENDFOR
     FOR i FROM 1 TO count DO
-      stop := StrFind(s, pos, ";");
-      IF stop > len THEN
-        stop := len + 1;
+      p_end := StrFind(s, p_from, ";");
+      IF p_end > len THEN
+        p_end := len + 1;
       ENDIF
-      IF stop <= pos THEN
+      IF p_end <= p_from THEN
         RETURN FALSE;
       ENDIF
-      IF NOT StrToVal(StrPart(s, pos, stop - pos), fld{i}) THEN
+      IF NOT StrToVal(StrPart(s, p_from, p_end - p_from), fld{i}) THEN
         RETURN FALSE;
       ENDIF
-      pos := stop + 1;
+      p_from := p_end + 1;
     ENDFOR
-    RETURN pos = len + 2;
+    RETURN p_from = len + 2;
   ENDFUNC
 
   PROC Dispatch()

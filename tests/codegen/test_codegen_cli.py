@@ -111,7 +111,7 @@ def test_program_name_that_shadows_a_template_name_is_refused(tmp_path, capsys):
     cell = tmp_path / "cell.yaml"
     cell.write_text("cell: c\ndeployment:\n  robot: {controller: rapid, host: 10.0.0.2, port: 6000, program: SendReply}\n")
     assert main(["generate", str(MODELS), "--target", "rapid", "--out", str(tmp_path / "out"), "--cell", str(cell)]) == 2
-    assert "reserved word in RAPID" in capsys.readouterr().err
+    assert "reserved word or predefined name in RAPID" in capsys.readouterr().err
 
 
 def test_loop_with_two_ways_back_is_refused(tmp_path, capsys):

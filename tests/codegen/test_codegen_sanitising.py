@@ -116,9 +116,9 @@ def test_identifier_over_the_krl_limit_is_an_error_naming_the_node(shipped):
 
 
 def test_reserved_program_name_and_hostile_host_are_refused(shipped, tmp_path):
-    with pytest.raises(CodegenError, match="reserved word in KRL"):
+    with pytest.raises(CodegenError, match="reserved word or predefined name in KRL"):
         generate(shipped, ["krl"], GenerateConfig(program="ENDSWITCH"))
-    with pytest.raises(CodegenError, match="reserved word in RAPID"):
+    with pytest.raises(CodegenError, match="reserved word or predefined name in RAPID"):
         generate(shipped, ["rapid"], GenerateConfig(program="endmodule"))
 
     cell = tmp_path / "cell.yaml"

@@ -50,7 +50,7 @@ def test_krl_type_error_stops_the_program_before_the_next_motion(tmp_path):
 
 def test_krl_operator_priority_is_the_controllers_comparisons_bind_last(tmp_path):
     # KSS evaluates AND before ==, so "i > 0 AND i < 5" is "i > (0 AND i) < 5": a type error
-    path = _write(tmp_path, "prio.src", "DEF prio()\n  DECL INT i\n  i = 2\n  IF i > 0 AND i < 5 THEN\n    i = 3\n  ENDIF\nEND\n")
+    path = _write(tmp_path, "precedence.src", "DEF precedence()\n  DECL INT i\n  i = 2\n  IF i > 0 AND i < 5 THEN\n    i = 3\n  ENDIF\nEND\n")
     run, _ = _run(path)
     assert run.error is not None and run.error.line == 4 and run.error.code == "type"
     fixed = _write(tmp_path, "prio2.src", "DEF prio2()\n  DECL INT i\n  i = 2\n  IF (i > 0) AND (i < 5) THEN\n    i = 3\n  ENDIF\nEND\n")

@@ -1,7 +1,7 @@
 """Checks a controller makes before it selects a program: every problem is reported, none runs.
 
 Unknown instructions and functions, undeclared variables (KRL, RAPID), identifiers longer than
-the language allows, declarations after the first instruction (KRL), statements the interpreter
+the language allows or spelled like one of its reserved words (case-insensitively in KRL and RAPID), declarations after the first instruction (KRL), statements the interpreter
 does not support. All are collected with their lines and raised as one ``ProgramRefused``.
 """
 
@@ -59,6 +59,9 @@ def check(program: A.Program, dialect: Dialect, system_names: set[str], decl_fir
 
 
 def _identifier(name: str, dialect: Dialect, file: str, line: int | None, problem) -> None:
+    if dialect.fold(name) in dialect.reserved:
+        problem(f"{name!r} is a reserved word of {dialect.name.upper() if dialect.name != 'urscript' else 'URScript'}; "
+                "it cannot name a routine, parameter or variable", file, line, "reserved-word")
     limit = dialect.max_identifier
     if limit is not None and len(name) > limit:
         problem(f"identifier {name!r} has {len(name)} characters; at most {limit} are allowed", file, line, "identifier-length")
@@ -80,6 +83,8 @@ def _check_routine(program: A.Program, routine: A.Routine, dialect: Dialect, glo
     fold = dialect.fold
     file = routine.file or program.file
     params = {fold(p.name) for p in routine.params}
+    for param in routine.params:
+        _identifier(param.name, dialect, file, getattr(param, "line", None) or routine.line, problem)
     local = set(params)
     declared: set[str] = set()
     seen_statement = False

@@ -38,6 +38,7 @@ class Dialect:
     idle: Callable[["Interpreter", A.Wait], None] | None = None  # one poll step of WAIT FOR
     for_declares: bool = False  # RAPID: FOR declares its counter
     unsupported: frozenset[str] = frozenset()  # calls the parser reads but the interpreter does not run
+    reserved: frozenset[str] = frozenset()  # folded keywords no routine, parameter or variable may be named
 
 
 class _ExitLoop(Exception):

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from actgen.geometry import Pose
+from actgen.codegen.reserved import words
 from actgen.robotcode import ast as A
 from actgen.robotcode.core import CallContext, Dialect, Interpreter
 from actgen.robotcode.device import ControllerRobot, RobotBridge
@@ -185,6 +186,7 @@ class KrlRuntime(ControllerRobot):
             name="krl", fold=fold, types=TYPES, binary=BINARY, unary=UNARY, builtins=builtins,
             constants={}, index_base=1, declarations_required=True, loop_guard=None,
             max_identifier=MAX_IDENTIFIER, idle=self._idle,
+            reserved=frozenset(fold(w) for w in words("krl").reserved),
         )
 
     # ---- clock and waiting -----------------------------------------------------------------

@@ -16,6 +16,7 @@ from typing import Any
 
 from actgen.cell import IoSpec
 from actgen.geometry import Pose
+from actgen.codegen.reserved import words
 from actgen.robotcode.core import CallContext, Dialect, Interpreter
 from actgen.robotcode.device import ControllerRobot, RobotBridge
 from actgen.robotcode.errors import ProgramFault
@@ -124,6 +125,7 @@ class RapidRuntime(ControllerRobot):
             unary=UNARY, builtins=builtins,
             constants={fold(k): v for k, v in constants.items()}, index_base=1, declarations_required=True,
             max_identifier=32, for_declares=True,
+            reserved=frozenset(fold(w) for w in words("rapid").reserved),
         )
 
     # ---- helpers ------------------------------------------------------------------------------

@@ -14,6 +14,7 @@ import re
 from typing import Any
 
 from actgen.geometry import Pose
+from actgen.codegen.reserved import words
 from actgen.robotcode.core import CallContext, Dialect, Interpreter
 from actgen.robotcode.device import ControllerRobot, RobotBridge
 from actgen.robotcode.errors import ProgramFault
@@ -130,6 +131,7 @@ class UrRuntime(ControllerRobot):
             name="urscript", fold=fold, types=TYPES, binary=BINARY, unary=UNARY, builtins=builtins,
             constants={"pi": math.pi}, index_base=0, declarations_required=False, loop_guard=LOOP_GUARD,
             unsupported=frozenset({"run"}),
+            reserved=frozenset(fold(w) for w in words("urscript").reserved),
         )
 
     # ---- motion and I/O --------------------------------------------------------------------

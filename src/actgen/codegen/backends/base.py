@@ -102,7 +102,7 @@ class Names:
             )
         key = name.lower() if d.case_insensitive else name
         if key in {r.lower() if d.case_insensitive else r for r in d.reserved}:
-            raise codegen_error(f"identifier {name!r} (from {element!r}) is a reserved word in {d.name}", where, element)
+            raise codegen_error(f"identifier {name!r} (from {element!r}) is a reserved word or predefined name in {d.name}", where, element)
         if key in self.by_key:
             other, other_where = self.by_key[key]
             how = "case-insensitively " if d.case_insensitive else ""

@@ -9,16 +9,12 @@ from __future__ import annotations
 from typing import Any
 
 from actgen.codegen.backends.base import WORD_OPERATORS, Dialect, number, warn
+from actgen.codegen.reserved import words
 from actgen.codegen.backends.robot import RobotBackend
 from actgen.codegen.units import KRL_PRECISION_MM, float32_loss, to_krl
 
-RESERVED = frozenset(
-    """DEF END DEFFCT ENDFCT DEFDAT ENDDAT DECL INT REAL BOOL CHAR FRAME POS E6POS AXIS E6AXIS STRUC ENUM
-    SIGNAL CONST GLOBAL PUBLIC IF THEN ELSE ENDIF WHILE ENDWHILE LOOP ENDLOOP FOR TO STEP ENDFOR REPEAT
-    UNTIL SWITCH CASE DEFAULT ENDSWITCH EXIT GOTO HALT WAIT SEC PTP LIN CIRC PTP_REL LIN_REL IN OUT TRUE
-    FALSE AND OR NOT EXOR B_AND B_OR B_NOT B_EXOR RETURN INTERRUPT TRIGGER BRAKE RESUME CONTINUE IMPORT
-    IS ON OFF WHEN DO DELAY DISTANCE PATH PRIO C_PTP C_DIS C_VEL C_ORI EXT EXTFCT BAS ABS""".split()
-)
+# every keyword and predefined name of the language (codegen/reserved_words/krl.txt, sources named there)
+RESERVED = words("krl").reserved | words("krl").predefined
 
 DIALECT = Dialect(
     name="KRL",

@@ -10,19 +10,15 @@ from typing import Any, Callable
 
 from actgen.codegen import ir
 from actgen.codegen.backends.base import WORD_OPERATORS, Dialect, codegen_error, number
+from actgen.codegen.reserved import words
 from actgen.codegen.backends.robot import CaseView, RobotBackend
 from actgen.codegen.skilltable import SlotKind
 from actgen.codegen.units import to_rapid
 
 TOOL_MASS_KG = 0.5  # a nominal suction tool; the cell file gives no mass
 
-RESERVED = frozenset(
-    """MODULE ENDMODULE PROC ENDPROC FUNC ENDFUNC TRAP ENDTRAP RECORD ENDRECORD IF THEN ELSE ELSEIF ENDIF
-    WHILE DO ENDWHILE FOR FROM TO STEP ENDFOR TEST CASE DEFAULT ENDTEST RETURN RETRY TRYNEXT RAISE ERROR
-    UNDO BACKWARD VAR PERS CONST LOCAL TASK AND OR NOT XOR DIV MOD TRUE FALSE GOTO EXIT CONNECT WITH
-    INOUT ALIAS NOSTEPIN VIEWONLY READONLY SYSMODULE num bool string robtarget jointtarget speeddata
-    zonedata tooldata wobjdata socketdev signaldo signaldi main""".split()
-)
+# every keyword and predefined name of the language (codegen/reserved_words/rapid.txt, sources named there)
+RESERVED = words("rapid").reserved | words("rapid").predefined
 
 DIALECT = Dialect(
     name="RAPID",

@@ -5,13 +5,12 @@ from __future__ import annotations
 from typing import Any
 
 from actgen.codegen.backends.base import PY_OPERATORS, Dialect, number
+from actgen.codegen.reserved import words
 from actgen.codegen.backends.robot import RobotBackend
 from actgen.codegen.units import to_urscript
 
-RESERVED = frozenset(
-    """and or not xor if elif else end while for def return True False global local thread run kill
-    halt break continue pass sec p sync sleep movej movel textmsg popup socket_open socket_close norm floor""".split()
-)
+# every keyword and predefined name of the language (codegen/reserved_words/urscript.txt, sources named there)
+RESERVED = words("urscript").reserved | words("urscript").predefined
 
 DIALECT = Dialect(
     name="URScript",

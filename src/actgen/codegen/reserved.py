@@ -1,0 +1,58 @@
+"""The reserved words and predefined names of KRL, RAPID and URScript, from lists in the repository.
+
+``reserved_words/<language>.txt`` holds two sections, each with its sources named in the file's
+header: ``[reserved]`` (keywords a controller refuses as a name) and ``[predefined]`` (data types,
+instructions, functions and data the controller already defines, which a name would shadow). The
+code generator refuses both for every identifier it emits; the robot-code interpreters refuse the
+keywords, as the controllers do. Comparison is case-insensitive where the language is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+FOLDER = Path(__file__).resolve().parent / "reserved_words"
+CASE_INSENSITIVE = {"krl": True, "rapid": True, "urscript": False}
+
+
+@dataclass(frozen=True)
+class WordList:
+    language: str
+    reserved: frozenset[str]  # folded where the language is case-insensitive
+    predefined: frozenset[str]
+
+    def fold(self, name: str) -> str:
+        return name.upper() if CASE_INSENSITIVE[self.language] else name
+
+    def is_reserved(self, name: str) -> bool:
+        return self.fold(name) in self.reserved
+
+    def clash(self, name: str) -> str | None:
+        """``"reserved word"``, ``"predefined name"`` or None for an identifier."""
+        key = self.fold(name)
+        if key in self.reserved:
+            return "reserved word"
+        if key in self.predefined:
+            return "predefined name"
+        return None
+
+
+@lru_cache(maxsize=None)
+def words(language: str) -> WordList:
+    """The word list of ``krl``, ``rapid`` or ``urscript``."""
+    sections: dict[str, set[str]] = {"reserved": set(), "predefined": set()}
+    current = None
+    fold = str.upper if CASE_INSENSITIVE[language] else str
+    for raw in (FOLDER / f"{language}.txt").read_text(encoding="utf-8").splitlines():
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        if line.startswith("[") and line.endswith("]"):
+            current = line[1:-1]
+            continue
+        if current not in sections:
+            raise ValueError(f"{language}.txt: words outside a [reserved]/[predefined] section")
+        sections[current].update(fold(w) for w in line.split())
+    return WordList(language, frozenset(sections["reserved"]), frozenset(sections["predefined"] - sections["reserved"]))
