@@ -64,7 +64,12 @@ def test_krl_channel_xml_is_wellformed_and_matches_the_protocol(shipped_files):
     tags = [e.get("Tag") for e in root.iter("ELEMENT")]
     assert root.findtext("CONFIGURATION/EXTERNAL/TYPE") == "Server"
     assert root.findtext("CONFIGURATION/EXTERNAL/PORT") == "54600"
-    assert {"H/@T", "H/@S", "H/@C", "H/@N", "D/@V1", "D/@V5"} <= set(tags)
+    assert {"Frame/H/@T", "Frame/H/@S", "Frame/H/@C", "Frame/H/@N", "Frame/D/@V1", "Frame/D/@V5"} <= set(tags)
+    for section in ("RECEIVE", "SEND"):  # an EthernetKRL XML structure has exactly one root element
+        assert {e.get("Tag").split("/")[0] for e in root.iterfind(f"{section}/XML/ELEMENT")} == {"Frame"}
+    internal = root.find("CONFIGURATION/INTERNAL")
+    assert internal.find("MESSAGES").attrib == {"Display": "disabled", "Logging": "error"}
+    assert int(internal.find("TIMEOUT").get("Connect")) > 0
 
 
 def test_the_wheel_ships_templates_and_grammars(tmp_path):

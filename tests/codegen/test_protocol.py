@@ -26,8 +26,8 @@ def test_exact_bytes_of_each_encoding():
     message = p.command(17, 3, [412.5, 0, 300, 180, 0, 0, 0.5])
     assert p.encode(message, p.Encoding.ASCII) == b"(1,17,3,7)\n(412.5,0,300,180,0)\n(0,0.5,0,0,0)\n"
     assert p.encode(message, p.Encoding.XML) == (
-        b'<H T="1" S="17" C="3" N="7"/><D V1="412.5" V2="0" V3="300" V4="180" V5="0"/>'
-        b'<D V1="0" V2="0.5" V3="0" V4="0" V5="0"/>'
+        b'<Frame><H T="1" S="17" C="3" N="7"></H></Frame><Frame><D V1="412.5" V2="0" V3="300" V4="180" V5="0"></D></Frame>'
+        b'<Frame><D V1="0" V2="0.5" V3="0" V4="0" V5="0"></D></Frame>'
     )
     rapid = p.encode(message, p.Encoding.DELIMITED)
     assert len(rapid) == 3 * 80 and rapid[:80] == b"1;17;3;7".ljust(79) + b"\n"
@@ -73,9 +73,17 @@ def test_incremental_decoding_in_any_chunks(encoding, seq, code, values, cut):
         (p.Encoding.ASCII, b"(1,17,3,1)\n(1,2)\n"),
         (p.Encoding.ASCII, b"(1,17,3,999)\n"),
         (p.Encoding.ASCII, b"(1,1.5,3,0)\n"),
-        (p.Encoding.XML, b'<H T="1" S="1" C="3"/>'),
-        (p.Encoding.XML, b'<X T="1" S="1" C="3" N="0"/>'),
-        (p.Encoding.XML, b'<H T="1" S="1" C="3" N="1"/><H T="1" S="1" C="3" N="0"/>'),
+        (p.Encoding.XML, b'<Frame><H T="1" S="1" C="3"/></Frame>'),
+        (p.Encoding.XML, b'<Frame><X T="1" S="1" C="3" N="0"/></Frame>'),
+        (p.Encoding.XML, b'<Frame><H T="1" S="1" C="3" N="1"/></Frame><Frame><H T="1" S="1" C="3" N="0"/></Frame>'),
+        (p.Encoding.XML, b'<H T="1" S="1" C="3" N="0"/>'),  # no root: the channel maps Frame/H only
+        (p.Encoding.XML, b'<Frame><H T="1" S="1" C="3" N="0"/><D V1="1" V2="1" V3="1" V4="1" V5="1"/></Frame>'),
+        (p.Encoding.XML, b'<!DOCTYPE Frame [<!ENTITY n "0">]><Frame><H T="1" S="1" C="3" N="&n;"/></Frame>'),
+        (p.Encoding.XML, b'<Frame><H T="1" S="1" C="3" N="0"><!-- x --></H></Frame>'),
+        (p.Encoding.XML, b'<Frame><H T="1" S="1" C="3" N="0" X="1"/></Frame>'),
+        (p.Encoding.XML, b'<Frame><H T="1" S="1" C="3" N="0">text</H></Frame>'),
+        (p.Encoding.XML, b'<Frame>' + b' ' * 600),
+        (p.Encoding.XML, b'garbage<Frame><H T="1" S="1" C="3" N="0"/></Frame>'),
         (p.Encoding.DELIMITED, b"1;17;3;0".ljust(80)),
         (p.Encoding.DELIMITED, b"1;17;x;0".ljust(79) + b"\n"),
     ],
@@ -100,3 +108,26 @@ def test_truncated_message_is_not_complete():
 
 def test_sequence_numbers_wrap_to_one():
     assert p.next_seq(5) == 6 and p.next_seq(p.MAX_SEQ) == 1 and p.next_seq(0) == 1
+
+
+@pytest.mark.parametrize(
+    "wire",
+    [
+        b'<Frame><H T="1" S="17" C="3" N="0"/></Frame>',
+        b'<Frame><H T="1" S="17" C="3" N="0" /></Frame>',
+        b'<Frame><H T="1" S="17" C="3" N="0"></H></Frame>',
+        b'<Frame>\n  <H N="0" C="3" S="17" T="1"></H>\n</Frame >',
+        b'<?xml version="1.0" encoding="UTF-8"?>\n<Frame><H T="1" S="17" C="3" N="0"></H></Frame>',
+        b"<Frame><H T='1' S='17' C='3' N='0'/></Frame>",
+    ],
+)
+def test_the_xml_decoder_is_a_real_xml_parser(wire):
+    """EthernetKRL writes explicit end tags and may send a declaration; any well-formed spelling works."""
+    assert p.decode(wire, p.Encoding.XML) == [p.command(17, 3)]
+
+
+def test_the_xml_decoder_completes_an_explicit_end_tag_frame_fed_byte_by_byte():
+    wire = b'<?xml version="1.0"?><Frame><H T="2" S="5" C="0" N="1"></H></Frame>  <Frame><D V1="7" V2="0" V3="0" V4="0" V5="0"></D></Frame>'
+    decoder = p.Decoder(p.Encoding.XML)
+    got = [m for i in range(len(wire)) for m in decoder.feed(wire[i : i + 1])]
+    assert got == [p.reply(5, p.Status.OK, [7])] and decoder.idle

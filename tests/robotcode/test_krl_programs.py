@@ -66,8 +66,8 @@ def test_unsupported_instructions_parse_but_are_refused_with_their_lines():
 
 
 def _state(pc: PcServer) -> dict[str, str]:
-    reply = pc.read_until(b"/>").decode()
-    assert reply.lstrip().startswith("<RobotState ")
+    reply = pc.read_until(b"</RobotState>").decode()  # EthernetKRL writes explicit end tags
+    assert reply.lstrip().startswith("<RobotState ") and "/>" not in reply
     return dict(re.findall(r'(\w+)="([^"]*)"', reply))
 
 

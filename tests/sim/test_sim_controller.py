@@ -88,10 +88,11 @@ DOWN = [0.0, 1.0, 0.0, 0.0]
 def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     pc, service = robot
     pc.receive()
-    assert pc.raw == p.encode(p.hello(pc.library_hash), XML) == f'<H T="3" S="0" C="1" N="1"/><D V1="{pc.library_hash}" V2="0" V3="0" V4="0" V5="0"/>'.encode()
+    assert pc.raw == p.encode(p.hello(pc.library_hash), XML) == (f'<Frame><H T="3" S="0" C="1" N="1"></H></Frame>'
+                                                             f'<Frame><D V1="{pc.library_hash}" V2="0" V3="0" V4="0" V5="0"></D></Frame>').encode()
     pc.raw = b""
     assert pc.send(1, 0).code == p.Status.OK  # ping
-    assert pc.raw == b'<H T="2" S="1" C="0" N="0"/>'
+    assert pc.raw == b'<Frame><H T="2" S="1" C="0" N="0"></H></Frame>'
     assert pc.send(1, 0).code == p.Status.BAD_SEQUENCE  # a resent command never runs twice
     assert pc.send(2, 999).code == p.Status.UNKNOWN_SKILL
     assert pc.send(3, "move_ptp", values=[400.0, 0.0, 300.0]).code == p.Status.BAD_COUNT
@@ -108,7 +109,7 @@ def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     assert (near.type, near.seq, near.code, near.values) == (p.MessageType.REPLY, 8, p.Status.OK, ())
     ops = service.report()["operations"]
     assert [o["op"] for o in ops] == ["move_ptp", "move_ptp"] and ops[-1]["moved"] is True
-    pc.connection.sendall(b'<H T="1" S="9" C="4"/>')  # malformed header: MALFORMED with seq 0, then closed
+    pc.connection.sendall(b'<Frame><H T="1" S="9" C="4"/></Frame>')  # malformed header: MALFORMED with seq 0, then closed
     bad = pc.receive()
     assert (bad.seq, bad.code) == (0, p.Status.MALFORMED)
     with pytest.raises(ConnectionError):

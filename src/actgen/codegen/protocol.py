@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 from enum import Enum, IntEnum
 from typing import Callable, Iterable, Sequence
 
+from lxml import etree
+
 PROTOCOL_VERSION = 1
 VALUES_PER_FRAME = 5
 MAX_VALUES = 256
@@ -54,7 +56,7 @@ class Status(IntEnum):
 class Encoding(str, Enum):
     ASCII = "ascii"  # URScript: "(1,17,3,18)\n", read with socket_read_ascii_float
     DELIMITED = "delimited"  # RAPID: fixed 80-byte frames "1;17;3;18   ...\n"
-    XML = "xml"  # KRL EthernetKRL: <H T="1" S="17" C="3" N="18"/><D V1=".." .. V5=".."/>
+    XML = "xml"  # KRL EthernetKRL: <Frame><H T="1" S="17" C="3" N="18"></H></Frame>, then <Frame><D V1=".." .. V5=".."></D></Frame>
 
 
 ENCODING_OF: dict[str, Encoding] = {"krl": Encoding.XML, "urscript": Encoding.ASCII, "rapid": Encoding.DELIMITED}
@@ -164,11 +166,12 @@ def _delimited_frame(numbers: Sequence[float]) -> bytes:
 
 
 def _xml_frame(numbers: Sequence[float], header: bool) -> bytes:
-    if header:
-        t, s, c, n = (format_number(v) for v in numbers)
-        return f'<H T="{t}" S="{s}" C="{c}" N="{n}"/>'.encode("ascii")
-    attrs = " ".join(f'V{i}="{format_number(v)}"' for i, v in enumerate(numbers, start=1))
-    return f"<D {attrs}/>".encode("ascii")
+    """``<Frame><H T=".." S=".." C=".." N=".."></H></Frame>`` (or ``D`` with V1..V5): one root
+    element per frame, explicit end tags, as EthernetKRL writes a partial send (``EKI_Send(ch,
+    "Frame/H")``)."""
+    tag = "H" if header else "D"
+    attrs = " ".join(f'{name}="{format_number(v)}"' for name, v in zip(XML_FIELDS[tag], numbers))
+    return f"<{XML_ROOT}><{tag} {attrs}></{tag}></{XML_ROOT}>".encode("ascii")
 
 
 def encode(message: Message, encoding: Encoding) -> bytes:
@@ -184,9 +187,14 @@ def encode(message: Message, encoding: Encoding) -> bytes:
     return b"".join(out)
 
 
-_XML_HEADER = re.compile(rb'\s*<H T="([^"]*)" S="([^"]*)" C="([^"]*)" N="([^"]*)"/>')
-_XML_DATA = re.compile(rb'\s*<D V1="([^"]*)" V2="([^"]*)" V3="([^"]*)" V4="([^"]*)" V5="([^"]*)"/>')
+# The xml encoding: one root element per frame (EthernetKRL maps one root per channel).
+XML_ROOT = "Frame"
+XML_FIELDS = {"H": ("T", "S", "C", "N"), "D": tuple(f"V{i}" for i in range(1, VALUES_PER_FRAME + 1))}
+_XML_END = re.compile(rb"</" + XML_ROOT.encode() + rb"\s*>")
+_XML_DECL = re.compile(rb"<\?xml[^<>]*\?>")
 _MAX_FRAME_BYTES = 200
+_MAX_XML_FRAME_BYTES = 512
+_XML_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False, huge_tree=False)
 
 
 def _split_ascii(buffer: bytearray, header: bool) -> tuple[list[float], int] | None:
@@ -212,16 +220,55 @@ def _split_delimited(buffer: bytearray, header: bool) -> tuple[list[float], int]
 
 
 def _split_xml(buffer: bytearray, header: bool) -> tuple[list[float], int] | None:
-    end = buffer.find(b"/>")
-    if end < 0:
-        if len(buffer) > _MAX_FRAME_BYTES:
-            raise ProtocolError("xml frame without '/>'")
-        return None
-    match = (_XML_HEADER if header else _XML_DATA).fullmatch(bytes(buffer[: end + 2]))
-    if match is None:
-        kind = "header <H T S C N/>" if header else "data <D V1..V5/>"
-        raise ProtocolError(f"xml frame is not a {kind} element: {bytes(buffer[:end + 2])[:60]!r}")
-    return [parse_number(g.decode("ascii")) for g in match.groups()], end + 2
+    """One ``<Frame>`` element off the front of ``buffer`` (whitespace and an XML declaration
+    before it are skipped), parsed by lxml with entities, DTDs and network off; None until the
+    end tag has arrived. Self-closing and explicit end tags are both fine inside the root."""
+    data = bytes(buffer[: _MAX_XML_FRAME_BYTES + 64])
+    start = len(data) - len(data.lstrip())
+    declaration = _XML_DECL.match(data, start)
+    if declaration is not None:
+        start = declaration.end()
+        start += len(data[start:]) - len(data[start:].lstrip())
+    elif data[start:].startswith(b"<?") and b"?>" not in data[start:]:
+        return _incomplete(data, start)
+    if start == len(data):
+        return None if len(buffer) <= _MAX_XML_FRAME_BYTES else _too_long()
+    if data[start : start + 1] != b"<":
+        raise ProtocolError(f"xml frame does not start with an element: {data[start:start + 40]!r}")
+    end = _XML_END.search(data, start)
+    if end is None:
+        return _incomplete(data, start)
+    return _xml_numbers(data[start : end.end()], header), end.end()
+
+
+def _incomplete(data: bytes, start: int) -> None:
+    if len(data) - start > _MAX_XML_FRAME_BYTES:
+        _too_long()
+    return None
+
+
+def _too_long() -> None:
+    raise ProtocolError(f"xml frame longer than {_MAX_XML_FRAME_BYTES} bytes without </{XML_ROOT}>")
+
+
+def _xml_numbers(text: bytes, header: bool) -> list[float]:
+    if b"<!" in text or b"<?" in text:
+        raise ProtocolError("xml frame with a DTD, comment, CDATA or processing instruction")
+    try:
+        root = etree.fromstring(text, _XML_PARSER)
+    except etree.XMLSyntaxError as exc:
+        raise ProtocolError(f"xml frame does not parse: {exc}; {text[:60]!r}") from None
+    tag = "H" if header else "D"
+    kind = f"<{XML_ROOT}><{tag} {' '.join(XML_FIELDS[tag])}/></{XML_ROOT}>"
+    children = list(root)
+    if root.tag != XML_ROOT or root.attrib or (root.text or "").strip() or len(children) != 1:
+        raise ProtocolError(f"xml frame is not a {kind} element: {text[:60]!r}")
+    frame = children[0]
+    if frame.tag != tag or len(frame) or (frame.text or "").strip() or (frame.tail or "").strip():
+        raise ProtocolError(f"xml frame is not a {kind} element: {text[:60]!r}")
+    if set(frame.attrib) != set(XML_FIELDS[tag]):
+        raise ProtocolError(f"xml frame {tag} has attributes {sorted(frame.attrib)}; expected {list(XML_FIELDS[tag])}")
+    return [parse_number(frame.attrib[name]) for name in XML_FIELDS[tag]]
 
 
 _SPLITTERS: dict[Encoding, Callable[[bytearray, bool], tuple[list[float], int] | None]] = {

@@ -4,8 +4,12 @@ The channel file (``<name>.xml``) is the one a KUKA controller reads: ``EXTERNAL
 (``TYPE Server`` means the PC is the server, so the robot connects), ``INTERNAL`` the alive flag
 and timeouts, ``RECEIVE/XML/ELEMENT`` the tags whose values are buffered (``Type`` INT, REAL,
 BOOL, STRING; ``Set_Flag`` sets ``$FLAG[n]`` when the element arrives) and ``SEND/XML/ELEMENT``
-the tags ``EKI_Send`` writes. Received data is split into top-level XML elements as they arrive
-(as EKI does, without a newline protocol) and parsed with entity resolution and network off.
+the tags ``EKI_Send`` writes (with explicit end tags, inside the element's ancestors). Each section has
+one root element (a channel with two is refused at ``EKI_Init``); ``INTERNAL/MESSAGES
+Display="disabled"`` turns connection errors into ``Msg_No`` values only, otherwise a failed
+``EKI_Open`` raises an acknowledgement message that stops the program, as on the smartHMI.
+Received data is split into top-level XML elements as they arrive (as EKI does, without a newline
+protocol) and parsed with entity resolution and network off.
 
 ``Msg_No`` codes are actgen's own (the controller's message numbers differ): 0 no error,
 1 not connected, 2 connection refused, 3 element not configured, 4 buffer empty (nothing read),
@@ -75,6 +79,7 @@ class ChannelConfig:
     external_type: str = "Server"
     alive_flag: int | None = None
     connect_timeout: float = 2.0
+    messages_displayed: bool = True  # INTERNAL/MESSAGES Display: errors become smartHMI messages
     receive: tuple[Element, ...] = ()
     send: tuple[Element, ...] = ()
 
@@ -96,12 +101,20 @@ def load_config(path: str | Path, name: str) -> ChannelConfig:
     internal = root.find("CONFIGURATION/INTERNAL")
     alive = internal.find("ALIVE") if internal is not None else None
     timeout = internal.find("TIMEOUT") if internal is not None else None
+    messages = internal.find("MESSAGES") if internal is not None else None
+    receive, send = tuple(_elements(root, "RECEIVE")), tuple(_elements(root, "SEND"))
+    for section, elements in (("RECEIVE", receive), ("SEND", send)):
+        roots = sorted({e.tag.split("/")[0] for e in elements})
+        if len(roots) > 1:
+            raise ProgramFault(f"EKI channel {name}: {section} has {len(roots)} root elements ({', '.join(roots)}) in {file}; "
+                               "an XML structure has exactly one root", code="eki-config")
     return ChannelConfig(
         name=name, file=file, ip=ext.findtext("IP", "").strip(), port=port,
         external_type=ext.findtext("TYPE", "Server").strip(),
         alive_flag=_int_attr(alive, "Set_Flag"),
         connect_timeout=(_int_attr(timeout, "Connect") or 2000) / 1000.0,
-        receive=tuple(_elements(root, "RECEIVE")), send=tuple(_elements(root, "SEND")),
+        messages_displayed=(messages is None or (messages.get("Display") or "enabled").strip().lower() != "disabled"),
+        receive=receive, send=send,
     )
 
 
@@ -303,16 +316,21 @@ class Channel:
             return self.status(Msg_No=MSG_SEND)
         return self.status()
 
-    def _compose(self, root: str) -> str | None:
-        """``<Root A="..." B="..."/>`` from the configured SEND attributes of ``Root``, in file order."""
-        prefix = root.upper() + "/@"
-        attributes = [e.tag[len(root) + 2 :] for e in self.config.send if e.tag.upper().startswith(prefix)]
-        text = self.outgoing.get(root.upper())
-        if not attributes and text is None and not any(e.tag.upper() == root.upper() for e in self.config.send):
+    def _compose(self, path: str) -> str | None:
+        """The element ``path`` (``Root`` or ``Root/Child``) with its configured attributes, inside
+        its ancestors, every element with an explicit end tag, as EthernetKRL writes it:
+        ``EKI_Send(ch, "Frame/H")`` sends ``<Frame><H T=".." S=".."></H></Frame>``."""
+        steps = path.split("/")
+        prefix = path.upper() + "/@"
+        attributes = [e.tag[len(path) + 2 :] for e in self.config.send if e.tag.upper().startswith(prefix)]
+        text = self.outgoing.get(path.upper())
+        if not attributes and text is None and not any(e.tag.upper() == path.upper() for e in self.config.send):
             return None
-        parts = " ".join(f'{name}="{_escape(self.outgoing.get((root + "/@" + name).upper(), ""))}"' for name in attributes)
-        opening = f"<{root}{' ' + parts if parts else ''}"
-        return f"{opening}>{_escape(text)}</{root}>" if text is not None else f"{opening}/>"
+        parts = " ".join(f'{name}="{_escape(self.outgoing.get((path + "/@" + name).upper(), ""))}"' for name in attributes)
+        inner = f"<{steps[-1]}{' ' + parts if parts else ''}>{_escape(text or '')}</{steps[-1]}>"
+        for step in reversed(steps[:-1]):
+            inner = f"<{step}>{inner}</{step}>"
+        return inner
 
 
 def _values(element, tag: str) -> list[str]:

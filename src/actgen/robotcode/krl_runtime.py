@@ -149,6 +149,7 @@ class KrlRuntime(ControllerRobot):
         self._seen = -1  # the flag version the last WAIT FOR poll saw
         self.timers: dict[int, tuple[float, float, bool]] = {}  # index -> (value ms at start, clock, stopped)
         self.interp: Interpreter | None = None
+        self.messages: list[str] = []  # operator messages (smartHMI) the program raised
         self.vel = Struct("VEL_STRUC", {"CP": DEFAULT_VEL_CP, "ORI1": 200.0, "ORI2": 200.0})
         self.vel_axis = [100.0] * 6
         null = Struct("FRAME", {k: 0.0 for k in CARTESIAN})

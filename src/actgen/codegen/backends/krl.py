@@ -28,6 +28,7 @@ DIALECT = Dialect(
 )
 
 FIELDS = ("X", "Y", "Z", "A", "B", "C")
+CONNECT_TIMEOUT_MS = 2000  # EKI_Open gives up after this (channel TIMEOUT Connect), then the selector retries
 
 
 class KrlBackend(RobotBackend):
@@ -41,6 +42,13 @@ class KrlBackend(RobotBackend):
         ("channel.xml.j2", "{program}.xml", None),
     )
     selector_start = "src"
+
+    def context(self) -> dict[str, Any]:
+        context = super().context()
+        context["flags"] = {"header": 1, "data": 2, "alive": 3}
+        context["timers"] = {"frame": 1, "wait": 2}
+        context["connect_timeout_ms"] = CONNECT_TIMEOUT_MS
+        return context
 
     def value_ref(self, index: int) -> str:
         return f"rx_v[{index}]"
