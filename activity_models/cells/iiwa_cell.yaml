@@ -18,6 +18,7 @@ tool:
   # The TCP is turned 180 degrees about the flange axis, so the usual "tool down" orientation
   # [0, 1, 0, 0] has the last joint mid-range (its stops are at +-175 degrees).
   tcp: {position: [0.0, 0.0, 0.09], quaternion: [0.0, 0.0, 0.0, 1.0]}
+  mass: 0.3                             # kg as mounted: the robot's load data (payload = this + the part)
   cup_radius: 0.012
   length: 0.045
   grip_distance: 0.004                  # vacuum grips only if the cup is this close to a part

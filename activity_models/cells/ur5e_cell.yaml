@@ -16,6 +16,7 @@ robot:
 tool:
   kind: suction
   tcp: {position: [0.0, 0.0, 0.045]}
+  mass: 0.3                             # kg as mounted: the robot's load data (payload = this + the part)
   cup_radius: 0.012
   length: 0.045
   grip_distance: 0.004

@@ -11,7 +11,7 @@ import sys
 
 from actgen.codegen import support
 
-LIBRARY_HASH = 532653
+LIBRARY_HASH = 625577
 ROBOT = support.RobotConfig(host='127.0.0.1', port=54600, language='krl')
 SKILL_TABLE = support.skill_table(
     [

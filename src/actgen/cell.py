@@ -59,6 +59,7 @@ class RobotSpec(_Strict):
 class ToolSpec(_Strict):
     kind: str = "suction"
     tcp: PoseSpec = IDENTITY
+    mass: float = Field(default=0.0, ge=0, le=100, description="kg, the tool as mounted: the robot's load data")
     cup_radius: float = 0.015
     length: float = 0.08
     grip_distance: float = 0.004

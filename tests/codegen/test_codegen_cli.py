@@ -21,7 +21,7 @@ def test_generate_all_writes_every_target_and_prints_the_files(tmp_path, capsys)
 
 
 def test_one_target_and_json_report(tmp_path, capsys):
-    assert main(["generate", str(MODELS), "--target", "urscript", "--out", str(tmp_path), "--json"]) == 0
+    assert main(["generate", str(MODELS), "--target", "urscript", "--cell", str(CELL), "--out", str(tmp_path), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert [p.rsplit("/", 1)[-1] for p in report["written"]] == ["skill_table.json", "actgen_selector.script"]
     assert report["warnings"][0]["code"] == "codegen-no-case" and report["warnings"][0]["element"] == "wait_input"
@@ -29,18 +29,18 @@ def test_one_target_and_json_report(tmp_path, capsys):
 
 def test_ids_stay_stable_when_a_skill_is_added(tmp_path):
     out = tmp_path / "out"
-    assert main(["generate", str(MODELS), "--target", "krl", "--out", str(out)]) == 0
+    assert main(["generate", str(MODELS), "--target", "krl", "--cell", str(CELL), "--out", str(out)]) == 0
     before = {s["name"]: s["id"] for s in json.loads((out / "skill_table.json").read_text())["skills"]}
     extra = tmp_path / "extra.yaml"
     extra.write_text(
         "activity: aa_wiggle\nlayer: primitive\nlanes: [robot]\nnodes:\n  - {id: s, kind: initial, lane: robot}\n"
         "  - {id: w, kind: action, lane: robot, op: dwell, args: {seconds: 0.1}}\n  - {id: e, kind: final, lane: robot}\nflow: [s, w, e]\n"
     )
-    assert main(["generate", str(MODELS), str(extra), "--target", "krl", "--out", str(out)]) == 0
+    assert main(["generate", str(MODELS), str(extra), "--target", "krl", "--cell", str(CELL), "--out", str(out)]) == 0
     after = {s["name"]: s["id"] for s in json.loads((out / "skill_table.json").read_text())["skills"]}
     assert {k: after[k] for k in before} == before  # sorted first, yet no id moved
     assert after["aa_wiggle"] == max(before.values()) + 1
-    assert main(["generate", str(MODELS), "--target", "krl", "--out", str(out)]) == 0
+    assert main(["generate", str(MODELS), "--target", "krl", "--cell", str(CELL), "--out", str(out)]) == 0
     table = json.loads((out / "skill_table.json").read_text())
     assert table["retired"] == {"aa_wiggle": after["aa_wiggle"]}
 
@@ -86,7 +86,7 @@ def test_unstructured_model_exits_2_naming_file_line_and_node(tmp_path, capsys):
         "  - {from: d, to: m, guard: 'true'}\n  - {from: d, to: e, guard: 'false'}\n  - {from: d, to: e2, guard: else}\n",
     )
     out = tmp_path / "out"
-    assert main(["generate", str(model), "--target", "krl", "--out", str(out)]) == 2
+    assert main(["generate", str(model), "--target", "krl", "--cell", str(CELL), "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert "loop.yaml:" in err and '"d"' in err and "exactly two branches" in err
     assert not out.exists()
@@ -102,7 +102,7 @@ def test_final_node_inside_a_loop_is_refused(tmp_path, capsys):
         "  - {from: d1, to: stop, guard: 'false'}\n  - {from: d1, to: d, guard: else}\n"
         "  - {from: d, to: m, guard: 'true'}\n  - {from: d, to: e, guard: else}\n",
     )
-    assert main(["generate", str(model), "--target", "urscript", "--out", str(tmp_path / "out")]) == 2
+    assert main(["generate", str(model), "--target", "urscript", "--cell", str(CELL), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert 'element "stop"' in err and "final node inside a loop" in err
 
@@ -124,5 +124,19 @@ def test_loop_with_two_ways_back_is_refused(tmp_path, capsys):
         "  - {from: d1, to: b, guard: 'true'}\n  - {from: b, to: m}\n  - {from: d1, to: d, guard: else}\n"
         "  - {from: d, to: m, guard: 'true'}\n  - {from: d, to: e, guard: else}\n",
     )
-    assert main(["generate", str(model), "--target", "krl", "--out", str(tmp_path / "out")]) == 2
+    assert main(["generate", str(model), "--target", "krl", "--cell", str(CELL), "--out", str(tmp_path / "out")]) == 2
     assert "repeat from exactly one place" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("target", ["krl", "urscript", "rapid", "all"])
+def test_a_robot_target_without_a_cell_exits_2_and_writes_nothing(tmp_path, capsys, target):
+    out = tmp_path / "out"
+    assert main(["generate", str(MODELS), "--target", target, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "needs --cell" in err and "zero tool" in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_python_alone_needs_no_cell(tmp_path):
+    assert main(["generate", str(MODELS), "--target", "python", "--out", str(tmp_path / "out")]) == 0
+    assert (tmp_path / "out" / "python" / "task_controller.py").is_file()

@@ -12,15 +12,15 @@ import pytest
 
 from actgen.codegen import protocol as p
 from actgen.codegen import support
-from actgen.codegen.skilltable import library_hash, load_table
+from actgen.codegen.skilltable import load_table, table_hash
 
 from codegen_standin_robot import StandinRobot
 
 
 @pytest.fixture()
 def table(shipped_files):
-    signatures = load_table(json.loads(shipped_files["skill_table.json"]))
-    return {s.id: s for s in signatures}, library_hash(signatures)
+    data = json.loads(shipped_files["skill_table.json"])
+    return {s.id: s for s in load_table(data)}, table_hash(data)
 
 
 def link_for(table, language="krl") -> support.RobotLink:

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from actgen.codegen import protocol as p
-from actgen.codegen.skilltable import library_hash, load_table
+from actgen.codegen.skilltable import load_table, table_hash
 from actgen.geometry import Pose
 
 from codegen_fake_devices import FOUND_POSE
@@ -49,8 +49,9 @@ def controller(tmp_path_factory, shipped_files):
     for name, text in shipped_files.items():
         (folder / name).parent.mkdir(parents=True, exist_ok=True)
         (folder / name).write_text(text, encoding="utf-8")
-    table = load_table(json.loads(shipped_files["skill_table.json"]))
-    return folder / "python" / "task_controller.py", {s.id: s for s in table}, library_hash(table)
+    data = json.loads(shipped_files["skill_table.json"])
+    table = load_table(data)
+    return folder / "python" / "task_controller.py", {s.id: s for s in table}, table_hash(data)
 
 
 @pytest.mark.parametrize("language", ["krl", "urscript", "rapid"])

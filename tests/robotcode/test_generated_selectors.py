@@ -350,3 +350,26 @@ def test_the_program_moves_only_under_the_cells_tool(language, tool, library, tm
             assert cell.motions() == []
     finally:
         run.stop(15.0)
+
+
+def test_the_payload_is_the_tool_until_a_pick_and_tool_plus_part_until_the_release(robot):
+    """KRL $LOAD, URScript set_target_payload, RAPID tooldata + GripLoad: from the cell's tool
+    mass and its heaviest movable part, declared on vacuum_on and taken back on vacuum_off."""
+    cell_file = load_cell(CELL)
+    tool = cell_file.tool.mass
+    part = max(p.mass for p in cell_file.parts if not p.fixed)
+    assert tool > 0 and part > 0
+    robot.receive()
+    pick, place = robot.table["pick"], robot.table["place"]
+    pose = {"position": [0.5, 0.0, 0.1], "quaternion": [0.0, 1.0, 0.0, 0.0]}
+    assert robot.command(1, pick.id, pack(pick, {"approach": pose, "grip": pose, "depart": pose}, robot.language)).code == p.Status.OK
+    picked = len(robot.run.bridge.motions)
+    values = {s.name: (pose if s.kind.value == "pose" else 0.1) for s in place.params}
+    assert robot.command(2, place.id, pack(place, values, robot.language)).code == p.Status.OK
+    log = robot.run.bridge.payload_log
+    masses = [mass for _, mass in log]
+    assert masses[0] == pytest.approx(tool, abs=1e-3)  # before the first motion: the tool alone
+    assert pytest.approx(tool + part, abs=1e-3) in masses  # the part is declared after the grip ...
+    held_at = next(at for at, mass in log if mass == pytest.approx(tool + part, abs=1e-3))
+    assert 0 < held_at < picked  # ... within the pick, before its depart motion
+    assert masses[-1] == pytest.approx(tool, abs=1e-3) and log[-1][0] > picked  # and taken back in place

@@ -158,9 +158,11 @@ def test_a_dropped_connection_ends_the_run_with_a_clear_error_and_the_robot_stop
 def test_tcp_cell_runs_the_recipe_against_a_separately_started_controller(tmp_path, library):
     """``--cell tcp://HOST:PORT``: the PC listens, a robot controller process (here the virtual
     one, started on its own as a real robot would be) connects; the camera comes from its service."""
-    program = lower(library)
-    table = tmp_path / "skill_table.json"
-    table.write_text(json.dumps(table_json(program.signatures)))
+    from actgen.cell import load_cell
+    from actgen.codegen.generator import config_from_cell, generate
+
+    table = tmp_path / "skill_table.json"  # the robot's program as generated for this cell (its hash covers the cell)
+    table.write_text(generate(library, ["python"], config_from_cell(load_cell(CELL))).files["skill_table.json"])
     probe = socket.create_server(("127.0.0.1", 0))
     port = probe.getsockname()[1]
     probe.close()

@@ -14,6 +14,7 @@ from actgen.cell import load_cell
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.codegen.generator import TABLE_FILE, TARGETS, config_from_cell, generate
 from actgen.codegen.writer import read_previous_table, write_files
+from actgen.errors import InputError
 from actgen.library import Library
 
 
@@ -29,6 +30,10 @@ def run(args: argparse.Namespace) -> int:
     targets = list(TARGETS) if "all" in args.target else args.target
     library = Library.load(args.paths)
     library.raise_for_errors()
+    robots = [t for t in targets if t != "python"]
+    if robots and args.cell is None:
+        raise InputError(f"--target {', '.join(robots)} needs --cell CELL.yaml: a robot program carries the cell's tool, "
+                         "payload, I/O numbers and limits, and without them it would run with a zero tool")
     config = config_from_cell(load_cell(args.cell) if args.cell else None)
     result = generate(library, targets, config, read_previous_table(args.out, TABLE_FILE))
     written = write_files(args.out, result.files)

@@ -45,6 +45,13 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
     config.io_inputs = dict(cell.io.inputs)
     config.limits = cell.limits
     config.tcp = cell.tool.tcp
+    config.tool_mass = cell.tool.mass
+    movable = [p for p in cell.parts if not p.fixed]
+    heaviest = max(movable, key=lambda p: p.mass, default=None)
+    config.part_mass, config.part_height = (heaviest.mass, heaviest.size[2]) if heaviest else (0.0, 0.0)
+    config.robot_model = cell.robot.urdf
+    config.max_joint_speed = cell.robot.max_joint_speed
+    config.from_cell = True
     if robots:
         lane, deployment = robots[0]
         config.robot_lane = lane
@@ -55,6 +62,19 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
     if not HOST_RE.fullmatch(config.host):
         raise InputError(f"cell {cell.cell!r}: robot lane host {config.host[:80]!r} is not an IPv4 address or host name")
     return config
+
+
+def deployment_facts(config: GenerateConfig) -> dict[str, Any]:
+    """The cell facts compiled into a robot program, which the library hash covers: a program
+    for another robot, tool, payload or I/O map is refused at HELLO (host and port are not
+    among them: they only decide where the robot connects)."""
+    return {
+        "cell": config.cell,
+        "robot": {"model": config.robot_model, "max_joint_speed": config.max_joint_speed},
+        "tool": {"tcp": [list(config.tcp.position), list(config.tcp.quaternion)], "mass": config.tool_mass},
+        "payload": {"mass": config.part_mass, "height": config.part_height},
+        "io": {"outputs": dict(sorted(config.io_outputs.items())), "inputs": dict(sorted(config.io_inputs.items()))},
+    }
 
 
 def generate(
@@ -73,11 +93,12 @@ def generate(
     if unknown:
         raise InputError(f"unknown target(s) {', '.join(unknown)}; known: {', '.join(TARGETS)}, all")
     config = config or GenerateConfig()
-    program = lower(library, config.robot_lane, previous_ids(previous_table), config.limits)
+    deployment = deployment_facts(config)
+    program = lower(library, config.robot_lane, previous_ids(previous_table), config.limits, deployment)
     config.warnings.extend(program.warnings)
     if not program.cases and any(t != "python" for t in targets):
         raise codegen_error(f"no activity runs entirely in the robot lane {config.robot_lane!r}: no skill selector to generate")
-    files: dict[str, str] = {TABLE_FILE: json.dumps(table_json(program.signatures, program.retired), indent=2) + "\n"}
+    files: dict[str, str] = {TABLE_FILE: json.dumps(table_json(program.signatures, program.retired, deployment), indent=2) + "\n"}
     for target in targets:
         backend = BACKENDS[target](program, config)
         for name, text in backend.render(check).items():

@@ -311,9 +311,11 @@ class _PyBuilder:
 # --- the whole library ---------------------------------------------------------------------------
 
 
-def lower(library: Library, robot_lane: str = "robot", previous: Mapping[str, int] | None = None, limits: LimitsSpec | None = None) -> ir.Program:
+def lower(library: Library, robot_lane: str = "robot", previous: Mapping[str, int] | None = None, limits: LimitsSpec | None = None,
+          deployment: Mapping | None = None) -> ir.Program:
     """The IR of every activity of ``library``; ``previous`` keeps the ids of a checked-in table;
-    ``limits`` (the cell's, else the defaults) bound every number and pose a case accepts."""
+    ``limits`` (the cell's, else the defaults) bound every number and pose a case accepts;
+    ``deployment`` (the cell facts of ``generator.deployment_facts``) enters the library hash."""
     library.raise_for_errors()
     program = ir.Program()
     layouts: dict[str, tuple[tuple[Slot, ...], tuple[Slot, ...]]] = {}
@@ -342,7 +344,7 @@ def lower(library: Library, robot_lane: str = "robot", previous: Mapping[str, in
         case = replace(case, signature=bound_signature(case, limits or LimitsSpec(), defaults))
         program.signatures[index] = case.signature
         program.cases.append(case)
-    program.library_hash = library_hash(program.signatures)
+    program.library_hash = library_hash(program.signatures, deployment)
     case_ids = {s.name: s.id for s in program.signatures}
     py = _PyBuilder(library, robot_lane, case_ids, structures)
     program.functions = [py.function(library.activities[n]) for n in sorted(library.activities)]

@@ -158,22 +158,34 @@ def assign_ids(names: Iterable[str], previous: Mapping[str, int] | None = None) 
     return table
 
 
-def library_hash(signatures: Sequence[Signature]) -> int:
-    """A 24-bit fingerprint of the table (exact in a 32-bit float), sent in HELLO."""
-    text = json.dumps([s.to_json() for s in sorted(signatures, key=lambda s: s.id)], sort_keys=True)
+def library_hash(signatures: Sequence[Signature], deployment: Mapping | None = None) -> int:
+    """A 24-bit fingerprint of the table (exact in a 32-bit float), sent in HELLO. ``deployment``
+    (the cell facts compiled into the robot program: robot model, tool, payload, I/O map) is part
+    of it, so a program generated for another tool or cell is refused at HELLO."""
+    skills = [s.to_json() for s in sorted(signatures, key=lambda s: s.id)]
+    text = json.dumps(skills if deployment is None else {"skills": skills, "deployment": deployment}, sort_keys=True)
     # below protocol.VALUE_LIMIT (1e6), or HELLO itself would break the wire's number limit
     return (zlib.crc32(text.encode("utf-8")) & 0xFFFFFF) % 1_000_000
 
 
-def table_json(signatures: Sequence[Signature], retired: Mapping[str, int] | None = None) -> dict:
-    """The checked-in table; ``retired`` keeps ids of removed activities so they are never reused."""
+def table_json(signatures: Sequence[Signature], retired: Mapping[str, int] | None = None, deployment: Mapping | None = None) -> dict:
+    """The checked-in table; ``retired`` keeps ids of removed activities so they are never reused;
+    ``deployment`` the cell facts the hash covers."""
     ordered = sorted(signatures, key=lambda s: s.id)
-    return {
+    table = {
         "format": TABLE_FORMAT,
-        "library_hash": library_hash(ordered),
+        "library_hash": library_hash(ordered, deployment),
         "skills": [s.to_json() for s in ordered],
         "retired": dict(sorted((retired or {}).items())),
     }
+    if deployment is not None:
+        table["deployment"] = dict(deployment)
+    return table
+
+
+def table_hash(data: Mapping) -> int:
+    """The hash a checked-in table's robot program says in HELLO (skills and deployment facts)."""
+    return library_hash(load_table(data), data.get("deployment"))
 
 
 def load_table(data: Mapping) -> list[Signature]:

@@ -50,6 +50,8 @@ class RobotBridge:
     motions: list[Motion] = field(default_factory=list)
     last_target: Pose | None = None
     tcp: Pose | None = None  # the cell's TCP in the flange frame; None: no cell tool to check against
+    payload: float | None = None  # kg on the flange as the program last declared it (tool + part)
+    payload_log: list[tuple[int, float]] = field(default_factory=list)  # (motions before it, kg) per change
     _outputs: dict[int, bool] = field(default_factory=dict)
     _where: tuple[str, int | None] = ("", None)
 
@@ -70,6 +72,14 @@ class RobotBridge:
         if moved > TOOL_TOLERANCE_M or turned < 1.0 - TOOL_TOLERANCE_Q:
             raise ProgramFault(f"the active tool {tool.to_json()} is not the cell's TCP {self.tcp.to_json()}: "
                                "every target would be missed", code="tool")
+
+    def set_payload(self, mass: float) -> None:
+        """The load the program declares (KRL ``$LOAD``, URScript ``set_target_payload``, RAPID
+        tool load plus ``GripLoad``); logged at every change for reports and tests."""
+        mass = float(mass)
+        if self.payload is None or abs(mass - self.payload) > 1e-9:
+            self.payload_log.append((len(self.motions), mass))
+        self.payload = mass
 
     def move(self, op: str, target: Pose, speed: float | None = None, tool: Pose | None = None) -> None:
         if tool is not None:

@@ -38,6 +38,8 @@ TYPES: dict[str, TypeDef] = {
     "AXIS": TypeDef("AXIS", fields=tuple((f"A{i}", _R) for i in range(1, 7))),
     "E6AXIS": TypeDef("E6AXIS", fields=tuple((f"A{i}", _R) for i in range(1, 7)) + tuple((f"E{i}", _R) for i in range(1, 7))),
     "EKI_STATUS": TypeDef("EKI_STATUS", fields=(("Buff", "INT"), ("Read", "INT"), ("Msg_No", "INT"), ("Connected", "BOOL"), ("Counter", "INT"))),
+    "INERTIA": TypeDef("INERTIA", fields=tuple((n, _R) for n in "XYZ")),
+    "LOAD": TypeDef("LOAD", fields=(("M", _R), ("CM", "FRAME"), ("J", "INERTIA"))),
     "VEL_STRUC": TypeDef("VEL_STRUC", fields=(("CP", _R), ("ORI1", _R), ("ORI2", _R))),
     "APO_STRUC": TypeDef("APO_STRUC", fields=(("CPTP", _R), ("CDIS", _R), ("CORI", _R), ("CVEL", _R))),
 }
@@ -138,7 +140,7 @@ UNARY = {"NOT": _not, "B_NOT": lambda v: ~int(v), "-": lambda v: -_num(v)}
 class KrlRuntime(ControllerRobot):
     """One KRL program's controller: its system variables, EKI channels, timers and robot."""
 
-    system_types = {"$BASE": "FRAME", "$TOOL": "FRAME"}  # an aggregate assigned to them becomes a FRAME
+    system_types = {"$BASE": "FRAME", "$TOOL": "FRAME", "$LOAD": "LOAD"}  # an aggregate assigned to them becomes a FRAME
 
     def __init__(self, bridge: RobotBridge | None, config_dir: str | Path | None = None):
         self.bridge = bridge
@@ -164,6 +166,7 @@ class KrlRuntime(ControllerRobot):
             "$VEL": self.vel, "$ACC": Struct("VEL_STRUC", {"CP": 2.3, "ORI1": 100.0, "ORI2": 100.0}),
             "$VEL_AXIS": self.vel_axis, "$ACC_AXIS": [100.0] * 6,
             "$BASE": self.base, "$TOOL": self.tool, "$NULLFRAME": null.copy(),
+            "$LOAD": Struct("LOAD", {"M": -1.0, "CM": null.copy(), "J": Struct("INERTIA", {k: 0.0 for k in "XYZ"})}),
             "$APO": Struct("APO_STRUC", {"CPTP": 0.0, "CDIS": 0.0, "CORI": 0.0, "CVEL": 0.0}),
             "$ADVANCE": 3, "$OV_PRO": 100,
             "$POS_ACT": Computed("$POS_ACT", self._pos_act),
@@ -295,6 +298,13 @@ class KrlRuntime(ControllerRobot):
         value = self.interp.globals.values.get(fold(name)) if self.interp is not None else None
         return _frame_pose(value if value is not None else self.system[name])
 
+    def _load_mass(self) -> float:
+        """``$LOAD.M`` as last assigned (-1: the controller's default load, taken as 0 kg)."""
+        value = self.interp.globals.values.get(fold("$LOAD")) if self.interp is not None else None
+        load = value if isinstance(value, Struct) else self.system["$LOAD"]
+        mass = load.values.get("M")
+        return 0.0 if mass is None or float(mass) < 0 else float(mass)
+
     def _move(self, c: CallContext, op: str, relative: bool = False) -> None:
         kind, items = self._target(c)
         robot = self._robot()
@@ -306,6 +316,7 @@ class KrlRuntime(ControllerRobot):
                 robot.move_joints(joints, self.vel_axis[0] / 100.0)
         else:
             speed = self.vel_axis[0] / 100.0 if op == "move_ptp" else float(self.vel.values["CP"])
+            robot.set_payload(self._load_mass())
             robot.move(op, self._cartesian(items, relative), speed, tool=self._frame("$TOOL"))
         self._took()
 

@@ -76,6 +76,22 @@ def _not(v: Any) -> bool:
 UNARY = {"NOT": _not, "-": lambda v: -_num(v)}
 
 
+def _load_mass_of(load: Any) -> float:
+    if not isinstance(load, Struct) or load.type != "loaddata":
+        raise ProgramFault("GripLoad needs a loaddata", code="type")
+    mass = float(_num(load.get("MASS")))
+    if mass < 0:
+        raise ProgramFault(f"a load of {mass} kg is negative", code="value")
+    return mass
+
+
+def _load_mass(tool: Any) -> float:
+    """The tool's own load (``tooldata.tload.mass``); 0 for a tool without one."""
+    if not isinstance(tool, Struct) or tool.type != "tooldata":
+        return 0.0
+    return _load_mass_of(tool.get("TLOAD"))
+
+
 def eio_signals(io: IoSpec) -> dict[str, tuple[str, int]]:
     """The signals the controller's EIO configuration defines for a cell: ``DO_<n>``, ``DI_<n>``
     for each of the cell's digital output and input numbers."""
@@ -94,6 +110,7 @@ class RapidRuntime(ControllerRobot):
         table = signals if signals is not None else eio_signals(bridge.io if bridge else IoSpec())
         self.signals = {fold(k): v for k, v in table.items()}
         self.messages: list[str] = []
+        self.grip_load = 0.0  # kg: the payload GripLoad declared (load0: 0.001 kg, taken as none)
         self.interp: Interpreter | None = None
         self.sockets: list[ClientSocket] = []
         self.system: dict[str, Any] = {"ERRNO": "ERR_NONE"}
@@ -106,7 +123,7 @@ class RapidRuntime(ControllerRobot):
             "DINPUT": lambda c: float(self._read(c)), "DOUTPUT": lambda c: float(self._read(c)),
             "TPWRITE": self._tp_write, "TPERASE": lambda c: None, "ERRWRITE": self._tp_write,
             "CONFL": lambda c: None, "CONFJ": lambda c: None, "SINGAREA": lambda c: None, "ACCSET": lambda c: None,
-            "VELSET": lambda c: None,
+            "VELSET": lambda c: None, "GRIPLOAD": self._grip_load,
             "INCR": lambda c: c.ref(0).set(_num(c.ref(0).get()) + 1), "DECR": lambda c: c.ref(0).set(_num(c.ref(0).get()) - 1),
             "SOCKETCREATE": self._socket_create, "SOCKETCONNECT": self._socket_connect, "SOCKETSEND": self._socket_send,
             "SOCKETRECEIVE": self._socket_receive, "SOCKETCLOSE": self._socket_close, "SOCKETGETSTATUS": self._socket_status,
@@ -190,8 +207,14 @@ class RapidRuntime(ControllerRobot):
         if v_tcp <= 0:
             raise ProgramFault("the speed must be above 0 mm/s", code="value")
         fraction = min(1.0, v_tcp / FULL_JOINT_TCP_SPEED) if op == "move_ptp" else v_tcp / 1000.0
+        self._robot().set_payload(_load_mass(c.arg(3)) + self.grip_load)
         self._robot().move(op, target, fraction, tool=tool_pose(c.arg(3)))
         self._took()
+
+    def _grip_load(self, c: CallContext) -> None:
+        """``GripLoad load``: the payload the tool now holds (its mass adds to the tool's)."""
+        mass = _load_mass_of(c.arg(0))
+        self.grip_load = 0.0 if mass <= 0.001 + 1e-9 else mass
 
     def _move_abs_j(self, c: CallContext) -> None:
         joints = c.arg(0)

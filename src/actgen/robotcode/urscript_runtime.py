@@ -125,7 +125,7 @@ class UrRuntime(ControllerRobot):
             "atan2": lambda c: math.atan2(_num(c.arg(0)), _num(c.arg(1))), "pow": lambda c: math.pow(_num(c.arg(0)), _num(c.arg(1))),
             "d2r": lambda c: math.radians(_num(c.arg(0))), "r2d": lambda c: math.degrees(_num(c.arg(0))),
             "stopj": self._stop_motion, "stopl": self._stop_motion,
-            "set_tcp": self._set_tcp, "set_payload": self._setting,
+            "set_tcp": self._set_tcp, "set_payload": self._set_payload, "set_target_payload": self._set_payload,
         }
         self.dialect = Dialect(
             name="urscript", fold=fold, types=TYPES, binary=BINARY, unary=UNARY, builtins=builtins,
@@ -158,6 +158,13 @@ class UrRuntime(ControllerRobot):
 
     def _set_tcp(self, c: CallContext) -> None:
         self.tcp = as_pose(c.arg(0))
+
+    def _set_payload(self, c: CallContext) -> None:
+        """``set_payload(m, cog)`` / ``set_target_payload(m, cog, inertia)``: the load on the flange."""
+        mass = float(_num(c.arg(0)))
+        if not 0 <= mass <= 100:
+            raise ProgramFault(f"{c.call.name}: mass {mass} kg is outside 0..100", code="value")
+        self._robot().set_payload(mass)
 
     def _setting(self, c: CallContext) -> None:
         """``set_payload``: noted; the cell's physics does not model the payload."""

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from actgen.cell import Cell, load_cell
-from actgen.codegen.skilltable import library_hash, load_table
+from actgen.codegen.skilltable import load_table, table_hash
 from actgen.errors import ActgenError
 from actgen.library import Library
 from actgen.semantics.devices import DeviceError
@@ -106,13 +106,14 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _serve(args: argparse.Namespace) -> int:
     cell, library = load_cell_library(args.cell, args.library)
-    table = load_table(json.loads(Path(args.skill_table).read_text(encoding="utf-8")))
+    table_data = json.loads(Path(args.skill_table).read_text(encoding="utf-8"))
+    table = load_table(table_data)
     scene = build_scene(cell, seed=args.seed, omit=frozenset(args.omit))
     devices = SimDevices(scene, Faults(taken_away=frozenset(args.take_away)))
     lock = threading.Lock()
     service, server = start_service(devices, lock)
     language = args.language or cell.lane("robot").controller.value
-    controller = VirtualController({s.id: s for s in table}, library_hash(table), language, case_runner(library, devices, lock, args.crash_after),
+    controller = VirtualController({s.id: s for s in table}, table_hash(table_data), language, case_runner(library, devices, lock, args.crash_after),
                                    drop_after=args.drop_after, **({"idle_timeout": args.idle_timeout} if args.idle_timeout else {}))
     print(json.dumps({"ready": True, "service_port": server.getsockname()[1]}), flush=True)
     host, _, port = args.pc.rpartition(":")

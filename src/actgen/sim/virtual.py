@@ -23,7 +23,7 @@ from typing import Any, Mapping
 
 from actgen.cell import load_cell
 from actgen.codegen import support
-from actgen.codegen.generator import config_from_cell, generate
+from actgen.codegen.generator import config_from_cell, deployment_facts, generate
 from actgen.codegen.lowering import lower
 from actgen.codegen.skilltable import previous_ids
 from actgen.errors import InputError
@@ -64,7 +64,7 @@ def prepare_code(library: Library, cell_path: str, generated: str | None, scratc
         folder, note = scratch, "task controller generated for this run"
     table = json.loads((folder / "skill_table.json").read_text(encoding="utf-8"))
     # the ids that table assigned and the cell's limits, which are part of the hash
-    expected = lower(library, previous=previous_ids(table), limits=cell.limits).library_hash
+    expected = lower(library, previous=previous_ids(table), limits=cell.limits, deployment=deployment_facts(config_from_cell(cell))).library_hash
     if table.get("library_hash") != expected:
         raise InputError(f"{folder}: the generated code is from another library (hash {table.get('library_hash')}, "
                          f"library {expected}): regenerate it with actgen generate")

@@ -15,7 +15,7 @@ from actgen.codegen.backends.robot import CaseView, RobotBackend
 from actgen.codegen.skilltable import SlotKind
 from actgen.codegen.units import to_rapid
 
-TOOL_MASS_KG = 0.5  # a nominal suction tool; the cell file gives no mass
+MIN_MASS_KG = 0.001  # RAPID refuses a tool load of 0 kg (load0 holds 0.001 kg)
 
 # every keyword and predefined name of the language (codegen/reserved_words/rapid.txt, sources named there)
 RESERVED = words("rapid").reserved | words("rapid").predefined
@@ -58,13 +58,19 @@ class RapidBackend(RobotBackend):
         return f"[[{trans}], [{rot}], [0, 0, 0, 0], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]]"
 
     def tool_literal(self) -> str:
-        """A ``tooldata`` held by the robot: the cell's TCP and a nominal suction-tool load."""
+        """A ``tooldata`` held by the robot: the cell's TCP and the tool's own load (``tool.mass``)."""
         tcp = self.config.tcp
         x, y, z, *q = to_rapid({"position": list(tcp.position), "quaternion": list(tcp.quaternion)})
         trans = ", ".join(number(v, 4) for v in (x, y, z))
         rot = ", ".join(number(v, 8) for v in q)
         cog = number(z / 2, 4)
-        return f"[TRUE, [[{trans}], [{rot}]], [{number(TOOL_MASS_KG)}, [0, 0, {cog}], [1, 0, 0, 0], 0, 0, 0]]"
+        return f"[TRUE, [[{trans}], [{rot}]], [{number(max(self.config.tool_mass, MIN_MASS_KG))}, [0, 0, {cog}], [1, 0, 0, 0], 0, 0, 0]]"
+
+    def load_literals(self) -> dict[str, str]:
+        """The part's ``loaddata`` for ``GripLoad`` (tool frame, mm: half the part below the TCP)."""
+        config = self.config
+        mass = max(config.part_mass, MIN_MASS_KG)
+        return {"part": f"[{number(mass, 4)}, [0, 0, {number(config.part_height * 500, 3)}], [1, 0, 0, 0], 0, 0, 0]"}
 
     def io_out(self, name: str) -> str:
         return self.signal("do", name, super().io_out(name))

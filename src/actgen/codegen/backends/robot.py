@@ -27,7 +27,7 @@ from actgen.codegen.skilltable import POSE_SIZE, POSITION_SCALE, SlotKind
 # Names the templates use themselves; a program name from the cell may not take one of them.
 TEMPLATE_NAMES = frozenset(
     """rx_v tx_v fld rx_t rx_seq rx_cmd rx_n rd st tgt spd sock serving conn_ok timed_out frame last_seq
-    i_path t_wait eki_ret LIB_HASH PC_HOST PC_PORT ConnectPc ReadCommand SplitFrame Dispatch ParPose PoseOk
+    i_path t_wait eki_ret tActgen ldPart LIB_HASH PC_HOST PC_PORT ConnectPc ReadCommand SplitFrame Dispatch ParPose PoseOk
     PathOk BoolOk IntOk NumOk CountOk ClearTx SendFrame SendHeader SendData SendReply par_pose pose_ok path_ok
     bool_ok int_ok num_ok count_ok send_frame send_header send_reply clear_tx read_command dispatch""".split()
 )
@@ -195,7 +195,25 @@ class RobotBackend:
             "base": self.base,
             "workspace": self.workspace(),
             "tool": self.tool_literal(),
+            "load": self.load_literals(),
         }
+
+    def loads(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """(mass kg, centre of mass along the flange z axis, m) with the tool alone and with the
+        tool holding the cell's heaviest movable part (its centre half its height below the TCP)."""
+        config = self.config
+        tcp_z = float(config.tcp.position[2])
+        tool = (config.tool_mass, tcp_z / 2)
+        total = config.tool_mass + config.part_mass
+        if total <= 0:
+            return tool, tool
+        cog = (config.tool_mass * tcp_z / 2 + config.part_mass * (tcp_z + config.part_height / 2)) / total
+        return tool, (total, cog)
+
+    def load_literals(self) -> dict[str, str]:
+        """The language's spellings of the two loads (``tool``, ``held``); see ``loads``."""
+        (tool_m, tool_z), (held_m, held_z) = self.loads()
+        return {"tool_mass": number(tool_m, 4), "tool_cog": number(tool_z, 4), "held_mass": number(held_m, 4), "held_cog": number(held_z, 4)}
 
     def tool_literal(self) -> str:
         """The cell's TCP in the flange frame, as the language's tool data (the PC sends TCP poses)."""
