@@ -26,6 +26,7 @@ MODULE actgen_selector
   VAR num st := 0;
   VAR num i_path := 0;
   VAR string frame := "";
+  VAR string probe := "";
   VAR robtarget tgt := [[0, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]];
   VAR speeddata spd := [100, 500, 5000, 1000];
   VAR signaldi di_vacuum_ok;
@@ -53,6 +54,29 @@ MODULE actgen_selector
       ENDWHILE
       SocketClose sock;
     ENDWHILE
+  ERROR
+    ! the PC went away while a case ran or a reply was sent: the motion is already stopped
+    ! (LinkCheck); drop the case and reconnect
+    IF ERRNO = ERR_SOCK_CLOSED OR ERRNO = ERR_SOCK_TIMEOUT THEN
+      serving := FALSE;
+      TRYNEXT;
+    ENDIF
+    RAISE;
+  ENDPROC
+
+  PROC LinkCheck()
+    ! after every motion of a case: a closed connection raises ERR_SOCK_CLOSED here, silence (the
+    ! PC waits for the reply) ERR_SOCK_TIMEOUT; a stray byte shifts the next frame into MALFORMED
+    SocketReceive sock \Str:=probe \ReadNoOfBytes:=1 \Time:=0.01;
+  ERROR
+    IF ERRNO = ERR_SOCK_TIMEOUT THEN
+      RETURN;
+    ENDIF
+    StopMove;
+    ClearPath;
+    StartMove;
+    ErrWrite "actgen: link to the PC lost", "during a case: motion stopped, path cleared; reconnecting";
+    RAISE;
   ENDPROC
 
   PROC ConnectPc()
@@ -84,8 +108,10 @@ MODULE actgen_selector
     VAR num k := 0;
     VAR num j := 0;
     VAR num ix := 0;
+    VAR bool started := FALSE;
     rd := 2;
     SocketReceive sock \Str:=frame \ReadNoOfBytes:=80 \Time:=30.0;
+    started := TRUE;
     IF NOT SplitFrame(frame, 4) THEN
       rd := 2;
       RETURN;
@@ -122,7 +148,9 @@ MODULE actgen_selector
     rd := 0;
     RETURN;
   ERROR
-    IF k > 0 THEN
+    ! a header arrived, then its data did not (timeout) or the link closed: MALFORMED (the PC may
+    ! still read it); no header at all: idle timeout or closed, reconnect silently
+    IF started AND ERRNO = ERR_SOCK_TIMEOUT THEN
       rd := 2;
       RETURN;
     ENDIF
@@ -200,6 +228,7 @@ MODULE actgen_selector
           tgt := ParPose(2 + i_path * 7);
           spd := [rx_v{1} * 1000, 500, 5000, 1000];
           MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+          LinkCheck;
           i_path := i_path + 1;
         ENDWHILE
         SendReply rx_seq, 0, 0;
@@ -214,6 +243,7 @@ MODULE actgen_selector
         tgt := ParPose(1);
         spd := [rx_v{8} * 1000, 500, 5000, 1000];
         MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         SendReply rx_seq, 0, 0;
       ELSE
         SendReply rx_seq, st, 0;
@@ -226,6 +256,7 @@ MODULE actgen_selector
         tgt := ParPose(1);
         spd := [rx_v{8} * 1000, 500, 5000, 1000];
         MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         SendReply rx_seq, 0, 0;
       ELSE
         SendReply rx_seq, st, 0;
@@ -240,10 +271,12 @@ MODULE actgen_selector
         tgt := ParPose(1);
         spd := [0.5 * 1000, 500, 5000, 1000];
         MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         ! to_grip: move_lin
         tgt := ParPose(8);
         spd := [0.05 * 1000, 500, 5000, 1000];
         MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         ! suck: vacuum_on
         SetDO do_vacuum, 1;
         GripLoad ldPart;
@@ -255,6 +288,7 @@ MODULE actgen_selector
           tgt := ParPose(15);
           spd := [0.1 * 1000, 500, 5000, 1000];
           MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+          LinkCheck;
         ELSE
           ! release: vacuum_off
           SetDO do_vacuum, 0;
@@ -277,10 +311,12 @@ MODULE actgen_selector
         tgt := ParPose(1);
         spd := [0.5 * 1000, 500, 5000, 1000];
         MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         ! to_place: move_lin
         tgt := ParPose(8);
         spd := [0.05 * 1000, 500, 5000, 1000];
         MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         ! release: vacuum_off
         SetDO do_vacuum, 0;
         GripLoad load0;
@@ -293,6 +329,7 @@ MODULE actgen_selector
         tgt := ParPose(15);
         spd := [0.1 * 1000, 500, 5000, 1000];
         MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         IF v6_check_wait_ok THEN
           tx_v{1} := 1;
         ENDIF
@@ -309,18 +346,21 @@ MODULE actgen_selector
         tgt := ParPose(1);
         spd := [0.5 * 1000, 500, 5000, 1000];
         MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         ! follow: follow_path
         i_path := 0;
         WHILE i_path < ((rx_n - 15) / 7) DO
           tgt := ParPose(16 + i_path * 7);
           spd := [rx_v{15} * 1000, 500, 5000, 1000];
           MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+          LinkCheck;
           i_path := i_path + 1;
         ENDWHILE
         ! to_depart: move_lin
         tgt := ParPose(8);
         spd := [0.1 * 1000, 500, 5000, 1000];
         MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+        LinkCheck;
         SendReply rx_seq, 0, 0;
       ELSE
         SendReply rx_seq, st, 0;

@@ -61,7 +61,7 @@ def test_unsupported_instructions_parse_but_are_refused_with_their_lines():
     with pytest.raises(ProgramRefused) as caught:
         load_program(CORPUS / "krl/unsupported/Weld.src")
     lines = sorted({p.line for p in caught.value.problems})
-    assert lines == [6, 7, 14, 15, 19]
+    assert lines == [14]  # CIRC; INTERRUPT DECL/ON/OFF and BRAKE are modelled (docs/robotcode.md)
     assert "CIRC" in str(caught.value) and "Weld.src:14" in str(caught.value)
 
 

@@ -183,6 +183,23 @@ class Halt:
 
 
 @dataclass(frozen=True, slots=True)
+class InterruptDecl:
+    """KRL ``INTERRUPT DECL n WHEN cond DO handler()``: run ``call`` when ``cond`` becomes true."""
+
+    number: Expr
+    cond: Expr
+    call: "Call"
+    line: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class Resume:
+    """KRL ``RESUME`` in an interrupt routine: abandon every routine below the declaring level."""
+
+    line: int = 0
+
+
+@dataclass(frozen=True, slots=True)
 class ErrorFlow:
     """RAPID error-handler flow: ``RETRY``, ``TRYNEXT``, ``RAISE [errno]``."""
 
@@ -199,7 +216,7 @@ class Unsupported:
     line: int = 0
 
 
-Stmt = Union[Decl, Assign, CallStmt, If, While, Loop, Repeat, For, Switch, Wait, Exit, Return, Halt, ErrorFlow, Unsupported]
+Stmt = Union[Decl, Assign, CallStmt, If, While, Loop, Repeat, For, Switch, Wait, Exit, Return, Halt, ErrorFlow, InterruptDecl, Resume, Unsupported]
 
 
 # ---- program units -----------------------------------------------------------------------------

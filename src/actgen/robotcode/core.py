@@ -62,6 +62,26 @@ class _FlowSignal(Exception):
         self.errno = errno
 
 
+class _Resume(Exception):
+    """KRL ``RESUME``: unwinds to the routine level where the interrupt was declared."""
+
+    def __init__(self, depth: int):
+        self.depth = depth
+
+
+@dataclass
+class Interrupt:
+    """One declared KRL interrupt: edge-triggered on ``cond``, serviced between statements."""
+
+    number: int
+    cond: A.Expr
+    call: A.Call
+    depth: int  # routine level of the declaration (RESUME returns there)
+    active: bool = False  # INTERRUPT ON
+    enabled: bool = True  # INTERRUPT ENABLE/DISABLE
+    last: bool = False  # the condition at the previous check (the edge detector)
+
+
 @dataclass
 class Scope:
     values: dict[str, Any] = field(default_factory=dict)
@@ -131,6 +151,9 @@ class Interpreter(Expressions):
         self.ticks = 0  # bumped by every instruction that lets time pass
         self.line: int | None = None
         self.file = program.file
+        self.interrupts: dict[int, Interrupt] = {}
+        self.depth = 0  # routines on the call stack
+        self._servicing = False  # an interrupt routine is running (no nesting)
         for name, value in (system or {}).items():
             self.globals.values[dialect.fold(name)] = value
             self.globals.types[dialect.fold(name)] = (None, None)
@@ -139,6 +162,7 @@ class Interpreter(Expressions):
             A.While: self._while, A.Loop: self._loop, A.Repeat: self._repeat, A.For: self._for,
             A.Switch: self._switch, A.Wait: self._wait, A.Exit: self._exit, A.Return: self._return,
             A.Halt: self._halt, A.ErrorFlow: self._error_flow, A.Unsupported: self._unsupported,
+            A.InterruptDecl: self._interrupt_decl, A.Resume: self._resume,
         }
         self._expr: dict[type, Callable[[Any], Any]] = {
             A.Lit: lambda e: e.value, A.Var: self._var, A.Index: self._index, A.Member: self._member,
@@ -214,7 +238,13 @@ class Interpreter(Expressions):
         try:
             if self.stop_event.is_set():
                 self.check_stop()
+            if self.interrupts and not self._servicing:
+                self.poll_interrupts()
             self._stmt[type(stmt)](stmt)
+        except _Resume as resume:
+            if resume.depth != self.depth:
+                raise
+            return  # RESUME: the interrupted call is abandoned, the declaring routine goes on
         except ProgramFault as fault:
             if fault.line is None:  # the innermost statement is where the controller reports it
                 routine = self.frame.routine
@@ -352,10 +382,60 @@ class Interpreter(Expressions):
         idle = self.dialect.idle
         while not self.truth(self.eval(s.cond)):
             self.check_stop()
+            if self.interrupts and not self._servicing:
+                self.poll_interrupts()
             if idle is None:
                 raise ProgramFault("WAIT FOR would wait forever: nothing can change its condition", code="wait")
             idle(self, s)
             self.line = s.line
+
+    # ---- interrupts (KRL) ----------------------------------------------------------------------
+
+    def _interrupt_decl(self, s: A.InterruptDecl) -> None:
+        number = self.eval(s.number)
+        if not isinstance(number, int) or isinstance(number, bool) or not 1 <= number <= 128:
+            raise ProgramFault(f"INTERRUPT DECL: number {number!r} is not 1..128", code="value")
+        self.interrupts[number] = Interrupt(number, s.cond, s.call, self.depth)
+
+    def interrupt_switch(self, number: Any, action: str) -> None:
+        """``INTERRUPT ON|OFF|ENABLE|DISABLE n``; ON arms the edge detector at the current value."""
+        found = self.interrupts.get(number)
+        if found is None:
+            raise ProgramFault(f"INTERRUPT {action} {number}: no INTERRUPT DECL {number} before it", code="interrupt")
+        if action == "ON":
+            found.active, found.last = True, bool(self.truth(self.eval(found.cond)))
+        elif action == "OFF":
+            found.active = False
+        else:
+            found.enabled = action == "ENABLE"
+
+    def poll_interrupts(self) -> None:
+        """Service every active interrupt whose condition went from false to true (lowest number first)."""
+        for irq in sorted(self.interrupts.values(), key=lambda i: i.number):
+            if not (irq.active and irq.enabled):
+                continue
+            now = bool(self.truth(self.eval(irq.cond)))
+            rising, irq.last = now and not irq.last, now
+            if not rising:
+                continue
+            routine = self.program.routines.get(self.dialect.fold(irq.call.name))
+            if routine is None:
+                raise ProgramFault(f"interrupt {irq.number}: no routine {irq.call.name}", code="interrupt")
+            self._servicing = True
+            try:
+                self.call_routine(routine, list(irq.call.args), irq.call)
+            finally:
+                self._servicing = False
+
+    def _resume(self, s: A.Resume) -> None:
+        if not self._servicing:
+            raise ProgramFault("RESUME outside an interrupt routine", code="interrupt")
+        levels = [i.depth for i in self.interrupts.values()]
+        target = max(d for d in levels if d < self.depth) if any(d < self.depth for d in levels) else None
+        if target is None:
+            raise ProgramFault("RESUME: no interrupt declared above this level", code="interrupt")
+        self._servicing = False
+        raise _Resume(target)
 
     def _exit(self, s: A.Exit) -> None:
         raise _ExitLoop()
@@ -419,12 +499,14 @@ class Interpreter(Expressions):
             raise ProgramFault(f"{routine.name} takes {len(routine.params)} arguments, got {len(positional)}", code="arguments")
         self.frame = Frame(routine, scope)
         line = self.line
+        self.depth += 1
         try:
             self.exec_block(routine.body)
             result = None
         except _ReturnSignal as signal:
             result = signal.value
         finally:
+            self.depth -= 1
             self.frame = caller
             self.line = line
         if routine.return_type and result is not None:

@@ -52,6 +52,7 @@ class RobotBridge:
     tcp: Pose | None = None  # the cell's TCP in the flange frame; None: no cell tool to check against
     payload: float | None = None  # kg on the flange as the program last declared it (tool + part)
     payload_log: list[tuple[int, float]] = field(default_factory=list)  # (motions before it, kg) per change
+    brakes: list[int] = field(default_factory=list)  # motions commanded before each stop on the path
     _outputs: dict[int, bool] = field(default_factory=dict)
     _where: tuple[str, int | None] = ("", None)
 
@@ -72,6 +73,11 @@ class RobotBridge:
         if moved > TOOL_TOLERANCE_M or turned < 1.0 - TOOL_TOLERANCE_Q:
             raise ProgramFault(f"the active tool {tool.to_json()} is not the cell's TCP {self.tcp.to_json()}: "
                                "every target would be missed", code="tool")
+
+    def brake(self) -> None:
+        """The program stopped the robot on its path (KRL BRAKE, URScript stopl/stopj, RAPID
+        StopMove): motions are atomic here, so this records where, after how many motions."""
+        self.brakes.append(len(self.motions))
 
     def set_payload(self, mass: float) -> None:
         """The load the program declares (KRL ``$LOAD``, URScript ``set_target_payload``, RAPID

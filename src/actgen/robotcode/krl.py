@@ -101,6 +101,20 @@ class _Builder(Builder):
     def continue_(self, meta, ch):
         return None  # CONTINUE only stops the advance run pointer: nothing to do here
 
+    def interrupt_decl(self, meta, ch):
+        number, cond, call = [c for c in ch if not isinstance(c, Token)]
+        return A.InterruptDecl(number, cond, call, meta_line(meta))
+
+    def interrupt_switch(self, meta, ch):
+        action, number = ch[1], ch[2]
+        return A.CallStmt(A.Call(f"INTERRUPT {str(action).upper()}", (A.Arg(None, number),), meta_line(meta)), meta_line(meta))
+
+    def brake(self, meta, ch):
+        return A.CallStmt(A.Call("BRAKE", (), meta_line(meta)), meta_line(meta))
+
+    def resume(self, meta, ch):
+        return A.Resume(meta_line(meta))
+
     def unsupported(self, meta, ch):
         text = " ".join(str(c).strip() for c in ch if c is not None)
         return A.Unsupported(text.strip(), meta_line(meta))

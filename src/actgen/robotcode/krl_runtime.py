@@ -183,6 +183,10 @@ class KrlRuntime(ControllerRobot):
             "STRLEN": lambda c: len(c.arg(0)), "STRCLEAR": self._str_clear, "STRCOMP": self._str_comp,
             "STRADD": self._str_add, "STRFIND": self._str_find, "STRTOINT": _str_to(int), "STRTOREAL": _str_to(float),
         }
+        for action in ("ON", "OFF", "ENABLE", "DISABLE"):
+            builtins[f"INTERRUPT {action}"] = lambda c, a=action: c.interp.interrupt_switch(c.arg(0), a)
+        builtins["BRAKE"] = self._brake
+        builtins["MSGNOTIFY"] = self._msg_notify
         from actgen.robotcode.krl_eki import eki_builtins  # the EKI_* functions live beside
 
         builtins.update(eki_builtins(self))
@@ -331,6 +335,16 @@ class KrlRuntime(ControllerRobot):
 
     def _lin_rel(self, c: CallContext) -> None:
         self._move(c, "move_lin", relative=True)
+
+    def _brake(self, c: CallContext) -> None:
+        """``BRAKE`` (interrupt routines only): the robot stops on its path; no motion is left."""
+        if not c.interp._servicing:
+            raise ProgramFault("BRAKE is allowed in interrupt routines only", code="interrupt")
+        self._robot().brake()
+
+    def _msg_notify(self, c: CallContext) -> None:
+        """``MsgNotify(text[, sender])`` (KSS 8.3 message functions): a notification on the smartHMI."""
+        self.messages.append(str(c.arg(0)))
 
     def _wait_sec(self, c: CallContext) -> None:
         self._wait_seconds(float(_num(c.arg(0))), "WAIT SEC")

@@ -124,6 +124,7 @@ class RapidRuntime(ControllerRobot):
             "TPWRITE": self._tp_write, "TPERASE": lambda c: None, "ERRWRITE": self._tp_write,
             "CONFL": lambda c: None, "CONFJ": lambda c: None, "SINGAREA": lambda c: None, "ACCSET": lambda c: None,
             "VELSET": lambda c: None, "GRIPLOAD": self._grip_load,
+            "STOPMOVE": lambda c: self._robot().brake(), "CLEARPATH": lambda c: None, "STARTMOVE": lambda c: None,
             "INCR": lambda c: c.ref(0).set(_num(c.ref(0).get()) + 1), "DECR": lambda c: c.ref(0).set(_num(c.ref(0).get()) - 1),
             "SOCKETCREATE": self._socket_create, "SOCKETCONNECT": self._socket_connect, "SOCKETSEND": self._socket_send,
             "SOCKETRECEIVE": self._socket_receive, "SOCKETCLOSE": self._socket_close, "SOCKETGETSTATUS": self._socket_status,

@@ -48,6 +48,7 @@ class KrlBackend(RobotBackend):
         context["flags"] = {"header": 1, "data": 2, "alive": 3}
         context["timers"] = {"frame": 1, "wait": 2}
         context["connect_timeout_ms"] = CONNECT_TIMEOUT_MS
+        context["irq"] = 20
         return context
 
     def load_literals(self) -> dict[str, str]:

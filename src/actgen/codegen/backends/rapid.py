@@ -15,6 +15,7 @@ from actgen.codegen.backends.robot import CaseView, RobotBackend
 from actgen.codegen.skilltable import SlotKind
 from actgen.codegen.units import to_rapid
 
+LINK_PROBE_S = 0.01  # LinkCheck's read timeout after each motion: silence means the PC is there
 MIN_MASS_KG = 0.001  # RAPID refuses a tool load of 0 kg (load0 holds 0.001 kg)
 
 # every keyword and predefined name of the language (codegen/reserved_words/rapid.txt, sources named there)
@@ -99,4 +100,5 @@ class RapidBackend(RobotBackend):
         for io in sorted(self.config.io_inputs):
             self.io_in(ir.Lit(io))
         context["signals"] = sorted(self.signals.items())
+        context["link_probe_s"] = LINK_PROBE_S
         return context
