@@ -131,3 +131,11 @@ def test_the_xml_decoder_completes_an_explicit_end_tag_frame_fed_byte_by_byte():
     decoder = p.Decoder(p.Encoding.XML)
     got = [m for i in range(len(wire)) for m in decoder.feed(wire[i : i + 1])]
     assert got == [p.reply(5, p.Status.OK, [7])] and decoder.idle
+
+
+def test_ascii_blank_lines_between_frames_are_keepalives_not_frames():
+    """The URScript link watchdog sends an empty line while a case runs; the PC reads past them."""
+    wire = b"\n\n(2,5,0,1)\n\r\n\n(7,0,0,0,0)\n" + b"\n" * 400
+    decoder = p.Decoder(p.Encoding.ASCII)
+    assert decoder.feed(wire) == [p.reply(5, p.Status.OK, [7])] and decoder.idle
+    assert p.decode(b"\n" * 1000 + b"(2,1,0,0)\n", p.Encoding.ASCII) == [p.reply(1, p.Status.OK)]

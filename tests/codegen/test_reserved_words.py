@@ -94,11 +94,11 @@ def test_rapid_refuses_a_local_variable_named_like_a_reserved_word(tmp_path):
 
 def test_krl_refuses_a_variable_or_routine_named_like_a_reserved_word(tmp_path):
     path = tmp_path / "bad.src"
-    path.write_text("DEF bad()\n  DECL INT Brake\n  Brake = 1\n  Resume()\nEND\n\nDEF Resume()\n  WAIT SEC 0.1\nEND\n")
+    path.write_text("DEF bad()\n  DECL INT Delay\n  Delay = 1\n  Minimum()\nEND\n\nDEF Minimum()\n  WAIT SEC 0.1\nEND\n")
     with pytest.raises(ProgramRefused) as info:
         load_program(path, "krl")
     text = str(info.value)
-    assert "'Brake' is a reserved word" in text and "'Resume' is a reserved word" in text
+    assert "'Delay' is a reserved word" in text and "'Minimum' is a reserved word" in text
 
 
 @pytest.mark.parametrize("lang, name", [("rapid", "stop"), ("rapid", "Connect"), ("krl", "interrupt"), ("urscript", "stopl")])

@@ -30,7 +30,7 @@ def test_every_corpus_file_parses(path):
     assert PARSERS[path.suffix](path)
 
 
-@pytest.mark.parametrize("name, lines", [("urscript/threads.script", [3, 11, 15]), ("rapid/Interrupts.mod", [6, 7, 11])])
+@pytest.mark.parametrize("name, lines", [("urscript/threads.script", [15]), ("rapid/Interrupts.mod", [6, 7, 11])])
 def test_unsupported_programs_are_refused_with_every_line(name, lines):
     with pytest.raises(ProgramRefused) as caught:
         load_program(CORPUS / name)

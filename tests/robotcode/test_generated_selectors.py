@@ -154,7 +154,7 @@ def test_the_pc_disconnecting_never_moves_the_robot(robot):
 
 BROKEN = {  # (anchor, lines after the anchor's line to delete) or (old, new) for a misspelling
     "krl": [("ENDSWITCH", 0, "syntax"), ("    LIN tgt", "    LINN tgt", "syntax")],
-    "urscript": [("  # Connect, say HELLO", -2, "syntax"), ("movel(", "movl(", "unknown-instruction")],
+    "urscript": [("  # The link watchdog", -2, "syntax"), ("movel(", "movl(", "unknown-instruction")],
     "rapid": [("ENDTEST", 0, "syntax"), ("MoveL tgt", "MovL tgt", "unknown-instruction")],
 }
 
@@ -373,3 +373,19 @@ def test_the_payload_is_the_tool_until_a_pick_and_tool_plus_part_until_the_relea
     held_at = next(at for at, mass in log if mass == pytest.approx(tool + part, abs=1e-3))
     assert 0 < held_at < picked  # ... within the pick, before its depart motion
     assert masses[-1] == pytest.approx(tool, abs=1e-3) and log[-1][0] > picked  # and taken back in place
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_a_header_whose_data_frames_never_come_gets_malformed_after_the_frame_timeout(start, language):
+    """docs/protocol.md step 2: a failure reading the data frames replies MALFORMED (seq 0) in every
+    language; RAPID used to close silently when the first data frame timed out."""
+    robot = start(language)
+    move = robot.table["move_lin"]
+    header = p.encode(p.command(1, move.id, [0.0] * 8 if language == "rapid" else [0.0] * 7), robot.encoding)
+    first = {"rapid": header[: p.RAPID_FRAME_BYTES], "urscript": header.split(b"\n")[0] + b"\n"}.get(language)
+    if first is None:  # KRL: the header element only
+        first = header[: header.index(b"</Frame>") + len(b"</Frame>")]
+    robot.pc.send(first)
+    reply = robot.receive(timeout=p.FRAME_TIMEOUT_S + 5)
+    assert (reply.type, reply.seq, reply.code) == (p.MessageType.REPLY, 0, p.Status.MALFORMED)
+    assert robot.cell.motions() == []

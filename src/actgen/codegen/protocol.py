@@ -198,12 +198,14 @@ _XML_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=
 
 
 def _split_ascii(buffer: bytearray, header: bool) -> tuple[list[float], int] | None:
-    end = buffer.find(b"\n")
+    # blank lines between frames are the URScript link watchdog's keep-alives: skipped
+    start = len(buffer) - len(bytes(buffer).lstrip())
+    end = buffer.find(b"\n", start)
     if end < 0:
-        if len(buffer) > _MAX_FRAME_BYTES:
+        if len(buffer) - start > _MAX_FRAME_BYTES:
             raise ProtocolError("ascii frame without a newline")
         return None
-    text = bytes(buffer[:end]).decode("ascii", errors="replace").strip()
+    text = bytes(buffer[start:end]).decode("ascii", errors="replace").strip()
     if not (text.startswith("(") and text.endswith(")")):
         raise ProtocolError(f"ascii frame is not a '(...)' tuple: {text[:40]!r}")
     return [parse_number(part) for part in text[1:-1].split(",")], end + 1

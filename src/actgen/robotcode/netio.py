@@ -21,6 +21,7 @@ class ClientSocket:
         self.buffer = bytearray()
         self.closed = False
         self.waited = 0.0  # real seconds spent waiting, for the controller's clock
+        self._send_lock = threading.Lock()  # a URScript thread and the program send whole lines
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
 
     @classmethod
@@ -35,7 +36,8 @@ class ClientSocket:
         if self.closed:
             return False
         try:
-            self.sock.sendall(data)
+            with self._send_lock:
+                self.sock.sendall(data)
         except OSError:
             self.close()
             return False

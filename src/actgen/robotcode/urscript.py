@@ -30,7 +30,8 @@ class _Builder(Builder):
         return A.Routine(str(name), tuple(params or ()), tuple(body), "FUNC", None, None, self.file, meta_line(meta))
 
     def thread(self, meta, ch):
-        return A.Unsupported(f"thread {ch[0]}", meta_line(meta))
+        name, body = ch
+        return A.Routine(str(name), (), tuple(body), "THREAD", None, None, self.file, meta_line(meta))
 
     def param(self, meta, ch):
         return A.Param(str(ch[0]), None, "IN", False, ch[1] if len(ch) > 1 else None)
@@ -111,7 +112,7 @@ def _hoist(body: tuple, routines: dict[str, A.Routine], file: str) -> tuple:
             if stmt.name in routines:
                 raise ProgramRefused(f"function {stmt.name} is defined twice", file, stmt.line, "duplicate")
             inner = _hoist(stmt.body, routines, file)
-            routines[stmt.name] = A.Routine(stmt.name, stmt.params, inner, "FUNC", None, None, stmt.file, stmt.line)
+            routines[stmt.name] = A.Routine(stmt.name, stmt.params, inner, stmt.kind, None, None, stmt.file, stmt.line)
         else:
             kept.append(stmt)
     return tuple(kept)

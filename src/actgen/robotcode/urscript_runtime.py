@@ -11,11 +11,14 @@ from __future__ import annotations
 
 import math
 import re
+import threading
+from dataclasses import replace
 from typing import Any
 
 from actgen.geometry import Pose
 from actgen.codegen.reserved import words
-from actgen.robotcode.core import CallContext, Dialect, Interpreter
+from actgen.robotcode import ast as A
+from actgen.robotcode.core import CallContext, Dialect, Frame, Interpreter
 from actgen.robotcode.device import ControllerRobot, RobotBridge
 from actgen.robotcode.errors import ProgramFault
 from actgen.robotcode.netio import ClientSocket
@@ -96,11 +99,13 @@ class UrRuntime(ControllerRobot):
         self.bridge = bridge
         self.sockets: dict[str, ClientSocket] = {}
         self.messages: list[str] = []
+        self.threads: list[threading.Thread] = []
+        self.thread_idents: set[int] = set()
         self.tcp = Pose()  # set_tcp's pose in the flange frame
         self.interp: Interpreter | None = None
         self.system: dict[str, Any] = {}
         builtins = {
-            "movej": self._movej, "movel": self._movel, "sleep": self._sleep, "sync": self._sync,
+            "movej": self._movej, "movel": self._movel, "sleep": self._sleep, "sync": self._sync, "run": self._run_thread,
             "set_standard_digital_out": self._set_out, "set_digital_out": self._set_out,
             "get_standard_digital_in": self._get_in, "get_digital_in": self._get_in,
             "get_standard_digital_out": lambda c: self._robot().output(int(_num(c.arg(0)))),
@@ -130,7 +135,6 @@ class UrRuntime(ControllerRobot):
         self.dialect = Dialect(
             name="urscript", fold=fold, types=TYPES, binary=BINARY, unary=UNARY, builtins=builtins,
             constants={"pi": math.pi}, index_base=0, declarations_required=False, loop_guard=LOOP_GUARD,
-            unsupported=frozenset({"run"}),
             reserved=frozenset(fold(w) for w in words("urscript").reserved),
         )
 
@@ -154,7 +158,39 @@ class UrRuntime(ControllerRobot):
         self._took()
 
     def _stop_motion(self, c: CallContext) -> None:
-        self._took()
+        """``stopj``/``stopl``: decelerate on the path; from a thread too (the link watchdog)."""
+        if self.bridge is not None:
+            self.bridge.brake()
+        if not self._in_thread():
+            self._took()
+
+    # ---- threads ------------------------------------------------------------------------------
+
+    def _in_thread(self) -> bool:
+        return threading.get_ident() in self.thread_idents
+
+    def _run_thread(self, c: CallContext) -> int:
+        """``run name()``: the thread runs concurrently on the program's variables (shared globals);
+        it may not move the arm or wait on the cell (its sleep and sync take real time), and it
+        ends with the program."""
+        name = c.arg(0)
+        routine = c.interp.program.routines.get(name)
+        if routine is None or routine.kind != "THREAD":
+            raise ProgramFault(f"run {name}(): no thread {name} is defined", code="undeclared")
+        child = Interpreter(c.interp.program, replace(self.dialect, loop_guard=None))
+        child.globals, child.frame, child.stop_event = c.interp.globals, Frame(None, c.interp.globals), c.interp.stop_event
+
+        def body() -> None:
+            self.thread_idents.add(threading.get_ident())
+            try:
+                child.call_routine(routine, [], A.Call(name, (), routine.line))
+            except Exception as exc:  # noqa: BLE001 - a thread's fault is reported, the program goes on
+                self.messages.append(f"thread {name} stopped: {exc}")
+
+        thread = threading.Thread(target=body, name=f"urscript-{name}", daemon=True)
+        thread.start()
+        self.threads.append(thread)
+        return len(self.threads)
 
     def _set_tcp(self, c: CallContext) -> None:
         self.tcp = as_pose(c.arg(0))
@@ -177,9 +213,15 @@ class UrRuntime(ControllerRobot):
         return pose_value(target)
 
     def _sleep(self, c: CallContext) -> None:
+        if self._in_thread():
+            c.interp.stop_event.wait(max(0.0, float(_num(c.arg(0)))))
+            return
         self._wait_seconds(float(_num(c.arg(0))), "sleep")
 
     def _sync(self, c: CallContext) -> None:
+        if self._in_thread():
+            c.interp.stop_event.wait(SYNC_S)
+            return
         self._robot().dwell(SYNC_S)
         self._took()
 

@@ -24,6 +24,9 @@ DIALECT = Dialect(
 )
 
 
+WATCH_PERIOD_S = 0.1  # the link watchdog's keep-alive period while a case runs
+
+
 class UrscriptBackend(RobotBackend):
     dialect = DIALECT
     language = "urscript"
@@ -31,6 +34,11 @@ class UrscriptBackend(RobotBackend):
     base = 0
     files = (("selector.script.j2", "{program}.script", "start"),)
     selector_start = "start"
+
+    def context(self) -> dict[str, Any]:
+        context = super().context()
+        context["watch_period"] = WATCH_PERIOD_S
+        return context
 
     def value_ref(self, index: int) -> str:
         return f"rx_v[{index}]"
