@@ -227,7 +227,12 @@ MODULE actgen_selector
         WHILE i_path < ((rx_n - 1) / 7) DO
           tgt := ParPose(2 + i_path * 7);
           spd := [rx_v{1} * 1000, 500, 5000, 1000];
-          MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+          ! continuous path: every pose but the last in zone z5, the last a fine point
+          IF i_path < (((rx_n - 1) / 7) - 1) THEN
+            MoveL tgt, spd, z5, tActgen \WObj:=wobj0;
+          ELSE
+            MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+          ENDIF
           LinkCheck;
           i_path := i_path + 1;
         ENDWHILE
@@ -352,7 +357,12 @@ MODULE actgen_selector
         WHILE i_path < ((rx_n - 15) / 7) DO
           tgt := ParPose(16 + i_path * 7);
           spd := [rx_v{15} * 1000, 500, 5000, 1000];
-          MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+          ! continuous path: every pose but the last in zone z5, the last a fine point
+          IF i_path < (((rx_n - 15) / 7) - 1) THEN
+            MoveL tgt, spd, z5, tActgen \WObj:=wobj0;
+          ELSE
+            MoveL tgt, spd, fine, tActgen \WObj:=wobj0;
+          ENDIF
           LinkCheck;
           i_path := i_path + 1;
         ENDWHILE

@@ -389,3 +389,17 @@ def test_a_header_whose_data_frames_never_come_gets_malformed_after_the_frame_ti
     reply = robot.receive(timeout=p.FRAME_TIMEOUT_S + 5)
     assert (reply.type, reply.seq, reply.code) == (p.MessageType.REPLY, 0, p.Status.MALFORMED)
     assert robot.cell.motions() == []
+
+
+def test_follow_path_blends_every_pose_but_the_last_which_is_a_stop_point(robot):
+    """KRL LIN ... C_DIS with $APO.CDIS, URScript movel(..., r=), RAPID zone z5; the last pose
+    fine, so the case's reply leaves with the robot standing at the path's end."""
+    robot.receive()
+    follow = robot.table["follow_path"]
+    down = [0.0, 1.0, 0.0, 0.0]
+    path = [{"position": [0.5, y, 0.2], "quaternion": down} for y in (-0.1, 0.0, 0.1, 0.2)]
+    reply = robot.command(1, follow.id, pack(follow, {"path": path, "speed": 0.1}, robot.language))
+    assert reply.code == p.Status.OK
+    motions = robot.run.bridge.motions
+    assert [round(m.target.position[1], 6) for m in motions] == [-0.1, 0.0, 0.1, 0.2]
+    assert [m.blend for m in motions] == [pytest.approx(0.005)] * 3 + [0.0]

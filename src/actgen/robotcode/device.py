@@ -36,6 +36,7 @@ class Motion:
     target: Any
     file: str
     line: int | None
+    blend: float = 0.0  # m: approximation distance (KRL C_DIS with $APO.CDIS, URScript r, RAPID zone); 0 = stop point
 
 
 @dataclass
@@ -87,13 +88,15 @@ class RobotBridge:
             self.payload_log.append((len(self.motions), mass))
         self.payload = mass
 
-    def move(self, op: str, target: Pose, speed: float | None = None, tool: Pose | None = None) -> None:
+    def move(self, op: str, target: Pose, speed: float | None = None, tool: Pose | None = None, blend: float = 0.0) -> None:
+        """A Cartesian motion; ``blend`` > 0 approximates it (recorded: the cell ends every motion at
+        its target, as a stop point would)."""
         if tool is not None:
             self.check_tool(tool)
         args: dict[str, Any] = {"target": target.to_json()}
         if speed is not None:
             args["speed"] = float(speed)
-        self._motion(op, args, target)
+        self._motion(op, args, target, blend)
         self.last_target = target
 
     def follow(self, path: Sequence[Pose], speed: float | None = None, tool: Pose | None = None) -> None:
@@ -113,9 +116,9 @@ class RobotBridge:
             args["speed"] = float(speed)
         self._motion("move_joints", args, list(joints))
 
-    def _motion(self, op: str, args: dict, target: Any) -> None:
+    def _motion(self, op: str, args: dict, target: Any, blend: float = 0.0) -> None:
         file, line = self._where
-        self.motions.append(Motion(op, target, file, line))
+        self.motions.append(Motion(op, target, file, line, float(blend)))
         self._run(op, args)
 
     # ---- I/O and time --------------------------------------------------------------------------

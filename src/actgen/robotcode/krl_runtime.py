@@ -302,6 +302,15 @@ class KrlRuntime(ControllerRobot):
         value = self.interp.globals.values.get(fold(name)) if self.interp is not None else None
         return _frame_pose(value if value is not None else self.system[name])
 
+    def _blend(self, c: CallContext) -> float:
+        """C_DIS approximates by ``$APO.CDIS`` mm (0 there: a stop point); C_PTP/C_VEL/C_ORI are
+        accepted and count as stop points here."""
+        if str(c.named("APPROX", "")).upper() != "C_DIS":
+            return 0.0
+        value = self.interp.globals.values.get(fold("$APO")) if self.interp is not None else None
+        apo = value if isinstance(value, Struct) else self.system["$APO"]
+        return max(0.0, float(apo.values.get("CDIS") or 0.0)) / 1000.0
+
     def _load_mass(self) -> float:
         """``$LOAD.M`` as last assigned (-1: the controller's default load, taken as 0 kg)."""
         value = self.interp.globals.values.get(fold("$LOAD")) if self.interp is not None else None
@@ -321,7 +330,7 @@ class KrlRuntime(ControllerRobot):
         else:
             speed = self.vel_axis[0] / 100.0 if op == "move_ptp" else float(self.vel.values["CP"])
             robot.set_payload(self._load_mass())
-            robot.move(op, self._cartesian(items, relative), speed, tool=self._frame("$TOOL"))
+            robot.move(op, self._cartesian(items, relative), speed, tool=self._frame("$TOOL"), blend=self._blend(c))
         self._took()
 
     def _ptp(self, c: CallContext) -> None:

@@ -209,7 +209,9 @@ class RapidRuntime(ControllerRobot):
             raise ProgramFault("the speed must be above 0 mm/s", code="value")
         fraction = min(1.0, v_tcp / FULL_JOINT_TCP_SPEED) if op == "move_ptp" else v_tcp / 1000.0
         self._robot().set_payload(_load_mass(c.arg(3)) + self.grip_load)
-        self._robot().move(op, target, fraction, tool=tool_pose(c.arg(3)))
+        zone = c.arg(2)
+        blend = 0.0 if not isinstance(zone, Struct) or zone.get("FINEP") else float(_num(zone.get("PZONE_TCP"))) / 1000.0
+        self._robot().move(op, target, fraction, tool=tool_pose(c.arg(3)), blend=blend)
         self._took()
 
     def _grip_load(self, c: CallContext) -> None:

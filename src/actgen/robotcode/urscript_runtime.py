@@ -154,7 +154,10 @@ class UrRuntime(ControllerRobot):
         speed = float(_num(c.named("v", c.arg(2, 0.25))))
         if speed <= 0:
             raise ProgramFault("movel needs v > 0", code="value")
-        self._robot().move("move_lin", as_pose(c.arg(0)), speed, tool=self.tcp)
+        blend = float(_num(c.named("r", c.arg(4, 0.0))))
+        if blend < 0:
+            raise ProgramFault("movel needs r >= 0", code="value")
+        self._robot().move("move_lin", as_pose(c.arg(0)), speed, tool=self.tcp, blend=blend)
         self._took()
 
     def _stop_motion(self, c: CallContext) -> None:
