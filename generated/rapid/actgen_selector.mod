@@ -47,6 +47,7 @@ MODULE actgen_selector
           Dispatch;
         ELSE
           IF rd = 2 THEN
+            TPWrite "actgen: malformed frame from the PC; reconnecting";
             SendHeader 2, 0, 13, 0;
           ENDIF
           serving := FALSE;
@@ -523,6 +524,9 @@ MODULE actgen_selector
 
   PROC SendReply(num s, num c, num n)
     VAR num k := 1;
+    IF c <> 0 THEN
+      TPWrite "actgen: command " + NumToStr(s, 0) + " refused without motion, status " + NumToStr(c, 0);
+    ENDIF
     SendHeader 2, s, c, n;
     WHILE k <= n DO
       SendData k;

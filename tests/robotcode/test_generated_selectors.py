@@ -403,3 +403,12 @@ def test_follow_path_blends_every_pose_but_the_last_which_is_a_stop_point(robot)
     motions = robot.run.bridge.motions
     assert [round(m.target.position[1], 6) for m in motions] == [-0.1, 0.0, 0.1, 0.2]
     assert [m.blend for m in motions] == [pytest.approx(0.005)] * 3 + [0.0]
+
+
+def test_a_refused_command_tells_the_operator(robot):
+    """MsgNotify (KRL), textmsg (URScript), TPWrite (RAPID) on every refusal, besides the reply."""
+    robot.receive()
+    assert robot.run.runtime.messages == []
+    reply = robot.command(1, 4242, [])
+    assert reply.code == p.Status.UNKNOWN_SKILL
+    assert any("refused without motion" in m for m in robot.run.runtime.messages), robot.run.runtime.messages
