@@ -260,8 +260,10 @@ MODULE actgen_selector
       IF st = 0 THEN
         last_seq := rx_seq;
         tgt := ParPose(1);
-        spd := [rx_v{8} * 1000, 500, 5000, 1000];
-        MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        ! speed: a fraction of the axes' maximum speed: vmax scaled by the override
+        VelSet rx_v{8} * 100, 7000;
+        MoveJ tgt, vmax, fine, tActgen \WObj:=wobj0;
+        VelSet 100, 7000;
         LinkCheck;
         SendReply rx_seq, 0, 0;
       ELSE
@@ -275,8 +277,10 @@ MODULE actgen_selector
         v5_check_wait_ok := FALSE;
         ! to_approach: move_ptp
         tgt := ParPose(1);
-        spd := [0.5 * 1000, 500, 5000, 1000];
-        MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        ! speed: a fraction of the axes' maximum speed: vmax scaled by the override
+        VelSet 0.5 * 100, 7000;
+        MoveJ tgt, vmax, fine, tActgen \WObj:=wobj0;
+        VelSet 100, 7000;
         LinkCheck;
         ! to_grip: move_lin
         tgt := ParPose(8);
@@ -315,8 +319,10 @@ MODULE actgen_selector
         v6_check_wait_ok := FALSE;
         ! to_approach: move_ptp
         tgt := ParPose(1);
-        spd := [0.5 * 1000, 500, 5000, 1000];
-        MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        ! speed: a fraction of the axes' maximum speed: vmax scaled by the override
+        VelSet 0.5 * 100, 7000;
+        MoveJ tgt, vmax, fine, tActgen \WObj:=wobj0;
+        VelSet 100, 7000;
         LinkCheck;
         ! to_place: move_lin
         tgt := ParPose(8);
@@ -350,8 +356,10 @@ MODULE actgen_selector
         last_seq := rx_seq;
         ! to_approach: move_ptp
         tgt := ParPose(1);
-        spd := [0.5 * 1000, 500, 5000, 1000];
-        MoveJ tgt, spd, fine, tActgen \WObj:=wobj0;
+        ! speed: a fraction of the axes' maximum speed: vmax scaled by the override
+        VelSet 0.5 * 100, 7000;
+        MoveJ tgt, vmax, fine, tActgen \WObj:=wobj0;
+        VelSet 100, 7000;
         LinkCheck;
         ! follow: follow_path
         i_path := 0;

@@ -45,7 +45,8 @@ class Robot:
     def __init__(self, program: Path, language: str, pc: PcServer, cell: RecordingCell):
         self.language, self.pc, self.cell = language, pc, cell
         loaded, lang = load_program(program, language)
-        self.run = ProgramRun(loaded, lang, RobotBridge(cell, IoSpec())).start()
+        speed = load_cell(CELL).robot.max_joint_speed  # the cell's: what move_ptp speed 1.0 means
+        self.run = ProgramRun(loaded, lang, RobotBridge(cell, IoSpec(), max_joint_speed=speed)).start()
         self.decoder = p.Decoder(p.ENCODING_OF[language])
         self.encoding = p.ENCODING_OF[language]
         self.messages: list[p.Message] = []
@@ -412,3 +413,31 @@ def test_a_refused_command_tells_the_operator(robot):
     reply = robot.command(1, 4242, [])
     assert reply.code == p.Status.UNKNOWN_SKILL
     assert any("refused without motion" in m for m in robot.run.runtime.messages), robot.run.runtime.messages
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_move_ptp_speed_is_a_fraction_of_the_cells_maximum_joint_speed(language, library, tmp_path, pc):
+    """One meaning in all three: KRL BAS(#VEL_PTP, s*100); URScript movej v = s * the cell's
+    robot.max_joint_speed (rad/s), not s * 1.05 (movej's default); RAPID vmax under VelSet s*100,
+    not v_tcp = s*1000 mm/s (a TCP speed)."""
+    cell_file = tmp_path / "fast.yaml"
+    cell_file.write_text(CELL.read_text().replace("max_joint_speed: 1.5 ", "max_joint_speed: 3.14 "))
+    assert "3.14" in cell_file.read_text()
+    program = write_program(library, str(cell_file), language, pc.port, tmp_path / language)
+    loaded, lang = load_program(program, language)
+    cell = RecordingCell()
+    run = ProgramRun(loaded, lang, RobotBridge(cell, IoSpec(), max_joint_speed=3.14)).start()
+    try:
+        pc.accept()
+        robot = Robot.__new__(Robot)
+        robot.language, robot.pc, robot.cell, robot.run = language, pc, cell, run
+        robot.decoder, robot.encoding, robot.messages = p.Decoder(p.ENCODING_OF[language]), p.ENCODING_OF[language], []
+        robot.receive()
+        table = {s.name: s for s in load_table(json.loads((program.parent.parent / "skill_table.json").read_text()))}
+        move = table["move_ptp"]
+        target = {"position": [0.5, -0.1, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
+        assert robot.command(1, move.id, pack(move, {"target": target, "speed": 0.4}, language)).code == p.Status.OK
+        [motion] = cell.motions()
+        assert motion.args["speed"] == pytest.approx(0.4, abs=1e-6)
+    finally:
+        run.stop(15.0)

@@ -54,7 +54,8 @@ def _serve(args: argparse.Namespace) -> int:
     lock = threading.Lock()
     service, server = start_service(devices, lock)
     tcp = Pose(tuple(cell.tool.tcp.position), tuple(cell.tool.tcp.quaternion))
-    bridge = RobotBridge(Locked(devices, lock), cell.io, nominal=nominal_durations(library), tcp=tcp)
+    bridge = RobotBridge(Locked(devices, lock), cell.io, nominal=nominal_durations(library), tcp=tcp,
+                          max_joint_speed=cell.robot.max_joint_speed)
     run = ProgramRun(program, lang, bridge)
     print(json.dumps({"ready": True, "service_port": server.getsockname()[1]}), flush=True)
     run.start()

@@ -51,6 +51,7 @@ class RobotBridge:
     motions: list[Motion] = field(default_factory=list)
     last_target: Pose | None = None
     tcp: Pose | None = None  # the cell's TCP in the flange frame; None: no cell tool to check against
+    max_joint_speed: float | None = None  # rad/s of the leading axis at move_ptp speed 1.0 (cell robot.max_joint_speed)
     payload: float | None = None  # kg on the flange as the program last declared it (tool + part)
     payload_log: list[tuple[int, float]] = field(default_factory=list)  # (motions before it, kg) per change
     brakes: list[int] = field(default_factory=list)  # motions commanded before each stop on the path

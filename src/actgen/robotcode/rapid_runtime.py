@@ -110,6 +110,7 @@ class RapidRuntime(ControllerRobot):
         table = signals if signals is not None else eio_signals(bridge.io if bridge else IoSpec())
         self.signals = {fold(k): v for k, v in table.items()}
         self.messages: list[str] = []
+        self.override = 100.0  # VelSet's override, % of every programmed speed
         self.grip_load = 0.0  # kg: the payload GripLoad declared (load0: 0.001 kg, taken as none)
         self.interp: Interpreter | None = None
         self.sockets: list[ClientSocket] = []
@@ -123,7 +124,7 @@ class RapidRuntime(ControllerRobot):
             "DINPUT": lambda c: float(self._read(c)), "DOUTPUT": lambda c: float(self._read(c)),
             "TPWRITE": self._tp_write, "TPERASE": lambda c: None, "ERRWRITE": self._tp_write,
             "CONFL": lambda c: None, "CONFJ": lambda c: None, "SINGAREA": lambda c: None, "ACCSET": lambda c: None,
-            "VELSET": lambda c: None, "GRIPLOAD": self._grip_load,
+            "VELSET": self._vel_set, "GRIPLOAD": self._grip_load,
             "STOPMOVE": lambda c: self._robot().brake(), "CLEARPATH": lambda c: None, "STARTMOVE": lambda c: None,
             "INCR": lambda c: c.ref(0).set(_num(c.ref(0).get()) + 1), "DECR": lambda c: c.ref(0).set(_num(c.ref(0).get()) - 1),
             "SOCKETCREATE": self._socket_create, "SOCKETCONNECT": self._socket_connect, "SOCKETSEND": self._socket_send,
@@ -207,12 +208,20 @@ class RapidRuntime(ControllerRobot):
             v_tcp = float(_num(c.named("V")))
         if v_tcp <= 0:
             raise ProgramFault("the speed must be above 0 mm/s", code="value")
-        fraction = min(1.0, v_tcp / FULL_JOINT_TCP_SPEED) if op == "move_ptp" else v_tcp / 1000.0
+        scale = self.override / 100.0
+        fraction = min(1.0, v_tcp / FULL_JOINT_TCP_SPEED) * scale if op == "move_ptp" else v_tcp / 1000.0 * scale
         self._robot().set_payload(_load_mass(c.arg(3)) + self.grip_load)
         zone = c.arg(2)
         blend = 0.0 if not isinstance(zone, Struct) or zone.get("FINEP") else float(_num(zone.get("PZONE_TCP"))) / 1000.0
         self._robot().move(op, target, fraction, tool=tool_pose(c.arg(3)), blend=blend)
         self._took()
+
+    def _vel_set(self, c: CallContext) -> None:
+        """``VelSet Override, Max``: every programmed speed times Override % (Max mm/s is not modelled)."""
+        override = float(_num(c.arg(0)))
+        if not 0 < override <= 100:
+            raise ProgramFault(f"VelSet override {override} is not in (0, 100] %", code="value")
+        self.override = override
 
     def _grip_load(self, c: CallContext) -> None:
         """``GripLoad load``: the payload the tool now holds (its mass adds to the tool's)."""

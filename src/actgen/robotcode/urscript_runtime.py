@@ -25,7 +25,7 @@ from actgen.robotcode.netio import ClientSocket
 from actgen.robotcode.urscript import fold
 from actgen.robotcode.values import Struct, TypeDef
 
-FULL_JOINT_SPEED = 1.05  # rad/s: URScript's default movej speed, taken as speed fraction 1.0
+FULL_JOINT_SPEED = 1.05  # rad/s: full speed when the bridge does not know the robot's (movej's default v)
 SYNC_S = 0.008  # one controller cycle
 LOOP_GUARD = 10_000
 CONNECT_TIMEOUT_S = 2.0
@@ -144,10 +144,12 @@ class UrRuntime(ControllerRobot):
         target, speed = c.arg(0), float(_num(c.named("v", c.arg(2, FULL_JOINT_SPEED))))
         if speed <= 0:
             raise ProgramFault("movej needs v > 0", code="value")
+        full = self.bridge.max_joint_speed if self.bridge is not None and self.bridge.max_joint_speed else FULL_JOINT_SPEED
+        fraction = min(1.0, speed / full)  # the leading axis never exceeds its maximum
         if isinstance(target, list):
-            self._robot().move_joints([float(_num(q)) for q in target], speed / FULL_JOINT_SPEED)
+            self._robot().move_joints([float(_num(q)) for q in target], fraction)
         else:
-            self._robot().move("move_ptp", as_pose(target), speed / FULL_JOINT_SPEED, tool=self.tcp)
+            self._robot().move("move_ptp", as_pose(target), fraction, tool=self.tcp)
         self._took()
 
     def _movel(self, c: CallContext) -> None:

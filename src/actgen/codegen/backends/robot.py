@@ -200,6 +200,7 @@ class RobotBackend:
             "tool": self.tool_literal(),
             "load": self.load_literals(),
             "blend_mm": PATH_BLEND_MM,
+            "max_joint_speed": self.config.max_joint_speed,
         }
 
     def loads(self) -> tuple[tuple[float, float], tuple[float, float]]:
