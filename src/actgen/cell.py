@@ -11,7 +11,7 @@ from __future__ import annotations
 from enum import Enum
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from actgen.errors import InputError, ModelError
 from actgen.loaders.documents import plain, read_yaml_mapping, validation_diagnostics
@@ -43,6 +43,19 @@ class LaneDeployment(_Strict):
     host: str = "127.0.0.1"
     port: int = Field(default=0, ge=0, le=65535)
     program: str | None = None
+    # robot lanes: the shared controller resources the generated program uses (docs/codegen.md)
+    pc_address: str | None = Field(default=None, description="the PC as the robot reaches it (default: host, where the PC listens)")
+    eki_flags: tuple[int, int, int] = Field(default=(1, 2, 3), description="KRL $FLAG numbers: header arrived, data arrived, channel alive")
+    timers: tuple[int, int] = Field(default=(1, 2), description="KRL $TIMER numbers: frame timeouts, wait_input timeouts")
+    interrupt: int = Field(default=20, ge=1, le=128, description="KRL interrupt number of the link-loss interrupt")
+
+    @model_validator(mode="after")
+    def _distinct_resources(self) -> "LaneDeployment":
+        if len(set(self.eki_flags)) != 3 or not all(1 <= f <= 1024 for f in self.eki_flags):
+            raise ValueError(f"eki_flags {list(self.eki_flags)} must be three different $FLAG numbers in 1..1024")
+        if len(set(self.timers)) != 2 or not all(1 <= n <= 64 for n in self.timers):
+            raise ValueError(f"timers {list(self.timers)} must be two different $TIMER numbers in 1..64")
+        return self
 
 
 class RobotSpec(_Strict):

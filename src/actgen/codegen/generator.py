@@ -59,8 +59,11 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
         config.host = deployment.host
         config.port = deployment.port or config.port
         config.program = deployment.program or config.program
-    if not HOST_RE.fullmatch(config.host):
-        raise InputError(f"cell {cell.cell!r}: robot lane host {config.host[:80]!r} is not an IPv4 address or host name")
+        config.pc_address = deployment.pc_address
+        config.eki_flags, config.timers, config.interrupt = deployment.eki_flags, deployment.timers, deployment.interrupt
+    for what, host in (("host", config.host), ("pc_address", config.robot_host)):
+        if not HOST_RE.fullmatch(host):
+            raise InputError(f"cell {cell.cell!r}: robot lane {what} {host[:80]!r} is not an IPv4 address or host name")
     return config
 
 

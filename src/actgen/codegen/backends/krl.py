@@ -45,10 +45,11 @@ class KrlBackend(RobotBackend):
 
     def context(self) -> dict[str, Any]:
         context = super().context()
-        context["flags"] = {"header": 1, "data": 2, "alive": 3}
-        context["timers"] = {"frame": 1, "wait": 2}
+        header, data, alive = self.config.eki_flags
+        context["flags"] = {"header": header, "data": data, "alive": alive}
+        context["timers"] = dict(zip(("frame", "wait"), self.config.timers))
         context["connect_timeout_ms"] = CONNECT_TIMEOUT_MS
-        context["irq"] = 20
+        context["irq"] = self.config.interrupt
         return context
 
     def load_literals(self) -> dict[str, str]:
