@@ -108,3 +108,20 @@ def test_the_generator_refuses_a_program_name_that_is_a_word_of_the_language(shi
     with pytest.raises(ModelError, match="reserved word or predefined name"):
         generate(shipped, [lang], config)
 
+
+
+@pytest.mark.parametrize("lang", ["krl", "urscript", "rapid"])
+def test_every_instruction_the_program_calls_is_the_vendors_or_its_own(written, lang):
+    """Function data as an independent check: each call names a routine of the program or an
+    instruction/function of the vendor's list (reserved_words/<lang>.txt), spelled as the
+    language requires (URScript is case-sensitive)."""
+    program = language(lang).parse(written / MAIN_FILE[lang])
+    vocabulary = words(lang)
+    own = {vocabulary.fold(name) for name in program.routines} | {vocabulary.fold(r.name) for r in program.routines.values()}
+    internal = {"WAIT_SEC", "INTERRUPT ON", "INTERRUPT OFF", "run"}  # the parsers' names for WAIT SEC, INTERRUPT ON/OFF, run t()
+    calls = {node.call.name if isinstance(node, A.CallStmt) else node.name for node in walk([(r.body, r.error_handler or ()) for r in program.routines.values()] + [program.top])
+             if isinstance(node, (A.Call, A.CallStmt))}
+    unknown = sorted(name for name in calls if name not in internal and vocabulary.fold(name) not in own
+                     and vocabulary.fold(name) not in vocabulary.predefined | vocabulary.reserved)
+    assert not unknown, f"{lang}: calls outside the vendor's function list: {unknown}"
+    assert len(calls) > 10 and (lang != "rapid" or {"StopMove", "ClearPath", "ErrWrite"} <= calls)
