@@ -74,7 +74,7 @@ def stages(models: Path, out: Path, quick: bool) -> list[Stage]:
     if not quick:
         result.append(
             Stage(
-                "Run the recipe once per generated robot program (KRL, URScript, RAPID) in actgen's interpreters",
+                "Run the recipe once per generated robot program, each on its own robot (KRL: KR 6 R900, URScript: UR5e, RAPID: IRB 1200)",
                 call=lambda: compare_robot_programs(models, cells, recipe, out / "run_programs"),
             )
         )
@@ -85,14 +85,14 @@ def compare_robot_programs(models: Path, cell: Path, recipe_path: Path, record: 
     """The three interpreted skill selectors beside the virtual controller, as one table."""
     from actgen.library import Library
     from actgen.recipe import load_recipe
-    from actgen.robotcode.session import compare_controllers
+    from actgen.robotcode.session import compare_controllers, own_robot_cells
 
     library = Library.load(models)
     library.raise_for_errors()
     recipe = load_recipe(str(recipe_path), library).raise_for_errors()
-    rows = compare_controllers(recipe, library, str(cell), [str(models)], record=record)
+    rows = compare_controllers(recipe, library, str(cell), [str(models)], record=record, cells=own_robot_cells(cell))
     reference = rows[0]
-    print(f"    {'robot side':<10} {'status':<10} {'skills ok':>9} {'max pos err':>12} {'max rot err':>12} {'sim s':>7} {'wall s':>7}  same as virtual")
+    print(f"    {'robot side':<10} {'cell':<22} {'status':<10} {'skills ok':>9} {'max pos err':>12} {'max rot err':>12} {'sim s':>7} {'wall s':>7}  same as virtual")
     for row in rows:
         parts = row["parts"] or []
         position = max((p["position_error_mm"] for p in parts if p["position_error_mm"] is not None), default=float("nan"))
@@ -100,7 +100,7 @@ def compare_robot_programs(models: Path, cell: Path, recipe_path: Path, record: 
         done = sum(status == "succeeded" for _, status in row["skills"])
         same = "-" if row is reference else ("yes" if _same_run(reference, row) else "NO")
         print(
-            f"    {row['controller']:<10} {row['status']:<10} {done:>5}/{len(row['skills']):<3} {position:>9.3f} mm"
+            f"    {row['controller']:<10} {row['cell']:<22} {row['status']:<10} {done:>5}/{len(row['skills']):<3} {position:>9.3f} mm"
             f" {rotation:>8.3f} deg {row['sim_seconds'] or 0:>7.1f} {row['wall_seconds'] or 0:>7.2f}  {same}"
         )
     return 0 if all(r["status"] == "succeeded" and (r is reference or _same_run(reference, r)) for r in rows) else 1

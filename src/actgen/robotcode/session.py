@@ -79,23 +79,36 @@ def run_with_program(recipe: Recipe, library: Library, cell_path: str, library_p
     return report
 
 
+# Each language's own vendor's robot: cell files beside the given one (docs/robotcode.md).
+OWN_ROBOT_CELLS = {"krl": "kr6_cell.yaml", "urscript": "ur5e_cell.yaml", "rapid": "irb1200_cell.yaml"}
+
+
+def own_robot_cells(cell_path: str | Path) -> dict[str, str]:
+    """Language -> the cell file of its own vendor's robot in ``cell_path``'s folder (those present)."""
+    folder = Path(cell_path).parent
+    return {lang: str(folder / name) for lang, name in OWN_ROBOT_CELLS.items() if (folder / name).is_file()}
+
+
 def compare_controllers(recipe: Recipe, library: Library, cell_path: str, library_paths: list[str],
                         languages: tuple[str, ...] = tuple(PROGRAM_SUFFIX), seed: int | None = 0,
-                        record: str | Path | None = None) -> list[dict[str, Any]]:
+                        record: str | Path | None = None, cells: dict[str, str] | None = None) -> list[dict[str, Any]]:
     """The recipe once through the virtual controller, then once per language through its
-    interpreted program: one row each (``controller``, ``status``, ``skills``, ``parts``,
+    interpreted program: one row each (``controller``, ``cell``, ``status``, ``skills``, ``parts``,
     ``sim_seconds``, ``wall_seconds``, ``device_ops``: the cell's motions and gripper operations).
-    With ``record`` each run writes its pictures and cell trace to ``record/<controller>`` and the
-    row also has ``final_part_poses`` (from the trace)."""
+    ``cells`` gives a language its own cell (its own robot; default ``cell_path``). With ``record``
+    each run writes its pictures and cell trace to ``record/<controller>`` and the row also has
+    ``final_part_poses`` (from the trace)."""
     from actgen.sim.virtual import run_via_controller
 
     def folder(name: str) -> str | None:
         return None if record is None else str(Path(record) / name)
 
-    reports = [("virtual", run_via_controller(recipe, library, cell_path, library_paths, seed=seed, record=folder("virtual")))]
-    reports += [(language, run_with_program(recipe, library, cell_path, library_paths, language, seed=seed, record=folder(language)))
+    cell_of = {language: (cells or {}).get(language, cell_path) for language in languages}
+    reports = [("virtual", cell_path, run_via_controller(recipe, library, cell_path, library_paths, seed=seed, record=folder("virtual")))]
+    reports += [(language, cell_of[language], run_with_program(recipe, library, cell_of[language], library_paths, language, seed=seed,
+                                                               record=folder(language)))
                 for language in languages]
-    rows = [_row(name, report) for name, report in reports]
+    rows = [dict(_row(name, report), cell=load_cell(cell).cell) for name, cell, report in reports]
     for row in rows if record is not None else ():
         trace = Path(record) / row["controller"] / "cell_trace.json"
         row["final_part_poses"] = json.loads(trace.read_text(encoding="utf-8"))["final_part_poses"] if trace.is_file() else None
