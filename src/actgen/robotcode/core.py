@@ -15,6 +15,7 @@ from typing import Any, Callable
 from actgen.robotcode import ast as A
 from actgen.robotcode.errors import ProgramFault, ProgramStopped
 from actgen.robotcode.expressions import Expressions, Ref
+from actgen.robotcode.interrupts import Interrupt, InterruptHandling, _Resume
 from actgen.robotcode.values import Coercer, Struct, TypeDef
 
 MISSING = object()
@@ -60,26 +61,6 @@ class _FlowSignal(Exception):
     def __init__(self, kind: str, errno: str | None = None):
         self.kind = kind
         self.errno = errno
-
-
-class _Resume(Exception):
-    """KRL ``RESUME``: unwinds to the routine level where the interrupt was declared."""
-
-    def __init__(self, depth: int):
-        self.depth = depth
-
-
-@dataclass
-class Interrupt:
-    """One declared KRL interrupt: edge-triggered on ``cond``, serviced between statements."""
-
-    number: int
-    cond: A.Expr
-    call: A.Call
-    depth: int  # routine level of the declaration (RESUME returns there)
-    active: bool = False  # INTERRUPT ON
-    enabled: bool = True  # INTERRUPT ENABLE/DISABLE
-    last: bool = False  # the condition at the previous check (the edge detector)
 
 
 @dataclass
@@ -138,7 +119,7 @@ class CallContext:
         return None if arg is None or arg.value is None else Ref(self.interp, arg.value, self.interp.frame)
 
 
-class Interpreter(Expressions):
+class Interpreter(Expressions, InterruptHandling):
     """Runs one loaded program; ``run()`` returns when the main routine ends or raises ProgramStopped."""
 
     def __init__(self, program: A.Program, dialect: Dialect, system: dict[str, Any] | None = None):
@@ -388,54 +369,6 @@ class Interpreter(Expressions):
                 raise ProgramFault("WAIT FOR would wait forever: nothing can change its condition", code="wait")
             idle(self, s)
             self.line = s.line
-
-    # ---- interrupts (KRL) ----------------------------------------------------------------------
-
-    def _interrupt_decl(self, s: A.InterruptDecl) -> None:
-        number = self.eval(s.number)
-        if not isinstance(number, int) or isinstance(number, bool) or not 1 <= number <= 128:
-            raise ProgramFault(f"INTERRUPT DECL: number {number!r} is not 1..128", code="value")
-        self.interrupts[number] = Interrupt(number, s.cond, s.call, self.depth)
-
-    def interrupt_switch(self, number: Any, action: str) -> None:
-        """``INTERRUPT ON|OFF|ENABLE|DISABLE n``; ON arms the edge detector at the current value."""
-        found = self.interrupts.get(number)
-        if found is None:
-            raise ProgramFault(f"INTERRUPT {action} {number}: no INTERRUPT DECL {number} before it", code="interrupt")
-        if action == "ON":
-            found.active, found.last = True, bool(self.truth(self.eval(found.cond)))
-        elif action == "OFF":
-            found.active = False
-        else:
-            found.enabled = action == "ENABLE"
-
-    def poll_interrupts(self) -> None:
-        """Service every active interrupt whose condition went from false to true (lowest number first)."""
-        for irq in sorted(self.interrupts.values(), key=lambda i: i.number):
-            if not (irq.active and irq.enabled):
-                continue
-            now = bool(self.truth(self.eval(irq.cond)))
-            rising, irq.last = now and not irq.last, now
-            if not rising:
-                continue
-            routine = self.program.routines.get(self.dialect.fold(irq.call.name))
-            if routine is None:
-                raise ProgramFault(f"interrupt {irq.number}: no routine {irq.call.name}", code="interrupt")
-            self._servicing = True
-            try:
-                self.call_routine(routine, list(irq.call.args), irq.call)
-            finally:
-                self._servicing = False
-
-    def _resume(self, s: A.Resume) -> None:
-        if not self._servicing:
-            raise ProgramFault("RESUME outside an interrupt routine", code="interrupt")
-        levels = [i.depth for i in self.interrupts.values()]
-        target = max(d for d in levels if d < self.depth) if any(d < self.depth for d in levels) else None
-        if target is None:
-            raise ProgramFault("RESUME: no interrupt declared above this level", code="interrupt")
-        self._servicing = False
-        raise _Resume(target)
 
     def _exit(self, s: A.Exit) -> None:
         raise _ExitLoop()
