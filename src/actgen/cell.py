@@ -96,6 +96,19 @@ class LaneDeployment(_Strict):
         token_groups(value)  # TokenError is a ValueError: reported with the line
         return value
 
+    pc_address: str | None = Field(default=None, description="the PC as the robot reaches it (default: host, where the PC listens)")
+    eki_flags: tuple[int, int, int] = Field(default=(1, 2, 3), description="KRL $FLAG numbers: header arrived, data arrived, channel alive")
+    timers: tuple[int, int] = Field(default=(1, 2), description="KRL $TIMER numbers: frame timeouts, wait_input timeouts")
+    interrupt: int = Field(default=20, ge=1, le=128, description="KRL interrupt number of the link-loss interrupt")
+
+    @model_validator(mode="after")
+    def _distinct_resources(self) -> "LaneDeployment":
+        if len(set(self.eki_flags)) != 3 or not all(1 <= f <= 1024 for f in self.eki_flags):
+            raise ValueError(f"eki_flags {list(self.eki_flags)} must be three different $FLAG numbers in 1..1024")
+        if len(set(self.timers)) != 2 or not all(1 <= n <= 64 for n in self.timers):
+            raise ValueError(f"timers {list(self.timers)} must be two different $TIMER numbers in 1..64")
+        return self
+
 
 class RobotSpec(_Strict):
     """The arm: a URDF (relative paths resolve in ``pybullet_data``), its base and flange."""
@@ -116,6 +129,7 @@ class RobotSpec(_Strict):
 class ToolSpec(_Strict):
     kind: str = "suction"
     tcp: PoseSpec = IDENTITY
+    mass: float = Field(default=0.0, ge=0, le=100, description="kg, the tool as mounted: the robot's load data")
     cup_radius: float = Field(default=0.015, gt=0, le=1)
     length: float = Field(default=0.08, gt=0, le=MAX_SIZE_M)
     grip_distance: float = Field(default=0.004, gt=0, le=0.1)

@@ -45,7 +45,8 @@ class Robot:
     def __init__(self, program: Path, language: str, pc: PcServer, cell: RecordingCell):
         self.language, self.pc, self.cell = language, pc, cell
         loaded, lang = load_program(program, language)
-        self.run = ProgramRun(loaded, lang, RobotBridge(cell, IoSpec())).start()
+        speed = load_cell(CELL).robot.max_joint_speed  # the cell's: what move_ptp speed 1.0 means
+        self.run = ProgramRun(loaded, lang, RobotBridge(cell, IoSpec(), max_joint_speed=speed)).start()
         self.decoder = p.Decoder(p.ENCODING_OF[language])
         self.encoding = p.ENCODING_OF[language]
         self.messages: list[p.Message] = []
@@ -154,7 +155,7 @@ def test_the_pc_disconnecting_never_moves_the_robot(robot):
 
 BROKEN = {  # (anchor, lines after the anchor's line to delete) or (old, new) for a misspelling
     "krl": [("ENDSWITCH", 0, "syntax"), ("    LIN tgt", "    LINN tgt", "syntax")],
-    "urscript": [("  # Connect, say HELLO", -2, "syntax"), ("movel(", "movl(", "unknown-instruction")],
+    "urscript": [("  # The link watchdog", -2, "syntax"), ("movel(", "movl(", "unknown-instruction")],
     "rapid": [("ENDTEST", 0, "syntax"), ("MoveL tgt", "MovL tgt", "unknown-instruction")],
 }
 
@@ -235,11 +236,11 @@ def start(library, tmp_path, pc):
         robot.run.stop(15.0)
 
 
-KRL_GOOD = '<H T="1" S="1" C="{c}" N="7"/><D V1="500" V2="100" V3="300" V4="180" V5="0"/><D V1="0" V2="0.1" V3="0" V4="0" V5="0"/>'
+KRL_GOOD = '<Frame><H T="1" S="1" C="{c}" N="7"/></Frame><Frame><D V1="500" V2="100" V3="300" V4="180" V5="0"/></Frame><Frame><D V1="0" V2="0.1" V3="0" V4="0" V5="0"/></Frame>'
 KRL_BROKEN = {  # EKI keeps one buffer per tag: a missing attribute must not take a stale or a later value
-    "data frame without V3": '<H T="1" S="2" C="{c}" N="7"/><D V1="450" V2="-100" V4="180" V5="0"/><D V1="0" V2="0.1" V3="0" V4="0" V5="0"/>',
-    "header without C and N": '<H T="1" S="2"/><D V1="400" V2="0" V3="250" V4="180" V5="0"/><D V1="0" V2="0.1" V3="0" V4="0" V5="0"/>',
-    "last data frame without V5": '<H T="1" S="2" C="{c}" N="7"/><D V1="450" V2="-100" V3="300" V4="180" V5="0"/><D V1="0" V2="0.1" V3="0" V4="0"/>',
+    "data frame without V3": '<Frame><H T="1" S="2" C="{c}" N="7"/></Frame><Frame><D V1="450" V2="-100" V4="180" V5="0"/></Frame><Frame><D V1="0" V2="0.1" V3="0" V4="0" V5="0"/></Frame>',
+    "header without C and N": '<Frame><H T="1" S="2"/></Frame><Frame><D V1="400" V2="0" V3="250" V4="180" V5="0"/></Frame><Frame><D V1="0" V2="0.1" V3="0" V4="0" V5="0"/></Frame>',
+    "last data frame without V5": '<Frame><H T="1" S="2" C="{c}" N="7"/></Frame><Frame><D V1="450" V2="-100" V3="300" V4="180" V5="0"/></Frame><Frame><D V1="0" V2="0.1" V3="0" V4="0"/></Frame>',
 }
 
 
@@ -348,5 +349,95 @@ def test_the_program_moves_only_under_the_cells_tool(language, tool, library, tm
                 robot.receive(timeout=15.0)
             assert run.join(10.0) and run.error is not None and run.error.code == "tool"
             assert cell.motions() == []
+    finally:
+        run.stop(15.0)
+
+
+def test_the_payload_is_the_tool_until_a_pick_and_tool_plus_part_until_the_release(robot):
+    """KRL $LOAD, URScript set_target_payload, RAPID tooldata + GripLoad: from the cell's tool
+    mass and its heaviest movable part, declared on vacuum_on and taken back on vacuum_off."""
+    cell_file = load_cell(CELL)
+    tool = cell_file.tool.mass
+    part = max(p.mass for p in cell_file.parts if not p.fixed)
+    assert tool > 0 and part > 0
+    robot.receive()
+    pick, place = robot.table["pick"], robot.table["place"]
+    pose = {"position": [0.5, 0.0, 0.1], "quaternion": [0.0, 1.0, 0.0, 0.0]}
+    assert robot.command(1, pick.id, pack(pick, {"approach": pose, "grip": pose, "depart": pose}, robot.language)).code == p.Status.OK
+    picked = len(robot.run.bridge.motions)
+    values = {s.name: (pose if s.kind.value == "pose" else 0.1) for s in place.params}
+    assert robot.command(2, place.id, pack(place, values, robot.language)).code == p.Status.OK
+    log = robot.run.bridge.payload_log
+    masses = [mass for _, mass in log]
+    assert masses[0] == pytest.approx(tool, abs=1e-3)  # before the first motion: the tool alone
+    assert pytest.approx(tool + part, abs=1e-3) in masses  # the part is declared after the grip ...
+    held_at = next(at for at, mass in log if mass == pytest.approx(tool + part, abs=1e-3))
+    assert 0 < held_at < picked  # ... within the pick, before its depart motion
+    assert masses[-1] == pytest.approx(tool, abs=1e-3) and log[-1][0] > picked  # and taken back in place
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_a_header_whose_data_frames_never_come_gets_malformed_after_the_frame_timeout(start, language):
+    """docs/protocol.md step 2: a failure reading the data frames replies MALFORMED (seq 0) in every
+    language; RAPID used to close silently when the first data frame timed out."""
+    robot = start(language)
+    move = robot.table["move_lin"]
+    header = p.encode(p.command(1, move.id, [0.0] * 8 if language == "rapid" else [0.0] * 7), robot.encoding)
+    first = {"rapid": header[: p.RAPID_FRAME_BYTES], "urscript": header.split(b"\n")[0] + b"\n"}.get(language)
+    if first is None:  # KRL: the header element only
+        first = header[: header.index(b"</Frame>") + len(b"</Frame>")]
+    robot.pc.send(first)
+    reply = robot.receive(timeout=p.FRAME_TIMEOUT_S + 5)
+    assert (reply.type, reply.seq, reply.code) == (p.MessageType.REPLY, 0, p.Status.MALFORMED)
+    assert robot.cell.motions() == []
+
+
+def test_follow_path_blends_every_pose_but_the_last_which_is_a_stop_point(robot):
+    """KRL LIN ... C_DIS with $APO.CDIS, URScript movel(..., r=), RAPID zone z5; the last pose
+    fine, so the case's reply leaves with the robot standing at the path's end."""
+    robot.receive()
+    follow = robot.table["follow_path"]
+    down = [0.0, 1.0, 0.0, 0.0]
+    path = [{"position": [0.5, y, 0.2], "quaternion": down} for y in (-0.1, 0.0, 0.1, 0.2)]
+    reply = robot.command(1, follow.id, pack(follow, {"path": path, "speed": 0.1}, robot.language))
+    assert reply.code == p.Status.OK
+    motions = robot.run.bridge.motions
+    assert [round(m.target.position[1], 6) for m in motions] == [-0.1, 0.0, 0.1, 0.2]
+    assert [m.blend for m in motions] == [pytest.approx(0.005)] * 3 + [0.0]
+
+
+def test_a_refused_command_tells_the_operator(robot):
+    """MsgNotify (KRL), textmsg (URScript), TPWrite (RAPID) on every refusal, besides the reply."""
+    robot.receive()
+    assert robot.run.runtime.messages == []
+    reply = robot.command(1, 4242, [])
+    assert reply.code == p.Status.UNKNOWN_SKILL
+    assert any("refused without motion" in m for m in robot.run.runtime.messages), robot.run.runtime.messages
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_move_ptp_speed_is_a_fraction_of_the_cells_maximum_joint_speed(language, library, tmp_path, pc):
+    """One meaning in all three: KRL BAS(#VEL_PTP, s*100); URScript movej v = s * the cell's
+    robot.max_joint_speed (rad/s), not s * 1.05 (movej's default); RAPID vmax under VelSet s*100,
+    not v_tcp = s*1000 mm/s (a TCP speed)."""
+    cell_file = tmp_path / "fast.yaml"
+    cell_file.write_text(CELL.read_text().replace("max_joint_speed: 1.5 ", "max_joint_speed: 3.14 "))
+    assert "3.14" in cell_file.read_text()
+    program = write_program(library, str(cell_file), language, pc.port, tmp_path / language)
+    loaded, lang = load_program(program, language)
+    cell = RecordingCell()
+    run = ProgramRun(loaded, lang, RobotBridge(cell, IoSpec(), max_joint_speed=3.14)).start()
+    try:
+        pc.accept()
+        robot = Robot.__new__(Robot)
+        robot.language, robot.pc, robot.cell, robot.run = language, pc, cell, run
+        robot.decoder, robot.encoding, robot.messages = p.Decoder(p.ENCODING_OF[language]), p.ENCODING_OF[language], []
+        robot.receive()
+        table = {s.name: s for s in load_table(json.loads((program.parent.parent / "skill_table.json").read_text()))}
+        move = table["move_ptp"]
+        target = {"position": [0.5, -0.1, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
+        assert robot.command(1, move.id, pack(move, {"target": target, "speed": 0.4}, language)).code == p.Status.OK
+        [motion] = cell.motions()
+        assert motion.args["speed"] == pytest.approx(0.4, abs=1e-6)
     finally:
         run.stop(15.0)

@@ -61,13 +61,13 @@ def test_unsupported_instructions_parse_but_are_refused_with_their_lines():
     with pytest.raises(ProgramRefused) as caught:
         load_program(CORPUS / "krl/unsupported/Weld.src")
     lines = sorted({p.line for p in caught.value.problems})
-    assert lines == [6, 7, 14, 15, 19]
+    assert lines == [14]  # CIRC; INTERRUPT DECL/ON/OFF and BRAKE are modelled (docs/robotcode.md)
     assert "CIRC" in str(caught.value) and "Weld.src:14" in str(caught.value)
 
 
 def _state(pc: PcServer) -> dict[str, str]:
-    reply = pc.read_until(b"/>").decode()
-    assert reply.lstrip().startswith("<RobotState ")
+    reply = pc.read_until(b"</RobotState>").decode()  # EthernetKRL writes explicit end tags
+    assert reply.lstrip().startswith("<RobotState ") and "/>" not in reply
     return dict(re.findall(r'(\w+)="([^"]*)"', reply))
 
 

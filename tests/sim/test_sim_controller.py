@@ -91,10 +91,11 @@ DOWN = [0.0, 1.0, 0.0, 0.0]
 def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     pc, service = robot
     pc.receive()
-    assert pc.raw == p.encode(p.hello(pc.library_hash), XML) == f'<H T="3" S="0" C="1" N="5"/><D V1="{pc.library_hash}" V2="0" V3="0" V4="0" V5="0"/>'.encode()
+    assert pc.raw == p.encode(p.hello(pc.library_hash), XML) == (f'<Frame><H T="3" S="0" C="1" N="5"></H></Frame>'
+                                                             f'<Frame><D V1="{pc.library_hash}" V2="0" V3="0" V4="0" V5="0"></D></Frame>').encode()
     pc.raw = b""
     assert pc.send(1, 0).code == p.Status.OK  # ping
-    assert pc.raw == b'<H T="2" S="1" C="0" N="0"/>'
+    assert pc.raw == b'<Frame><H T="2" S="1" C="0" N="0"></H></Frame>'
     assert pc.send(1, 0).code == p.Status.BAD_SEQUENCE  # a resent command never runs twice
     assert pc.send(2, 999).code == p.Status.UNKNOWN_SKILL
     assert pc.send(3, "move_ptp", values=[400.0, 0.0, 300.0]).code == p.Status.BAD_COUNT
@@ -111,7 +112,7 @@ def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     assert (near.type, near.seq, near.code, near.values) == (p.MessageType.REPLY, 8, p.Status.OK, ())
     ops = service.report()["operations"]
     assert [o["op"] for o in ops] == ["move_ptp", "move_ptp"] and ops[-1]["moved"] is True
-    pc.connection.sendall(b'<H T="1" S="9" C="4"/>')  # malformed header: MALFORMED with seq 0, then closed
+    pc.connection.sendall(b'<Frame><H T="1" S="9" C="4"/></Frame>')  # malformed header: MALFORMED with seq 0, then closed
     bad = pc.receive()
     assert (bad.seq, bad.code) == (0, p.Status.MALFORMED)
     with pytest.raises(ConnectionError):
@@ -160,9 +161,11 @@ def test_a_dropped_connection_ends_the_run_with_a_clear_error_and_the_robot_stop
 def test_tcp_cell_runs_the_recipe_against_a_separately_started_controller(tmp_path, library):
     """``--cell tcp://HOST:PORT``: the PC listens, a robot controller process (here the virtual
     one, started on its own as a real robot would be) connects; the camera comes from its service."""
-    program = lower(library)
-    table = tmp_path / "skill_table.json"
-    table.write_text(json.dumps(table_json(program.signatures)))
+    from actgen.cell import load_cell
+    from actgen.codegen.generator import config_from_cell, generate
+
+    table = tmp_path / "skill_table.json"  # the robot's program as generated for this cell (its hash covers the cell)
+    table.write_text(generate(library, ["python"], config_from_cell(load_cell(CELL))).files["skill_table.json"])
     probe = socket.create_server(("127.0.0.1", 0))
     port = probe.getsockname()[1]
     probe.close()

@@ -76,12 +76,15 @@ def stages(models: Path, out: Path, quick: bool) -> list[Stage]:
         ),
     ]
     if not quick:
+        from actgen.robotcode.session import own_robot_cells
+
         programs = out / "run_programs"
-        for language, name in PROGRAMS.items():
+        own = own_robot_cells(cells)
+        for language, (name, robot) in PROGRAMS.items():
             result.append(Stage(
-                f"Run the recipe with the generated {name} program in actgen's {name} interpreter as the robot side",
-                ("run", str(recipe), "--cell", str(cells), "--library", str(models), "--controller", language,
-                 "--generated", str(out / "generated"), "--record", str(programs / language)),
+                f"Run the recipe with the generated {name} program in actgen's {name} interpreter, on its own robot ({robot})",
+                ("run", str(recipe), "--cell", own.get(language, str(cells)), "--library", str(models), "--controller", language,
+                 "--record", str(programs / language)),
             ))
         result.append(Stage(
             "Compare the robot programs' runs with the virtual controller's (from their records)",
@@ -90,7 +93,7 @@ def stages(models: Path, out: Path, quick: bool) -> list[Stage]:
     return result
 
 
-PROGRAMS = {"krl": "KRL", "urscript": "URScript", "rapid": "RAPID"}
+PROGRAMS = {"krl": ("KRL", "KUKA KR 6 R900"), "urscript": ("URScript", "UR5e"), "rapid": ("RAPID", "ABB IRB 1200")}
 
 
 def compare_records(reference: Path, runs: dict[str, Path]) -> int:
@@ -101,7 +104,7 @@ def compare_records(reference: Path, runs: dict[str, Path]) -> int:
 
     traces = {"virtual": json.loads((reference / "cell_trace.json").read_text(encoding="utf-8"))}
     traces.update({name: json.loads((folder / "cell_trace.json").read_text(encoding="utf-8")) for name, folder in runs.items()})
-    print(f"    {'robot side':<10} {'max pos err':>12} {'max rot err':>12} {'sim s':>7}  parts where the virtual controller left them")
+    print(f"    {'robot side':<10} {'robot':<16} {'max pos err':>12} {'max rot err':>12} {'sim s':>7}  parts where the virtual controller left them")
     same_everywhere = True
     for name, trace in traces.items():
         parts = trace.get("parts") or []
@@ -109,7 +112,8 @@ def compare_records(reference: Path, runs: dict[str, Path]) -> int:
         rotation = max((p["orientation_error_deg"] for p in parts if p.get("orientation_error_deg") is not None), default=float("nan"))
         same = "-" if name == "virtual" else ("yes" if _same_poses(traces["virtual"], trace) else "NO")
         same_everywhere &= same != "NO"
-        print(f"    {name:<10} {position:>9.3f} mm {rotation:>8.3f} deg {trace.get('sim_seconds') or 0:>7.1f}  {same}")
+        robot = PROGRAMS[name][1] if name in PROGRAMS else "virtual cell"
+        print(f"    {name:<10} {robot:<16} {position:>9.3f} mm {rotation:>8.3f} deg {trace.get('sim_seconds') or 0:>7.1f}  {same}")
     return 0 if same_everywhere else 1
 
 

@@ -48,6 +48,13 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
     config.io_inputs = dict(cell.io.inputs)
     config.limits = cell.limits
     config.tcp = cell.tool.tcp
+    config.tool_mass = cell.tool.mass
+    movable = [p for p in cell.parts if not p.fixed]
+    heaviest = max(movable, key=lambda p: p.mass, default=None)
+    config.part_mass, config.part_height = (heaviest.mass, heaviest.size[2]) if heaviest else (0.0, 0.0)
+    config.robot_model = cell.robot.urdf
+    config.max_joint_speed = cell.robot.max_joint_speed
+    config.from_cell = True
     if robots:
         lane, deployment = robots[0]
         config.robot_lane = lane
@@ -55,13 +62,16 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
         config.host = deployment.host
         config.port = deployment.port or config.port
         config.program = deployment.program or config.program
+        config.pc_address = deployment.pc_address
+        config.eki_flags, config.timers, config.interrupt = deployment.eki_flags, deployment.timers, deployment.interrupt
     try:
         config.token = robot_token(robots[0][1].token if robots else None)
         token_groups(config.token)
     except TokenError as exc:
         raise InputError(f"cell {cell.cell!r}: robot-link token ({ROBOT_TOKEN_ENV}): {exc}") from None
-    if not HOST_RE.fullmatch(config.host):
-        raise InputError(f"cell {cell.cell!r}: robot lane host {config.host[:80]!r} is not an IPv4 address or host name")
+    for what, host in (("host", config.host), ("pc_address", config.robot_host)):
+        if not HOST_RE.fullmatch(host):
+            raise InputError(f"cell {cell.cell!r}: robot lane {what} {host[:80]!r} is not an IPv4 address or host name")
     return config
 
 
@@ -88,6 +98,19 @@ def preflight(library: Library, config: GenerateConfig | None = None, targets: I
     return found
 
 
+def deployment_facts(config: GenerateConfig) -> dict[str, Any]:
+    """The cell facts compiled into a robot program, which the library hash covers: a program
+    for another robot, tool, payload or I/O map is refused at HELLO (host and port are not
+    among them: they only decide where the robot connects)."""
+    return {
+        "cell": config.cell,
+        "robot": {"model": config.robot_model, "max_joint_speed": config.max_joint_speed},
+        "tool": {"tcp": [list(config.tcp.position), list(config.tcp.quaternion)], "mass": config.tool_mass},
+        "payload": {"mass": config.part_mass, "height": config.part_height},
+        "io": {"outputs": dict(sorted(config.io_outputs.items())), "inputs": dict(sorted(config.io_inputs.items()))},
+    }
+
+
 def generate(
     library: Library,
     targets: Iterable[str] = TARGETS,
@@ -108,11 +131,12 @@ def generate(
     problems = [d for d in check_constraints(library, deployment(config, targets)) if d.severity.value == "error"]
     if problems:  # the catalogue's rules, all at once, as validate reports them
         raise ModelError(problems)
-    program = lower(library, config.robot_lane, previous_ids(previous_table), config.limits)
+    facts = deployment_facts(config)
+    program = lower(library, config.robot_lane, previous_ids(previous_table), config.limits, facts)
     config.warnings.extend(program.warnings)
     if not program.cases and any(t != "python" for t in targets):
         raise codegen_error(f"no activity runs entirely in the robot lane {config.robot_lane!r}: no skill selector to generate")
-    files: dict[str, str] = {TABLE_FILE: json.dumps(table_json(program.signatures, program.retired), indent=2) + "\n"}
+    files: dict[str, str] = {TABLE_FILE: json.dumps(table_json(program.signatures, program.retired, facts), indent=2) + "\n"}
     for target in targets:
         backend = BACKENDS[target](program, config)
         for name, text in backend.render(check).items():

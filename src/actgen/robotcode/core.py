@@ -15,6 +15,7 @@ from typing import Any, Callable
 from actgen.robotcode import ast as A
 from actgen.robotcode.errors import ProgramFault, ProgramStopped
 from actgen.robotcode.expressions import Expressions, Ref
+from actgen.robotcode.interrupts import Interrupt, InterruptHandling, _Resume
 from actgen.robotcode.values import Coercer, Struct, TypeDef
 
 MISSING = object()
@@ -38,6 +39,7 @@ class Dialect:
     idle: Callable[["Interpreter", A.Wait], None] | None = None  # one poll step of WAIT FOR
     for_declares: bool = False  # RAPID: FOR declares its counter
     unsupported: frozenset[str] = frozenset()  # calls the parser reads but the interpreter does not run
+    reserved: frozenset[str] = frozenset()  # folded keywords no routine, parameter or variable may be named
 
 
 class _ExitLoop(Exception):
@@ -117,7 +119,7 @@ class CallContext:
         return None if arg is None or arg.value is None else Ref(self.interp, arg.value, self.interp.frame)
 
 
-class Interpreter(Expressions):
+class Interpreter(Expressions, InterruptHandling):
     """Runs one loaded program; ``run()`` returns when the main routine ends or raises ProgramStopped."""
 
     def __init__(self, program: A.Program, dialect: Dialect, system: dict[str, Any] | None = None):
@@ -130,6 +132,9 @@ class Interpreter(Expressions):
         self.ticks = 0  # bumped by every instruction that lets time pass
         self.line: int | None = None
         self.file = program.file
+        self.interrupts: dict[int, Interrupt] = {}
+        self.depth = 0  # routines on the call stack
+        self._servicing = False  # an interrupt routine is running (no nesting)
         for name, value in (system or {}).items():
             self.globals.values[dialect.fold(name)] = value
             self.globals.types[dialect.fold(name)] = (None, None)
@@ -138,6 +143,7 @@ class Interpreter(Expressions):
             A.While: self._while, A.Loop: self._loop, A.Repeat: self._repeat, A.For: self._for,
             A.Switch: self._switch, A.Wait: self._wait, A.Exit: self._exit, A.Return: self._return,
             A.Halt: self._halt, A.ErrorFlow: self._error_flow, A.Unsupported: self._unsupported,
+            A.InterruptDecl: self._interrupt_decl, A.Resume: self._resume,
         }
         self._expr: dict[type, Callable[[Any], Any]] = {
             A.Lit: lambda e: e.value, A.Var: self._var, A.Index: self._index, A.Member: self._member,
@@ -213,7 +219,13 @@ class Interpreter(Expressions):
         try:
             if self.stop_event.is_set():
                 self.check_stop()
+            if self.interrupts and not self._servicing:
+                self.poll_interrupts()
             self._stmt[type(stmt)](stmt)
+        except _Resume as resume:
+            if resume.depth != self.depth:
+                raise
+            return  # RESUME: the interrupted call is abandoned, the declaring routine goes on
         except ProgramFault as fault:
             if fault.line is None:  # the innermost statement is where the controller reports it
                 routine = self.frame.routine
@@ -351,6 +363,8 @@ class Interpreter(Expressions):
         idle = self.dialect.idle
         while not self.truth(self.eval(s.cond)):
             self.check_stop()
+            if self.interrupts and not self._servicing:
+                self.poll_interrupts()
             if idle is None:
                 raise ProgramFault("WAIT FOR would wait forever: nothing can change its condition", code="wait")
             idle(self, s)
@@ -418,12 +432,14 @@ class Interpreter(Expressions):
             raise ProgramFault(f"{routine.name} takes {len(routine.params)} arguments, got {len(positional)}", code="arguments")
         self.frame = Frame(routine, scope)
         line = self.line
+        self.depth += 1
         try:
             self.exec_block(routine.body)
             result = None
         except _ReturnSignal as signal:
             result = signal.value
         finally:
+            self.depth -= 1
             self.frame = caller
             self.line = line
         if routine.return_type and result is not None:

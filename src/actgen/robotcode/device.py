@@ -37,6 +37,7 @@ class Motion:
     target: Any
     file: str
     line: int | None
+    blend: float = 0.0  # m: approximation distance (KRL C_DIS with $APO.CDIS, URScript r, RAPID zone); 0 = stop point
 
 
 @dataclass
@@ -51,6 +52,10 @@ class RobotBridge:
     motions: list[Motion] = field(default_factory=list)
     last_target: Pose | None = None
     tcp: Pose | None = None  # the cell's TCP in the flange frame; None: no cell tool to check against
+    max_joint_speed: float | None = None  # rad/s of the leading axis at move_ptp speed 1.0 (cell robot.max_joint_speed)
+    payload: float | None = None  # kg on the flange as the program last declared it (tool + part)
+    payload_log: list[tuple[int, float]] = field(default_factory=list)  # (motions before it, kg) per change
+    brakes: list[int] = field(default_factory=list)  # motions commanded before each stop on the path
     _outputs: dict[int, bool] = field(default_factory=dict)
     _where: tuple[str, int | None] = ("", None)
 
@@ -72,13 +77,28 @@ class RobotBridge:
             raise ProgramFault(f"the active tool {tool.to_json()} is not the cell's TCP {self.tcp.to_json()}: "
                                "every target would be missed", code="tool")
 
-    def move(self, op: str, target: Pose, speed: float | None = None, tool: Pose | None = None) -> None:
+    def brake(self) -> None:
+        """The program stopped the robot on its path (KRL BRAKE, URScript stopl/stopj, RAPID
+        StopMove): motions are atomic here, so this records where, after how many motions."""
+        self.brakes.append(len(self.motions))
+
+    def set_payload(self, mass: float) -> None:
+        """The load the program declares (KRL ``$LOAD``, URScript ``set_target_payload``, RAPID
+        tool load plus ``GripLoad``); logged at every change for reports and tests."""
+        mass = float(mass)
+        if self.payload is None or abs(mass - self.payload) > 1e-9:
+            self.payload_log.append((len(self.motions), mass))
+        self.payload = mass
+
+    def move(self, op: str, target: Pose, speed: float | None = None, tool: Pose | None = None, blend: float = 0.0) -> None:
+        """A Cartesian motion; ``blend`` > 0 approximates it (recorded: the cell ends every motion at
+        its target, as a stop point would)."""
         if tool is not None:
             self.check_tool(tool)
         args: dict[str, Any] = {"target": target.to_json()}
         if speed is not None:
             args["speed"] = float(speed)
-        self._motion(op, args, target)
+        self._motion(op, args, target, blend)
         self.last_target = target
 
     def follow(self, path: Sequence[Pose], speed: float | None = None, tool: Pose | None = None) -> None:
@@ -98,9 +118,9 @@ class RobotBridge:
             args["speed"] = float(speed)
         self._motion("move_joints", args, list(joints))
 
-    def _motion(self, op: str, args: dict, target: Any) -> None:
+    def _motion(self, op: str, args: dict, target: Any, blend: float = 0.0) -> None:
         file, line = self._where
-        self.motions.append(Motion(op, target, file, line))
+        self.motions.append(Motion(op, target, file, line, float(blend)))
         self._run(op, args)
 
     # ---- I/O and time --------------------------------------------------------------------------

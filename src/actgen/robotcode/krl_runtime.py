@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from actgen.geometry import Pose
+from actgen.codegen.reserved import words
 from actgen.robotcode import ast as A
 from actgen.robotcode.core import CallContext, Dialect, Interpreter
 from actgen.robotcode.device import ControllerRobot, RobotBridge
@@ -37,6 +38,8 @@ TYPES: dict[str, TypeDef] = {
     "AXIS": TypeDef("AXIS", fields=tuple((f"A{i}", _R) for i in range(1, 7))),
     "E6AXIS": TypeDef("E6AXIS", fields=tuple((f"A{i}", _R) for i in range(1, 7)) + tuple((f"E{i}", _R) for i in range(1, 7))),
     "EKI_STATUS": TypeDef("EKI_STATUS", fields=(("Buff", "INT"), ("Read", "INT"), ("Msg_No", "INT"), ("Connected", "BOOL"), ("Counter", "INT"))),
+    "INERTIA": TypeDef("INERTIA", fields=tuple((n, _R) for n in "XYZ")),
+    "LOAD": TypeDef("LOAD", fields=(("M", _R), ("CM", "FRAME"), ("J", "INERTIA"))),
     "VEL_STRUC": TypeDef("VEL_STRUC", fields=(("CP", _R), ("ORI1", _R), ("ORI2", _R))),
     "APO_STRUC": TypeDef("APO_STRUC", fields=(("CPTP", _R), ("CDIS", _R), ("CORI", _R), ("CVEL", _R))),
 }
@@ -137,7 +140,7 @@ UNARY = {"NOT": _not, "B_NOT": lambda v: ~int(v), "-": lambda v: -_num(v)}
 class KrlRuntime(ControllerRobot):
     """One KRL program's controller: its system variables, EKI channels, timers and robot."""
 
-    system_types = {"$BASE": "FRAME", "$TOOL": "FRAME"}  # an aggregate assigned to them becomes a FRAME
+    system_types = {"$BASE": "FRAME", "$TOOL": "FRAME", "$LOAD": "LOAD"}  # an aggregate assigned to them becomes a FRAME
 
     def __init__(self, bridge: RobotBridge | None, config_dir: str | Path | None = None):
         self.bridge = bridge
@@ -148,6 +151,7 @@ class KrlRuntime(ControllerRobot):
         self._seen = -1  # the flag version the last WAIT FOR poll saw
         self.timers: dict[int, tuple[float, float, bool]] = {}  # index -> (value ms at start, clock, stopped)
         self.interp: Interpreter | None = None
+        self.messages: list[str] = []  # operator messages (smartHMI) the program raised
         self.vel = Struct("VEL_STRUC", {"CP": DEFAULT_VEL_CP, "ORI1": 200.0, "ORI2": 200.0})
         self.vel_axis = [100.0] * 6
         null = Struct("FRAME", {k: 0.0 for k in CARTESIAN})
@@ -162,6 +166,7 @@ class KrlRuntime(ControllerRobot):
             "$VEL": self.vel, "$ACC": Struct("VEL_STRUC", {"CP": 2.3, "ORI1": 100.0, "ORI2": 100.0}),
             "$VEL_AXIS": self.vel_axis, "$ACC_AXIS": [100.0] * 6,
             "$BASE": self.base, "$TOOL": self.tool, "$NULLFRAME": null.copy(),
+            "$LOAD": Struct("LOAD", {"M": -1.0, "CM": null.copy(), "J": Struct("INERTIA", {k: 0.0 for k in "XYZ"})}),
             "$APO": Struct("APO_STRUC", {"CPTP": 0.0, "CDIS": 0.0, "CORI": 0.0, "CVEL": 0.0}),
             "$ADVANCE": 3, "$OV_PRO": 100,
             "$POS_ACT": Computed("$POS_ACT", self._pos_act),
@@ -178,6 +183,10 @@ class KrlRuntime(ControllerRobot):
             "STRLEN": lambda c: len(c.arg(0)), "STRCLEAR": self._str_clear, "STRCOMP": self._str_comp,
             "STRADD": self._str_add, "STRFIND": self._str_find, "STRTOINT": _str_to(int), "STRTOREAL": _str_to(float),
         }
+        for action in ("ON", "OFF", "ENABLE", "DISABLE"):
+            builtins[f"INTERRUPT {action}"] = lambda c, a=action: c.interp.interrupt_switch(c.arg(0), a)
+        builtins["BRAKE"] = self._brake
+        builtins["MSGNOTIFY"] = self._msg_notify
         from actgen.robotcode.krl_eki import eki_builtins  # the EKI_* functions live beside
 
         builtins.update(eki_builtins(self))
@@ -185,6 +194,7 @@ class KrlRuntime(ControllerRobot):
             name="krl", fold=fold, types=TYPES, binary=BINARY, unary=UNARY, builtins=builtins,
             constants={}, index_base=1, declarations_required=True, loop_guard=None,
             max_identifier=MAX_IDENTIFIER, idle=self._idle,
+            reserved=frozenset(fold(w) for w in words("krl").reserved),
         )
 
     # ---- clock and waiting -----------------------------------------------------------------
@@ -292,6 +302,22 @@ class KrlRuntime(ControllerRobot):
         value = self.interp.globals.values.get(fold(name)) if self.interp is not None else None
         return _frame_pose(value if value is not None else self.system[name])
 
+    def _blend(self, c: CallContext) -> float:
+        """C_DIS approximates by ``$APO.CDIS`` mm (0 there: a stop point); C_PTP/C_VEL/C_ORI are
+        accepted and count as stop points here."""
+        if str(c.named("APPROX", "")).upper() != "C_DIS":
+            return 0.0
+        value = self.interp.globals.values.get(fold("$APO")) if self.interp is not None else None
+        apo = value if isinstance(value, Struct) else self.system["$APO"]
+        return max(0.0, float(apo.values.get("CDIS") or 0.0)) / 1000.0
+
+    def _load_mass(self) -> float:
+        """``$LOAD.M`` as last assigned (-1: the controller's default load, taken as 0 kg)."""
+        value = self.interp.globals.values.get(fold("$LOAD")) if self.interp is not None else None
+        load = value if isinstance(value, Struct) else self.system["$LOAD"]
+        mass = load.values.get("M")
+        return 0.0 if mass is None or float(mass) < 0 else float(mass)
+
     def _move(self, c: CallContext, op: str, relative: bool = False) -> None:
         kind, items = self._target(c)
         robot = self._robot()
@@ -303,7 +329,8 @@ class KrlRuntime(ControllerRobot):
                 robot.move_joints(joints, self.vel_axis[0] / 100.0)
         else:
             speed = self.vel_axis[0] / 100.0 if op == "move_ptp" else float(self.vel.values["CP"])
-            robot.move(op, self._cartesian(items, relative), speed, tool=self._frame("$TOOL"))
+            robot.set_payload(self._load_mass())
+            robot.move(op, self._cartesian(items, relative), speed, tool=self._frame("$TOOL"), blend=self._blend(c))
         self._took()
 
     def _ptp(self, c: CallContext) -> None:
@@ -317,6 +344,16 @@ class KrlRuntime(ControllerRobot):
 
     def _lin_rel(self, c: CallContext) -> None:
         self._move(c, "move_lin", relative=True)
+
+    def _brake(self, c: CallContext) -> None:
+        """``BRAKE`` (interrupt routines only): the robot stops on its path; no motion is left."""
+        if not c.interp._servicing:
+            raise ProgramFault("BRAKE is allowed in interrupt routines only", code="interrupt")
+        self._robot().brake()
+
+    def _msg_notify(self, c: CallContext) -> None:
+        """``MsgNotify(text[, sender])`` (KSS 8.3 message functions): a notification on the smartHMI."""
+        self.messages.append(str(c.arg(0)))
 
     def _wait_sec(self, c: CallContext) -> None:
         self._wait_seconds(float(_num(c.arg(0))), "WAIT SEC")

@@ -11,17 +11,21 @@ from __future__ import annotations
 
 import math
 import re
+import threading
+from dataclasses import replace
 from typing import Any
 
 from actgen.geometry import Pose
-from actgen.robotcode.core import CallContext, Dialect, Interpreter
+from actgen.codegen.reserved import words
+from actgen.robotcode import ast as A
+from actgen.robotcode.core import CallContext, Dialect, Frame, Interpreter
 from actgen.robotcode.device import ControllerRobot, RobotBridge
 from actgen.robotcode.errors import ProgramFault
 from actgen.robotcode.netio import ClientSocket
 from actgen.robotcode.urscript import fold
 from actgen.robotcode.values import Struct, TypeDef
 
-FULL_JOINT_SPEED = 1.05  # rad/s: URScript's default movej speed, taken as speed fraction 1.0
+FULL_JOINT_SPEED = 1.05  # rad/s: full speed when the bridge does not know the robot's (movej's default v)
 SYNC_S = 0.008  # one controller cycle
 LOOP_GUARD = 10_000
 CONNECT_TIMEOUT_S = 2.0
@@ -95,11 +99,13 @@ class UrRuntime(ControllerRobot):
         self.bridge = bridge
         self.sockets: dict[str, ClientSocket] = {}
         self.messages: list[str] = []
+        self.threads: list[threading.Thread] = []
+        self.thread_idents: set[int] = set()
         self.tcp = Pose()  # set_tcp's pose in the flange frame
         self.interp: Interpreter | None = None
         self.system: dict[str, Any] = {}
         builtins = {
-            "movej": self._movej, "movel": self._movel, "sleep": self._sleep, "sync": self._sync,
+            "movej": self._movej, "movel": self._movel, "sleep": self._sleep, "sync": self._sync, "run": self._run_thread,
             "set_standard_digital_out": self._set_out, "set_digital_out": self._set_out,
             "get_standard_digital_in": self._get_in, "get_digital_in": self._get_in,
             "get_standard_digital_out": lambda c: self._robot().output(int(_num(c.arg(0)))),
@@ -124,12 +130,12 @@ class UrRuntime(ControllerRobot):
             "atan2": lambda c: math.atan2(_num(c.arg(0)), _num(c.arg(1))), "pow": lambda c: math.pow(_num(c.arg(0)), _num(c.arg(1))),
             "d2r": lambda c: math.radians(_num(c.arg(0))), "r2d": lambda c: math.degrees(_num(c.arg(0))),
             "stopj": self._stop_motion, "stopl": self._stop_motion,
-            "set_tcp": self._set_tcp, "set_payload": self._setting,
+            "set_tcp": self._set_tcp, "set_payload": self._set_payload, "set_target_payload": self._set_payload,
         }
         self.dialect = Dialect(
             name="urscript", fold=fold, types=TYPES, binary=BINARY, unary=UNARY, builtins=builtins,
             constants={"pi": math.pi}, index_base=0, declarations_required=False, loop_guard=LOOP_GUARD,
-            unsupported=frozenset({"run"}),
+            reserved=frozenset(fold(w) for w in words("urscript").reserved),
         )
 
     # ---- motion and I/O --------------------------------------------------------------------
@@ -138,24 +144,68 @@ class UrRuntime(ControllerRobot):
         target, speed = c.arg(0), float(_num(c.named("v", c.arg(2, FULL_JOINT_SPEED))))
         if speed <= 0:
             raise ProgramFault("movej needs v > 0", code="value")
+        full = self.bridge.max_joint_speed if self.bridge is not None and self.bridge.max_joint_speed else FULL_JOINT_SPEED
+        fraction = min(1.0, speed / full)  # the leading axis never exceeds its maximum
         if isinstance(target, list):
-            self._robot().move_joints([float(_num(q)) for q in target], speed / FULL_JOINT_SPEED)
+            self._robot().move_joints([float(_num(q)) for q in target], fraction)
         else:
-            self._robot().move("move_ptp", as_pose(target), speed / FULL_JOINT_SPEED, tool=self.tcp)
+            self._robot().move("move_ptp", as_pose(target), fraction, tool=self.tcp)
         self._took()
 
     def _movel(self, c: CallContext) -> None:
         speed = float(_num(c.named("v", c.arg(2, 0.25))))
         if speed <= 0:
             raise ProgramFault("movel needs v > 0", code="value")
-        self._robot().move("move_lin", as_pose(c.arg(0)), speed, tool=self.tcp)
+        blend = float(_num(c.named("r", c.arg(4, 0.0))))
+        if blend < 0:
+            raise ProgramFault("movel needs r >= 0", code="value")
+        self._robot().move("move_lin", as_pose(c.arg(0)), speed, tool=self.tcp, blend=blend)
         self._took()
 
     def _stop_motion(self, c: CallContext) -> None:
-        self._took()
+        """``stopj``/``stopl``: decelerate on the path; from a thread too (the link watchdog)."""
+        if self.bridge is not None:
+            self.bridge.brake()
+        if not self._in_thread():
+            self._took()
+
+    # ---- threads ------------------------------------------------------------------------------
+
+    def _in_thread(self) -> bool:
+        return threading.get_ident() in self.thread_idents
+
+    def _run_thread(self, c: CallContext) -> int:
+        """``run name()``: the thread runs concurrently on the program's variables (shared globals);
+        it may not move the arm or wait on the cell (its sleep and sync take real time), and it
+        ends with the program."""
+        name = c.arg(0)
+        routine = c.interp.program.routines.get(name)
+        if routine is None or routine.kind != "THREAD":
+            raise ProgramFault(f"run {name}(): no thread {name} is defined", code="undeclared")
+        child = Interpreter(c.interp.program, replace(self.dialect, loop_guard=None))
+        child.globals, child.frame, child.stop_event = c.interp.globals, Frame(None, c.interp.globals), c.interp.stop_event
+
+        def body() -> None:
+            self.thread_idents.add(threading.get_ident())
+            try:
+                child.call_routine(routine, [], A.Call(name, (), routine.line))
+            except Exception as exc:  # noqa: BLE001 - a thread's fault is reported, the program goes on
+                self.messages.append(f"thread {name} stopped: {exc}")
+
+        thread = threading.Thread(target=body, name=f"urscript-{name}", daemon=True)
+        thread.start()
+        self.threads.append(thread)
+        return len(self.threads)
 
     def _set_tcp(self, c: CallContext) -> None:
         self.tcp = as_pose(c.arg(0))
+
+    def _set_payload(self, c: CallContext) -> None:
+        """``set_payload(m, cog)`` / ``set_target_payload(m, cog, inertia)``: the load on the flange."""
+        mass = float(_num(c.arg(0)))
+        if not 0 <= mass <= 100:
+            raise ProgramFault(f"{c.call.name}: mass {mass} kg is outside 0..100", code="value")
+        self._robot().set_payload(mass)
 
     def _setting(self, c: CallContext) -> None:
         """``set_payload``: noted; the cell's physics does not model the payload."""
@@ -168,9 +218,15 @@ class UrRuntime(ControllerRobot):
         return pose_value(target)
 
     def _sleep(self, c: CallContext) -> None:
+        if self._in_thread():
+            c.interp.stop_event.wait(max(0.0, float(_num(c.arg(0)))))
+            return
         self._wait_seconds(float(_num(c.arg(0))), "sleep")
 
     def _sync(self, c: CallContext) -> None:
+        if self._in_thread():
+            c.interp.stop_event.wait(SYNC_S)
+            return
         self._robot().dwell(SYNC_S)
         self._took()
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from actgen.cell import Cell, load_cell
-from actgen.codegen.skilltable import library_hash, load_table
+from actgen.codegen.skilltable import load_table, table_hash
 from actgen.errors import ActgenError, InputError
 from actgen.library import Library
 from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, cell_token, robot_token, token_groups
@@ -128,13 +128,14 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _serve(args: argparse.Namespace) -> int:
     cell, library = load_cell_library(args.cell, args.library)
-    table = load_table(json.loads(read_limited_text(args.skill_table)))
+    table_data = json.loads(read_limited_text(args.skill_table))
+    table = load_table(table_data)
     scene = build_scene(cell, seed=args.seed, omit=frozenset(args.omit))
     devices = SimDevices(scene, Faults(taken_away=frozenset(args.take_away)))
     lock = threading.Lock()
     service, server = start_service(devices, lock, args.record_dir)
     language = args.language or cell.lane("robot").controller.value
-    controller = VirtualController({s.id: s for s in table}, library_hash(table), language, case_runner(library, devices, lock, args.crash_after),
+    controller = VirtualController({s.id: s for s in table}, table_hash(table_data), language, case_runner(library, devices, lock, args.crash_after),
                                    drop_after=args.drop_after, token=_hello_token(cell),
                                    **({"idle_timeout": args.idle_timeout} if args.idle_timeout else {}))
     print(json.dumps({"ready": True, "service_port": server.getsockname()[1]}), flush=True)

@@ -9,16 +9,12 @@ from __future__ import annotations
 from typing import Any
 
 from actgen.codegen.backends.base import WORD_OPERATORS, Dialect, number, warn
+from actgen.codegen.reserved import words
 from actgen.codegen.backends.robot import RobotBackend
 from actgen.codegen.units import KRL_PRECISION_MM, float32_loss, to_krl
 
-RESERVED = frozenset(
-    """DEF END DEFFCT ENDFCT DEFDAT ENDDAT DECL INT REAL BOOL CHAR FRAME POS E6POS AXIS E6AXIS STRUC ENUM
-    SIGNAL CONST GLOBAL PUBLIC IF THEN ELSE ENDIF WHILE ENDWHILE LOOP ENDLOOP FOR TO STEP ENDFOR REPEAT
-    UNTIL SWITCH CASE DEFAULT ENDSWITCH EXIT GOTO HALT WAIT SEC PTP LIN CIRC PTP_REL LIN_REL IN OUT TRUE
-    FALSE AND OR NOT EXOR B_AND B_OR B_NOT B_EXOR RETURN INTERRUPT TRIGGER BRAKE RESUME CONTINUE IMPORT
-    IS ON OFF WHEN DO DELAY DISTANCE PATH PRIO C_PTP C_DIS C_VEL C_ORI EXT EXTFCT BAS ABS""".split()
-)
+# every keyword and predefined name of the language (codegen/reserved_words/krl.txt, sources named there)
+RESERVED = words("krl").reserved | words("krl").predefined
 
 DIALECT = Dialect(
     name="KRL",
@@ -32,6 +28,7 @@ DIALECT = Dialect(
 )
 
 FIELDS = ("X", "Y", "Z", "A", "B", "C")
+CONNECT_TIMEOUT_MS = 2000  # EKI_Open gives up after this (channel TIMEOUT Connect), then the selector retries
 
 
 class KrlBackend(RobotBackend):
@@ -45,6 +42,22 @@ class KrlBackend(RobotBackend):
         ("channel.xml.j2", "{program}.xml", None),
     )
     selector_start = "src"
+
+    def context(self) -> dict[str, Any]:
+        context = super().context()
+        header, data, alive = self.config.eki_flags
+        context["flags"] = {"header": header, "data": data, "alive": alive}
+        context["timers"] = dict(zip(("frame", "wait"), self.config.timers))
+        context["connect_timeout_ms"] = CONNECT_TIMEOUT_MS
+        context["irq"] = self.config.interrupt
+        return context
+
+    def load_literals(self) -> dict[str, str]:
+        """``$LOAD`` (flange frame, mm): the tool alone, and ``M``/``CM.Z`` while holding a part."""
+        (tool_m, tool_z), (held_m, held_z) = self.loads()
+        literal = "{M %s, CM {X 0.0, Y 0.0, Z %s, A 0.0, B 0.0, C 0.0}, J {X 0.0, Y 0.0, Z 0.0}}"
+        return {"tool": literal % (number(tool_m, 4), number(tool_z * 1000, 3)), "tool_mass": number(tool_m, 4),
+                "tool_cog": number(tool_z * 1000, 3), "held_mass": number(held_m, 4), "held_cog": number(held_z * 1000, 3)}
 
     def value_ref(self, index: int) -> str:
         return f"rx_v[{index}]"

@@ -10,19 +10,16 @@ from typing import Any, Callable
 
 from actgen.codegen import ir
 from actgen.codegen.backends.base import WORD_OPERATORS, Dialect, codegen_error, number
+from actgen.codegen.reserved import words
 from actgen.codegen.backends.robot import CaseView, RobotBackend
 from actgen.codegen.skilltable import SlotKind
 from actgen.codegen.units import to_rapid
 
-TOOL_MASS_KG = 0.5  # a nominal suction tool; the cell file gives no mass
+LINK_PROBE_S = 0.01  # LinkCheck's read timeout after each motion: silence means the PC is there
+MIN_MASS_KG = 0.001  # RAPID refuses a tool load of 0 kg (load0 holds 0.001 kg)
 
-RESERVED = frozenset(
-    """MODULE ENDMODULE PROC ENDPROC FUNC ENDFUNC TRAP ENDTRAP RECORD ENDRECORD IF THEN ELSE ELSEIF ENDIF
-    WHILE DO ENDWHILE FOR FROM TO STEP ENDFOR TEST CASE DEFAULT ENDTEST RETURN RETRY TRYNEXT RAISE ERROR
-    UNDO BACKWARD VAR PERS CONST LOCAL TASK AND OR NOT XOR DIV MOD TRUE FALSE GOTO EXIT CONNECT WITH
-    INOUT ALIAS NOSTEPIN VIEWONLY READONLY SYSMODULE num bool string robtarget jointtarget speeddata
-    zonedata tooldata wobjdata socketdev signaldo signaldi main""".split()
-)
+# every keyword and predefined name of the language (codegen/reserved_words/rapid.txt, sources named there)
+RESERVED = words("rapid").reserved | words("rapid").predefined
 
 DIALECT = Dialect(
     name="RAPID",
@@ -62,13 +59,19 @@ class RapidBackend(RobotBackend):
         return f"[[{trans}], [{rot}], [0, 0, 0, 0], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]]"
 
     def tool_literal(self) -> str:
-        """A ``tooldata`` held by the robot: the cell's TCP and a nominal suction-tool load."""
+        """A ``tooldata`` held by the robot: the cell's TCP and the tool's own load (``tool.mass``)."""
         tcp = self.config.tcp
         x, y, z, *q = to_rapid({"position": list(tcp.position), "quaternion": list(tcp.quaternion)})
         trans = ", ".join(number(v, 4) for v in (x, y, z))
         rot = ", ".join(number(v, 8) for v in q)
         cog = number(z / 2, 4)
-        return f"[TRUE, [[{trans}], [{rot}]], [{number(TOOL_MASS_KG)}, [0, 0, {cog}], [1, 0, 0, 0], 0, 0, 0]]"
+        return f"[TRUE, [[{trans}], [{rot}]], [{number(max(self.config.tool_mass, MIN_MASS_KG))}, [0, 0, {cog}], [1, 0, 0, 0], 0, 0, 0]]"
+
+    def load_literals(self) -> dict[str, str]:
+        """The part's ``loaddata`` for ``GripLoad`` (tool frame, mm: half the part below the TCP)."""
+        config = self.config
+        mass = max(config.part_mass, MIN_MASS_KG)
+        return {"part": f"[{number(mass, 4)}, [0, 0, {number(config.part_height * 500, 3)}], [1, 0, 0, 0], 0, 0, 0]"}
 
     def io_out(self, name: str) -> str:
         return self.signal("do", name, super().io_out(name))
@@ -97,4 +100,5 @@ class RapidBackend(RobotBackend):
         for io in sorted(self.config.io_inputs):
             self.io_in(ir.Lit(io))
         context["signals"] = sorted(self.signals.items())
+        context["link_probe_s"] = LINK_PROBE_S
         return context
