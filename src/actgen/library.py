@@ -16,6 +16,7 @@ from typing import Iterable, Iterator, Sequence
 from actgen.errors import Diagnostic, InputError, ModelError, Severity, SourceLocation, has_errors
 from actgen.gcpause import paused_gc
 from actgen.loaders import LOADERS, load_file
+from actgen.loaders.limited import read_limited
 from actgen.model.elements import PURE_OPS, Activity, EdgeKind, Layer, Node, NodeKind, is_boundary_ref
 from actgen.model.types import ValueType, parse_type, value_matches
 from actgen.model.wellformed import check_activity, check_guard_names
@@ -192,6 +193,8 @@ def _diag(code: str, message: str, node: Node, hint: str | None = None) -> Diagn
 def fold_cascade(library: "Library", diagnostics: list[Diagnostic]) -> list[Diagnostic]:
     """No error cascade: a call to a behaviour that a file failed to load (its name appears in
     that file's text) is not an error of its own; the calls are folded into one note per file."""
+    if not any(d.code == "unknown-behavior" for d in diagnostics):
+        return diagnostics  # nothing can have cascaded: the failed files are not read again
     texts = {path: _text(path) for path in library.failed_files}
     waiting: dict[str, list[tuple[str, Diagnostic]]] = {}
     kept: list[Diagnostic] = []
@@ -224,9 +227,10 @@ def _names(text: str, name: str) -> bool:
 
 
 def _text(path: str) -> str:
+    """A failed file's text, read within the input limit (a FIFO or /dev/zero gives nothing)."""
     try:
-        return Path(path).read_text(encoding="utf-8", errors="replace")
-    except OSError:
+        return read_limited(path).decode("utf-8", errors="replace")
+    except OSError:  # InputLimitError is one
         return ""
 
 

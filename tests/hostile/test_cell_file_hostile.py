@@ -27,7 +27,7 @@ BAD_CELLS = {
     "zero grip distance": ("grip_distance: 0.004", "grip_distance: 0", "tool.grip_distance"),
     "nan frame": ("tracker: {position: [1.2, 0.0, 0.8]", "tracker: {position: [.nan, 0.0, 0.8]", "frames.tracker.position.0"),
     "position 1e308": ("robot_base: {position: [0.0, 0.0, 0.0]}", "robot_base: {position: [1e308, 0.0, 0.0]}", "frames.robot_base.position"),
-    "zero quaternion": ("quaternion: [0.0, 0.0, 0.0, 1.0]}\n  cup_radius", "quaternion: [0.0, 0.0, 0.0, 0.0]}\n  cup_radius", "tool.tcp.quaternion"),
+    "zero quaternion": ("quaternion: [0.0, 0.0, 0.0, 1.0]}\n  mass", "quaternion: [0.0, 0.0, 0.0, 0.0]}\n  mass", "tool.tcp.quaternion"),
     "inverted workspace": ("workspace_min: [-1.1, -1.1, -0.02]", "workspace_min: [-1.1, 1.5, -0.02]", "limits"),
     "duplicate part ids": ("{id: block_2,", "{id: block_1,", "parts"),
     "tiny time step": ("time_step: 0.004166666666666667", "time_step: 1e-9", "sim.time_step"),
