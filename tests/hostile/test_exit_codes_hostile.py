@@ -34,7 +34,7 @@ def test_a_damaged_previous_skill_table_is_bad_input_and_nothing_is_written(tmp_
     out = tmp_path / "out"
     out.mkdir()
     (out / "skill_table.json").write_text(json.dumps(table))
-    done = cli("generate", MODELS, "--target", "krl", "--out", out)
+    done = cli("generate", MODELS, "--target", "krl", "--cell", MODELS / "cells" / "iiwa_cell.yaml", "--out", out)
     assert_bad_input(done, "skill table")
     assert sorted(p.name for p in out.iterdir()) == ["skill_table.json"]
 

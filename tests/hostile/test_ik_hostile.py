@@ -54,7 +54,14 @@ def test_nan_input_to_inverse_kinematics_is_refused_at_once():
 def test_ctrl_c_stops_a_running_cell_with_exit_130_and_no_traceback():
     run = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL)], cwd=ROOT,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    time.sleep(4.0)  # imports, scene, and into the first motions
+    # wait for the first skill's progress line (printed as it finishes): the run is then moving,
+    # with five skills to go, however fast or slow the machine is
+    assert run.stdout is not None
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        line = run.stdout.readline()
+        if not line or line.split()[:1] == ["1"]:
+            break
     run.send_signal(signal.SIGINT)
     try:
         _, err = run.communicate(timeout=20)
