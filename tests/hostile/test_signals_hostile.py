@@ -19,10 +19,15 @@ pytestmark = pytest.mark.sim
 def test_sigterm_to_a_controller_run_cleans_up_and_exits_143(tmp_path):
     run = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL), "--via-controller"], cwd=ROOT,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={**os.environ, "TMPDIR": str(tmp_path)})
-    deadline = time.monotonic() + 60
-    while not any(tmp_path.glob("actgen-virtual-*")) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    time.sleep(3.0)  # the cell process is up and the recipe is running
+    # the first skill's progress line: the cell process is up and the recipe is running, with
+    # five skills to go, however fast the machine is
+    assert run.stdout is not None
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        line = run.stdout.readline()
+        if not line or line.split()[:1] == ["1"]:
+            break
+    assert any(tmp_path.glob("actgen-virtual-*"))
     run.send_signal(signal.SIGTERM)
     try:
         _, err = run.communicate(timeout=40)
