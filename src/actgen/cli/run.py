@@ -11,6 +11,7 @@ import argparse
 
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.cli.recipe import load_library
+from actgen.cli.report import add_html_option, check_html_option, pictures_of, write_html_option
 from actgen.errors import InputError
 from actgen.recipe import load_recipe
 from actgen.runtime import RunReport, backend_kind, open_backend, run_recipe
@@ -34,6 +35,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="NAME=true|false",
         help="dry cell: hold a digital input at a value (rehearse a failed grip); repeatable",
     )
+    add_html_option(parser)
+
+
+def _html(args: argparse.Namespace, library, result: dict) -> None:
+    """The ``--html`` report of a run: its results, the skills it ran, the pictures it recorded."""
+    names = list(dict.fromkeys(s["type"] for s in result.get("skills", []) if s.get("type") in library.activities))
+    write_html_option(args, library, names, run=result, simulate=False, pictures=pictures_of(args.record) if args.record else [])
 
 
 def _stuck_inputs(items: list[str]) -> dict[str, bool]:
@@ -61,6 +69,7 @@ def _refuse_ignored_options(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     _refuse_ignored_options(args)
+    check_html_option(args)
     options = {"stuck_inputs": _stuck_inputs(args.stuck_input), "seed": args.seed, "record": args.record}
     library = load_library(args.library, args.recipe)
     check = load_recipe(args.recipe, library)
@@ -72,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
     with open_backend(args.cell, recipe, library, options) as backend:
         report = run_recipe(recipe, library, backend, seed=args.seed or 0)
         extra = backend.summary()
+    _html(args, library, {**report.to_json(), **extra})
     if args.json:
         print_json({**report.to_json(), **extra})
     else:
@@ -104,6 +114,7 @@ def _run_via_controller(args: argparse.Namespace, recipe, library) -> int:
         report = run_with_program(recipe, library, args.cell, [models], args.controller, seed=args.seed, record=args.record, generated=args.generated)
     else:
         report = run_via_controller(recipe, library, args.cell, [models], seed=args.seed, record=args.record, generated=args.generated)
+    _html(args, library, report)
     if args.json:
         print_json(report)
     else:

@@ -12,6 +12,7 @@ import argparse
 import sys
 
 from actgen.cli.output import print_json
+from actgen.cli.report import add_html_option, check_html_option, write_html_option
 from actgen.errors import InputError
 from actgen.library import Library
 from actgen.model.elements import Layer
@@ -32,6 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-steps", type=int, default=DEFAULT_MAX_STEPS, metavar="N", help="stop a run that fires more nodes than this")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument("--gantt", metavar="FILE", help="write a Gantt chart (.svg or .png), one row per swimlane")
+    add_html_option(parser)
 
 
 def choose_activity(library: Library, name: str | None) -> str:
@@ -70,12 +72,14 @@ def run(args: argparse.Namespace) -> int:
         from actgen.diagrams.output import check_target
 
         check_target(args.gantt)  # bad picture paths fail before the run, not after it
+    check_html_option(args)
     result = execute(library, name, inputs, devices=DEVICES[args.devices](), seed=args.seed, policy=args.policy,
                      max_steps=args.max_steps, console_input=_standard_input())
     if args.gantt:
         from actgen.diagrams.gantt import write_gantt
 
         write_gantt(result, args.gantt, lanes=[lane.name for lane in library.get(name).lanes])
+    write_html_option(args, library, [name], simulations={name: result}, verify=False)
     if args.json:
         print_json(result.to_json())
     else:

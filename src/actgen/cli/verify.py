@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 
 from actgen.cli.output import print_json
+from actgen.cli.report import add_html_option, check_html_option, write_html_option
 from actgen.errors import SourceLocation, source_line
 from actgen.library import Library
 from actgen.verify import METHODS, Result, Verifier
@@ -22,12 +23,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print a machine-readable report")
     parser.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES, metavar="N", help=f"state bound per search (default {DEFAULT_MAX_STATES:,}); hitting it gives 'inconclusive'")
     parser.add_argument("--method", choices=sorted(METHODS), default="auto", help="auto (reduction + stubborn sets + explicit kernel search), explicit, or full (brute force)")
+    add_html_option(parser)
 
 
 def run(args: argparse.Namespace) -> int:
+    check_html_option(args)
     library = Library.load(args.paths)
     verifier = Verifier(library, args.method, args.max_states)
     results = [verifier.verify(args.activity)] if args.activity else verifier.verify_all()
+    write_html_option(args, library, [r.activity for r in results], verifier=verifier, simulate=False)
     if args.json:
         payload = results[0].to_json() if args.activity else {"results": [r.to_json() for r in results]}
         print_json(payload)

@@ -14,8 +14,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from grandalf.graphs import Edge as GEdge
-from grandalf.graphs import Graph, Vertex
+from grandalf.graphs import Vertex, graph_core
 from grandalf.layouts import SugiyamaLayout
+from grandalf.utils.poset import Poset
 
 from actgen.model.elements import Activity, NodeKind, is_boundary_ref
 
@@ -162,11 +163,10 @@ def _sugiyama(activity: Activity, keys: list[str], back: set[int]) -> tuple[dict
         pairs[pair] = GEdge(vertices[edge.source], vertices[edge.target])
         if index in back:
             inverted.append(pairs[pair])
-    graph = Graph(list(vertices.values()), list(pairs.values()))
     roots = set(_roots(activity))
     order: dict[str, tuple[int, float]] = {}
     dummy: dict[int, dict[int, float]] = {}
-    for component in graph.C:
+    for component in _components(list(vertices.values()), list(pairs.values())):
         sug = SugiyamaLayout(component)
         members = set(component.sV)
         sug.init_all(roots=[v for v in component.sV if v.data in roots] or None,
@@ -182,6 +182,40 @@ def _sugiyama(activity: Activity, keys: list[str], back: set[int]) -> tuple[dict
                 dummy[index] = {rank: float(sug.grx[v].pos) for rank, v in sug.ctrls[gedge].items()
                                 if v is not gedge.v[0] and v is not gedge.v[1]}
     return order, dummy
+
+
+def _components(vertices: list[Vertex], edges: list[GEdge]) -> list[graph_core]:
+    """grandalf's connected components, built in linear time.
+
+    ``grandalf.graphs.Graph`` and ``graph_core`` check connectivity by comparing vertex sets
+    once per vertex (quadratic: a minute for 5,000 nodes); the components are found here by
+    union-find and each ``graph_core`` is filled with exactly the fields its constructor sets."""
+    parent = {id(v): id(v) for v in vertices}
+
+    def find(key: int) -> int:
+        while parent[key] != key:
+            parent[key] = parent[parent[key]]
+            key = parent[key]
+        return key
+
+    for edge in edges:
+        parent[find(id(edge.v[0]))] = find(id(edge.v[1]))
+    groups: dict[int, tuple[list[Vertex], list[GEdge]]] = {}
+    for vertex in vertices:
+        groups.setdefault(find(id(vertex)), ([], []))[0].append(vertex)
+    for edge in edges:
+        groups[find(id(edge.v[0]))][1].append(edge)
+    cores = []
+    for members, links in groups.values():
+        core = graph_core.__new__(graph_core)
+        core.directed, core.degenerated_edges = True, set()
+        core.sV, core.sE = Poset(members), Poset([])
+        for edge in links:
+            core.sE.add(edge).attach()
+        for vertex in members:
+            vertex.c = core
+        cores.append(core)
+    return cores
 
 
 def layout(activity: Activity) -> Layout:

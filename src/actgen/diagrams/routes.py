@@ -10,7 +10,7 @@ spot that touches no box, no label and, where possible, no other edge.
 from __future__ import annotations
 
 from actgen.diagrams.geometry import Box, boxes_meet, segment_hits_box, segments_cross
-from actgen.diagrams.layout import BAND, Label, Layout, Place, text_width
+from actgen.diagrams.layout import BAND, MARGIN, Label, Layout, Place, text_width
 from actgen.model.elements import NodeKind, is_boundary_ref
 
 Point = tuple[float, float]
@@ -91,20 +91,23 @@ class _Placer:
         self.boxes: list[Box] = [p.box() for p in plan.nodes()]
         self.segments = [(index, a, b) for index, pts in plan.routes.items() for a, b in zip(pts, pts[1:])]
 
-    def free(self, box: Box, own_edge: int | None, strict: bool) -> bool:
+    def free(self, box: Box, own_edge: int | None, strict: bool, bounds: tuple[float, float]) -> bool:
         padded = (box[0] - PAD, box[1] - PAD, box[2] + PAD, box[3] + PAD)
         if any(boxes_meet(padded, other) for other in self.boxes):
             return False
-        if box[0] < 0.05 or box[2] > self.plan.width - 0.05:
+        if box[0] < bounds[0] + 0.04 or box[2] > bounds[1] - 0.04:
             return False
         return not strict or not any(segment_hits_box(a, b, box) for index, a, b in self.segments if index != own_edge)
 
-    def put(self, text: str, kind: str, candidates: list[tuple[float, float, str]], own_edge: int | None) -> None:
+    def put(self, text: str, kind: str, candidates: list[tuple[float, float, str]], own_edge: int | None,
+            bounds: tuple[float, float] | None = None) -> None:
+        """Keep the first free candidate; ``bounds`` (left, right) keeps a node's name in its lane."""
         width = text_width(text) + 0.08
         options = [self._box(x, y, side, width) for x, y, side in candidates]
+        frame = bounds or (MARGIN, self.plan.width - MARGIN)
         for strict in (True, False):
             for box in options:
-                if self.free(box, own_edge, strict):
+                if self.free(box, own_edge, strict, frame):
                     return self._keep(text, kind, box)
         self._keep(text, kind, options[0])
 
@@ -141,7 +144,7 @@ def place_labels(plan: Layout) -> None:
             x0, y0, x1, y1 = place.box()
             spots = [(x1, place.y, "right"), (x0, place.y, "left"), (x1, y1 + 0.1, "right"), (x0, y1 + 0.1, "left"),
                      (x1, y0 - 0.1, "right"), (x0, y0 - 0.1, "left")]
-            placer.put(node.label, "node", spots, None)
+            placer.put(node.label, "node", spots, None, plan.lane_x[place.lane])
     for index in sorted(plan.routes):
         guard, pin = edge_text(plan, index)
         gaps = _gaps(plan.routes[index]) or list(zip(plan.routes[index], plan.routes[index][1:]))

@@ -1,0 +1,81 @@
+"""A headless Chromium for the report's browser tests, driven by Playwright.
+
+Chromium is Debian's (``apt-get install chromium``; ``.ci/run`` installs it), never a browser
+that Playwright downloads. Without one, the browser tests are skipped with one line saying so.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from actgen.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync"]
+
+
+def chromium_path() -> str | None:
+    found = os.environ.get("ACTGEN_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
+    return found if found and os.access(found, os.X_OK) else None
+
+
+@pytest.fixture(scope="session")
+def browser():
+    path = chromium_path()
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        pytest.skip("browser tests not run: the playwright package is not installed (pip install -e '.[test]')")
+    if path is None:
+        pytest.skip("browser tests not run: no Chromium found (apt-get install chromium, or set ACTGEN_CHROMIUM)")
+    with sync_playwright() as playwright:
+        chromium = playwright.chromium.launch(executable_path=path, args=ARGS)
+        yield chromium
+        chromium.close()
+
+
+class Page:
+    """A report opened in a fresh page, collecting console errors and failed requests."""
+
+    def __init__(self, browser, path: Path):
+        self.page = browser.new_page(viewport={"width": 1500, "height": 1000})
+        self.errors: list[str] = []
+        self.requests: list[str] = []
+        self.page.on("console", lambda message: self.errors.append(message.text) if message.type == "error" else None)
+        self.page.on("pageerror", lambda error: self.errors.append(str(error)))
+        self.page.on("request", lambda request: self.requests.append(request.url))
+        self.page.goto(path.resolve().as_uri())
+
+    def nodes(self, view: str, cls: str) -> list[str]:
+        return sorted(self.page.eval_on_selector_all(f'section.view[data-view="{view}"] svg.diagram g.node.{cls}',
+                                                     "els => els.map(e => e.dataset.node)"))
+
+    def click(self, view: str, selector: str) -> None:
+        self.page.click(f'section.view[data-view="{view}"] {selector}')
+
+    def close(self) -> None:
+        assert self.errors == [], self.errors
+        assert all(url.startswith(("file:", "data:", "about:")) for url in self.requests), self.requests  # offline
+        self.page.close()
+
+
+@pytest.fixture
+def open_report(browser):
+    pages: list[Page] = []
+
+    def opener(path: Path) -> Page:
+        pages.append(Page(browser, path))
+        return pages[-1]
+
+    yield opener
+    for page in pages:
+        page.close()
+
+
+def cli(*argv: str) -> int:
+    return main([str(a) for a in argv])
