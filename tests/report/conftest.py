@@ -24,15 +24,47 @@ def chromium_path() -> str | None:
     return found if found and os.access(found, os.X_OK) else None
 
 
+def missing() -> str | None:
+    """Why the browser tests cannot run here, or None."""
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return "the playwright package is not installed (pip install -e '.[test]')"
+    if chromium_path() is None:
+        return "no Chromium found (apt-get install chromium, or set ACTGEN_CHROMIUM)"
+    return None
+
+
+def pytest_ignore_collect(collection_path, config):
+    """Without a Chromium the browser tests are not collected (one summary line says so), unless
+    one is required: then they run and fail."""
+    if collection_path.name == "test_report_browser.py" and not os.environ.get("ACTGEN_REQUIRE_CHROMIUM") and missing():
+        return True
+    return None
+
+
+def pytest_terminal_summary(terminalreporter):
+    reason = missing()
+    if reason and not os.environ.get("ACTGEN_REQUIRE_CHROMIUM"):
+        terminalreporter.write_line(f"browser tests (tests/report/test_report_browser.py) not run: {reason}")
+
+
+def _cannot(reason: str) -> None:
+    """Skip with one line, or fail where a Chromium is required (``.ci/run`` sets ACTGEN_REQUIRE_CHROMIUM)."""
+    if os.environ.get("ACTGEN_REQUIRE_CHROMIUM"):
+        pytest.fail(f"browser tests cannot run: {reason} (ACTGEN_REQUIRE_CHROMIUM is set)")
+    pytest.skip(f"browser tests not run: {reason}")
+
+
 @pytest.fixture(scope="session")
 def browser():
     path = chromium_path()
     try:
         from playwright.sync_api import sync_playwright
     except ImportError:
-        pytest.skip("browser tests not run: the playwright package is not installed (pip install -e '.[test]')")
+        _cannot("the playwright package is not installed (pip install -e '.[test]')")
     if path is None:
-        pytest.skip("browser tests not run: no Chromium found (apt-get install chromium, or set ACTGEN_CHROMIUM)")
+        _cannot("no Chromium found (apt-get install chromium, or set ACTGEN_CHROMIUM)")
     with sync_playwright() as playwright:
         chromium = playwright.chromium.launch(executable_path=path, args=ARGS)
         yield chromium
