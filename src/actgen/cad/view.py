@@ -22,6 +22,9 @@ LINEAR_DEFLECTION_MM = 0.3
 ANGULAR_DEFLECTION = 0.3
 LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
 PART_COLOURS = ["#b0b7c3", "#d9a066", "#9fc5a8", "#c7a4d8", "#e6d58a"]
+TICKS = 4
+LEGEND = (("#1f3fff", "o", "selected vertex"), ("#ff7f0e", "o", "sampled feature point"), ("#d62728", "-", "frame x axis"),
+          ("#2ca02c", "-", "frame y axis"), ("#1f77b4", "-", "frame z axis"))
 
 
 def tessellate(shape: Any) -> np.ndarray:
@@ -74,8 +77,9 @@ def _frame(ax: Any, pose: Pose, length: float, label: str = "", width: float = 1
     origin = np.asarray(pose.position)
     for axis, colour in zip(pose.rotation.T, ("#d62728", "#2ca02c", "#1f77b4")):
         ax.quiver(*origin, *(axis * length), color=colour, linewidth=width, arrow_length_ratio=0.2)
-    if label:
-        ax.text(*(origin + pose.rotation[:, 2] * length * 1.15), label, fontsize=6, color="#222222")
+    if label:  # above the pose in world z, on white and drawn last: never hidden inside a block
+        ax.text(*(origin + np.array([0.0, 0.0, length * 1.2])), label, fontsize=6.5, color="#222222", zorder=20,
+                bbox=dict(facecolor="white", edgecolor="#999999", linewidth=0.4, alpha=0.85, pad=1.0))
 
 
 def _equal_axes(ax: Any, points: np.ndarray, title: str) -> None:
@@ -85,9 +89,12 @@ def _equal_axes(ax: Any, points: np.ndarray, title: str) -> None:
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
     ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
+    from matplotlib.ticker import MaxNLocator
+
+    for axis, name in ((ax.xaxis, "x"), (ax.yaxis, "y"), (ax.zaxis, "z")):
+        axis.set_major_locator(MaxNLocator(TICKS))  # the default 8-9 ticks overlap at this size
+        axis.set_tick_params(labelsize=7)
+        axis.set_label_text(f"{name} [m]", fontsize=8)
     ax.set_title(title)
     ax.view_init(elev=28, azim=-58)
 
@@ -119,7 +126,17 @@ def render(step_path: str | Path, session_path: str | Path | None, out: str | Pa
     _equal_axes(overview, extent, f"{Path(step_path).name}: {len(parts)} parts")
     if derived:
         _draw_detail(figure.add_subplot(1, 2, 2, projection="3d", computed_zorder=False), derived, parts, meshes)
+    _legend(figure)
     return save_figure(figure, out)
+
+
+def _legend(figure: Any) -> None:
+    """What the marks mean, below the panels."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=colour, marker=marker if marker != "-" else None, linestyle="none" if marker != "-" else "-",
+                      linewidth=1.6, markersize=5, label=label) for colour, marker, label in LEGEND]
+    figure.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7, frameon=False)
 
 
 def _label_pose(derivation: Any) -> str:
