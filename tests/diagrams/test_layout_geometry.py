@@ -62,3 +62,23 @@ def test_lane_colours_are_stable_and_distinct_for_the_shipped_lanes():
     assert lane_colour("robot") == lane_colour("robot")
     assert len({lane_colour(n) for n in ("task_controller", "robot", "vision")}) == 3
     assert lane_colour("l7") == lane_colour("l7") and lane_colour("l7").startswith("#")
+
+
+def test_gantt_gives_overlapping_events_their_own_sub_rows():
+    """pick_localized calls clear_view (robot) and locate (vision) at once: the calls row has two
+    sub-rows, and no two events of one sub-row overlap in time (they were drawn on top of each
+    other)."""
+    from actgen.diagrams.gantt import CALL_ROW, gantt_rows
+    from actgen.semantics import DEVICES, execute
+    from actgen.semantics.inputs import sample_inputs
+
+    activity = SHIPPED.get("pick_localized")
+    result = execute(SHIPPED, "pick_localized", sample_inputs(activity, {}), devices=DEVICES["nominal"]())
+    rows = {name: (events, slots, count) for name, events, slots, count in gantt_rows(result, [lane.name for lane in activity.lanes])}
+    assert rows[CALL_ROW][2] == 2
+    for events, slots, _ in rows.values():
+        for i, a in enumerate(events):
+            for j in range(i + 1, len(events)):
+                b = events[j]
+                if slots[i] == slots[j]:
+                    assert a.end <= b.start + 1e-9 or b.end <= a.start + 1e-9

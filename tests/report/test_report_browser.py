@@ -169,3 +169,56 @@ def test_fj_8_5_report_loads_and_steps_within_a_generous_bound(open_report, tmp_
         assert steps["n"] > 40 and steps["ms"] < 100
     assert loaded < 10
     assert page.nodes("fj", "bad") == ["both"]
+
+
+def test_no_two_texts_overlap_as_chromium_renders_every_shipped_diagram(open_report, tmp_path):
+    """The pixel test: the rendered boxes of every text (node names, op lines, guards, pins, lane
+    names) of every shipped diagram; no two overlap and every box's text fits inside its box."""
+    report = tmp_path / "all.html"
+    assert cli("report", ROOT / "activity_models", "--all", "--no-verify", "--no-code", "--out", report) == 0
+    page = open_report(report)
+    views = page.page.eval_on_selector_all("button.view-tab", "els => els.map(e => e.dataset.view)")
+    assert len(views) == 19
+    for view in views:
+        page.page.click(f'button.view-tab[data-view="{view}"]')
+        found = page.page.evaluate("""(view) => {
+            const svg = document.querySelector(`section.view[data-view="${view}"] svg.diagram`);
+            const box = (e) => { const r = e.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; };
+            const texts = [...svg.querySelectorAll('text:not(.title)')].map(e => ({t: e.textContent, b: box(e)}));
+            const meet = (a, b) => a[0] < b[2] - 0.5 && b[0] < a[2] - 0.5 && a[1] < b[3] - 0.5 && b[1] < a[3] - 0.5;
+            const overlaps = [];
+            for (let i = 0; i < texts.length; i++)
+                for (let j = i + 1; j < texts.length; j++)
+                    if (meet(texts[i].b, texts[j].b)) overlaps.push(texts[i].t + ' / ' + texts[j].t);
+            const spills = [];
+            svg.querySelectorAll('g.node').forEach((g) => {
+                const shape = g.querySelector('.shape.action, .shape.call, .shape.signal');
+                if (!shape) return;
+                const s = box(shape);
+                g.querySelectorAll('text').forEach((t) => { const b = box(t); if (b[0] < s[0] || b[2] > s[2]) spills.push(t.textContent); });
+            });
+            return {count: texts.length, overlaps, spills};
+        }""", view)
+        assert found["count"] > 3 and found["overlaps"] == [] and found["spills"] == [], (view, found)
+
+
+@pytest.mark.sim
+def test_report_of_a_pybullet_run_shows_its_part_errors_and_pictures(open_report, tmp_path):
+    """The demo's run in the pybullet cell (its own process) with --record and --html: the
+    report's parts table holds the run's own part errors and the recorded pictures are inlined."""
+    import subprocess
+    import sys
+
+    record, report = tmp_path / "record", tmp_path / "run.html"
+    done = subprocess.run([sys.executable, "-m", "actgen", "run", str(ROOT / "activity_models" / "recipes" / "assembly.json"),
+                           "--cell", str(ROOT / "activity_models" / "cells" / "iiwa_cell.yaml"), "--record", str(record),
+                           "--json", "--html", str(report)], capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert done.returncode in (0, 1), done.stderr
+    run = json.loads(done.stdout)
+    page = open_report(report)
+    rows = page.page.eval_on_selector_all("#run table.parts tbody tr", "els => els.map(e => [e.children[0].textContent, e.children[1].textContent])")
+    assert rows == [[part["id"], str(part["position_error_mm"])] for part in run["parts"]] and rows
+    pictures = sorted(p.name for p in record.rglob("*.png"))
+    shown = page.page.eval_on_selector_all("#run .pictures img", "els => els.map(e => [e.alt, e.naturalWidth > 0])")
+    assert pictures and [name for name, _ in shown] == pictures[:24] and all(ok for _, ok in shown)
+    page.page.screenshot(path=str(tmp_path / "pybullet_run.png"), full_page=True)

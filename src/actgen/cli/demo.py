@@ -68,7 +68,8 @@ def stages(models: Path, out: Path, quick: bool) -> list[Stage]:
         Stage("Validate the recipe against the library", ("recipe", "validate", str(recipe), "--library", str(models))),
         Stage(
             "Run the recipe in the pybullet cell: generated Python task controller <-> virtual robot controller over TCP",
-            ("run", str(recipe), "--cell", str(cells), "--library", str(models), "--via-controller", "--generated", str(out / "generated"), "--record", str(out / "run_virtual")),
+            ("run", str(recipe), "--cell", str(cells), "--library", str(models), "--via-controller", "--generated", str(out / "generated"), "--record", str(out / "run_virtual"),
+             "--html", str(out / "run_report.html")),
         ),
     ]
     if not quick:

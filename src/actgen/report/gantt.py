@@ -16,7 +16,7 @@ WIDTH = 900
 
 def gantt_svg(result: ExecutionResult, lanes: list[str]) -> str:
     rows = gantt_rows(result, lanes)
-    span = max(result.makespan, 1e-9)
+    span = result.makespan if result.makespan > 0 else 1.0  # a zero-time run still gets a readable axis
     critical = {id(result.events[i]) for i in result.critical_events}
     total = sum(count for *_, count in rows)
     height = total * ROW + 70
