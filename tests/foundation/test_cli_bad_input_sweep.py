@@ -71,6 +71,7 @@ def test_quick_demo_runs_from_a_directory_without_activity_models(tmp_path: Path
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr
     assert "demo complete" in out.stdout
     assert (tmp_path / "demo" / "run_virtual").is_dir()
+    assert "<table class=\"parts\">" in (tmp_path / "demo" / "run_report.html").read_text(encoding="utf-8")
 
 
 def test_dry_run_refuses_a_stuck_input_the_task_never_reads():
