@@ -9,7 +9,7 @@ spot that touches no box, no label and, where possible, no other edge.
 
 from __future__ import annotations
 
-from actgen.diagrams.geometry import Box, boxes_meet, segment_hits_box, segments_cross
+from actgen.diagrams.geometry import Box, boxes_meet, segment_hits_box
 from actgen.diagrams.layout import BAND, MARGIN, Label, Layout, Place, text_width
 from actgen.model.elements import NodeKind, is_boundary_ref
 
@@ -163,5 +163,3 @@ def is_dashed(plan: Layout, index: int) -> bool:
     edge = plan.activity.edges[index]
     return edge.source_pin is not None or edge.target_pin is not None or is_boundary_ref(edge.source) or is_boundary_ref(edge.target)
 
-
-__all__ = ["route_edges", "place_labels", "edge_text", "is_dashed", "segments_cross"]

@@ -11,7 +11,6 @@ from __future__ import annotations
 import heapq
 from typing import Any
 
-from actgen.library import Library
 from actgen.model.elements import Activity
 from actgen.semantics.trace import EventKind, ExecutionResult
 from actgen.verify.findings import Finding
@@ -111,16 +110,3 @@ def _marking_step(net: Net, marking: dict[int, int], label: str, current: list[s
         if info.kind == EDGE and info.element in edges:
             marked.append(edges[info.element])
     return _step(label, current, [a for a in active + current if a], marked)
-
-
-def verification_traces(library: Library, name: str, findings: list[Finding], method: str = "auto") -> list[dict[str, Any]]:
-    """A player trace per finding that has a counterexample."""
-    from actgen.verify import Verifier
-
-    activity = library.get(name)
-    net = Verifier(library, method).net(activity)
-    traces = []
-    for number, finding in enumerate(findings, 1):
-        steps = counterexample_steps(net, finding, activity)
-        traces.append({"id": f"finding-{number}", "title": f"counterexample {number}: {finding.kind}", "steps": steps})
-    return traces
