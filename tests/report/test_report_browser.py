@@ -56,6 +56,14 @@ def test_counterexample_player_and_finding_click(open_report, tmp_path, capsys):
     state = page.page.evaluate("window.actgenReport.state()")
     assert state == {"view": view, "trace": "finding-1", "step": 0}
     assert page.page.inner_text(f'section.view[data-view="{view}"] .step-no') == f"step 1 / {len(finding['trace']) + 1}"
+    page.click(view, "button.play")  # plays to the end by itself, then stops
+    last = len(finding["trace"])
+    page.page.wait_for_function("(n) => window.actgenReport.state().step === n", arg=last, timeout=10_000)
+    assert page.page.inner_text(f'section.view[data-view="{view}"] button.play') == "▶"
+    assert page.nodes(view, "bad") == sorted(finding["elements"])
+    page.page.fill(f'section.view[data-view="{view}"] input.scrub', "2")  # scrubbing moves the player too
+    assert page.page.evaluate("window.actgenReport.state().step") == 2
+    assert page.nodes(view, "current") == [finding["trace"][1].split("->")[0]]
 
 
 def test_every_shipped_skill_opens_and_plays_without_console_errors(open_report, tmp_path):
