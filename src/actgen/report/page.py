@@ -26,6 +26,7 @@ from actgen.semantics.trace import ExecutionResult
 TEMPLATE_DIR = Path(__file__).resolve().parent.parent / "templates" / "report"
 PICTURE_TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg"}
 MAX_PICTURES = 24
+MAX_PICTURE_BYTES = 8 * 1024 * 1024  # a camera picture is far smaller; anything bigger is not inlined
 
 
 @dataclass
@@ -84,7 +85,7 @@ def _pictures(paths: list[Path]) -> list[dict[str, str]]:
     pictures = []
     for path in sorted(paths)[:MAX_PICTURES]:
         kind = PICTURE_TYPES.get(path.suffix.lower())
-        if kind and path.is_file():
+        if kind and path.is_file() and path.stat().st_size <= MAX_PICTURE_BYTES:
             pictures.append({"name": path.name, "src": f"data:{kind};base64,{base64.b64encode(path.read_bytes()).decode('ascii')}"})
     return pictures
 
