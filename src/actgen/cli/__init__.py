@@ -27,6 +27,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "recipe": ("actgen.cli.recipe", "control recipes: schema, validate, make"),
     "run": ("actgen.cli.run", "execute a control recipe (dry, pybullet cell, or TCP)"),
     "cad": ("actgen.cli.cad", "STEP assemblies: parts, skill annotations, pictures"),
+    "serve": ("actgen.cli.serve", "serve the skills to PLCs and MES: OPC UA Programs (serve opcua)"),
     "demo": ("actgen.cli.demo", "the end-to-end pipeline on the shipped models and cell"),
 }
 

@@ -39,6 +39,13 @@ class Backend(ABC):
     def safe_stop(self, reason: str) -> None:
         """Called once when a skill failed and the run stops: leave the cell in a safe state."""
 
+    def set_interrupt(self, check: Callable[[], None] | None) -> None:
+        """The cancellation hook: while set, a backend whose operations take wall time calls
+        ``check()`` inside them (between motion steps), from the thread that runs the skill.
+        ``check`` may block (a suspended run) or raise ``DeviceError`` (a halted one): the
+        operation then stops where it is, the robot holding its pose. Backends without such a
+        loop ignore it; callers still check between operations. ``None`` removes it."""
+
     def summary(self) -> dict[str, Any]:
         """Extra fields for the run's JSON report (the pybullet cell: part errors, sim time)."""
         return {}

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from actgen.cell import load_cell
 from actgen.recipe.model import RecipeSkill
@@ -59,6 +59,10 @@ class SimBackend(Backend):
 
     def end_skill(self, skill: RecipeSkill, report: Any) -> None:
         self.skills[-1].update(end=self.devices.clock, status=report.status.value)
+
+    def set_interrupt(self, check: Callable[[], None] | None) -> None:
+        """Every physics step calls ``check`` (see ``Backend.set_interrupt``)."""
+        self.devices.interrupt = check
 
     def safe_stop(self, reason: str) -> None:
         """The arm holds where it is (its motors keep the last commanded joints); the vacuum

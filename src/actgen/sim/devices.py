@@ -71,6 +71,7 @@ class SimDevices(DeviceHandler):
         self.vacuum = False
         self.grip: _Grip | None = None
         self._request: OpRequest | None = None
+        self.interrupt: Callable[[], None] | None = None  # Backend.set_interrupt: called every step
 
     # -- the DeviceHandler interface -------------------------------------------------------
     def run(self, request: OpRequest) -> OpResult:
@@ -93,6 +94,8 @@ class SimDevices(DeviceHandler):
 
     # -- physics -----------------------------------------------------------------------------
     def _step(self) -> None:
+        if self.interrupt is not None:  # may raise DeviceError: the motion stops before this step
+            self.interrupt()
         scene = self.scene
         scene.world.step()
         self.clock += scene.world.time_step

@@ -151,7 +151,11 @@ class Arm:
         world = self.b.world
         for row in trajectory:
             world.drive_joints(self.b.body, self.indices, row, self.forces)
-            step()
+            try:
+                step()
+            except BaseException:  # an interrupted motion (Backend.set_interrupt): the motors hold this row
+                self.commanded = row.copy()
+                raise
         if len(trajectory):
             self.commanded = trajectory[-1].copy()
         return len(trajectory)

@@ -1,0 +1,182 @@
+"""The OPC UA server: address space, security and the cell, started and stopped as one.
+
+Address space (namespace ``urn:actgen:skills``; details in docs/opcua.md)::
+
+    Objects/
+      MotionDeviceSystem/                     OPC 40010 names
+        MotionDevices/Robot                   Manufacturer, Model, ProductCode, SerialNumber
+          ParameterSet/TcpPose, MotionCount   where the robot is, how many motions it was sent
+        Controllers/Controller                Manufacturer, Model (the backend), SoftwareRevision
+      Skills/<skill>, Tasks/<task>, Recipes/<recipe>   ProgramStateMachineType instances
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from asyncua import Node, Server, ua
+
+from actgen import __version__
+from actgen.errors import InputError
+from actgen.library import Library
+from actgen.model.elements import Activity, Layer
+from actgen.recipe.validate import load_recipe
+from actgen.serve.opcua.arguments import servable
+from actgen.serve.opcua.cellside import Cell
+from actgen.serve.opcua.program import ProgramObject, StandardIds, standard_ids
+from actgen.serve.opcua.security import APP_URI, PasswordUsers, cert_files, parse_endpoint, read_users
+
+NAMESPACE = "urn:actgen:skills"
+DEFAULT_ENDPOINT = "opc.tcp://127.0.0.1:4840"
+log = logging.getLogger("actgen.opcua")
+
+
+@dataclass
+class ServeOptions:
+    library: str
+    cell: str = "dry"
+    endpoint: str = DEFAULT_ENDPOINT
+    cert: str | None = None
+    users: str | None = None
+    seed: int | None = None
+    recipes: list[str] = field(default_factory=list)  # recipe files; default: LIBRARY/recipes/*.json
+
+
+class OpcuaService:
+    """Checks the options (security first: nothing is opened when they are refused), then
+    ``start`` opens the cell and the server, ``stop`` closes both."""
+
+    def __init__(self, options: ServeOptions):
+        self.options = options
+        self.endpoint = parse_endpoint(options.endpoint)
+        self.secure = bool(options.cert or options.users)
+        if not self.endpoint.loopback and not (options.cert and options.users):
+            raise InputError(f"--endpoint {options.endpoint}: not a loopback address, so anonymous access is refused; "
+                             "give --cert DIR (made by --make-cert DIR) and --users FILE (see docs/opcua.md, Security)")
+        if self.secure and not (options.cert and options.users):
+            raise InputError("--cert and --users go together: Sign&Encrypt with user-name logins")
+        self.certificate = cert_files(options.cert) if options.cert else None
+        self.users = PasswordUsers(read_users(options.users)) if options.users else None
+        self.library = Library.load(options.library)
+        self.library.raise_for_errors()
+        self.cell: Cell | None = None
+        self.server: Server | None = None
+        self.programs: dict[str, ProgramObject] = {}
+        self.skipped: list[str] = []
+
+    async def start(self) -> None:
+        self.cell = await asyncio.to_thread(Cell, self.options.cell, self.library, self.options.seed)
+        server = Server(user_manager=self.users) if self.users else Server()
+        await server.init()
+        server.set_endpoint(self.endpoint.url)
+        server.set_server_name(f"actgen {__version__} skill server ({self.cell.name})")
+        await server.set_application_uri(APP_URI)
+        if self.certificate:
+            server.set_security_policy([ua.SecurityPolicyType.Basic256Sha256_SignAndEncrypt])
+            server.set_identity_tokens([ua.UserNameIdentityToken])
+            await server.load_certificate(str(self.certificate[0]))
+            await server.load_private_key(str(self.certificate[1]))
+        else:
+            server.set_security_policy([ua.SecurityPolicyType.NoSecurity])
+            server.set_identity_tokens([ua.AnonymousIdentityToken])
+        ns = await server.register_namespace(NAMESPACE)
+        ids = await standard_ids(server.get_node)
+        await self._motion_device_system(server, ns)
+        await self._programs(server, ns, ids)
+        self.server = server
+        await server.start()
+
+    async def stop(self) -> None:
+        if self.server is not None:
+            await self.server.stop()
+            self.server = None
+        if self.cell is not None:
+            await asyncio.to_thread(self.cell.close)
+            self.cell = None
+
+    def describe(self) -> str:
+        kinds = {"Skills": 0, "Tasks": 0, "Recipes": 0}
+        for path in self.programs:
+            kinds[path.split("/")[0]] += 1
+        counts = ", ".join(f"{n} {k.lower()}" for k, n in kinds.items())
+        mode = "Basic256Sha256 SignAndEncrypt, user names" if self.certificate else "anonymous, loopback only"
+        return f"OPC UA server listening on {self.endpoint.url} ({counts}; cell {self.cell.name if self.cell else '?'}; {mode})"
+
+    # -- address space -----------------------------------------------------------------------
+    async def _motion_device_system(self, server: Server, ns: int) -> None:
+        cell = self.cell
+        assert cell is not None
+        system = await server.nodes.objects.add_object(ua.NodeId("MotionDeviceSystem", ns), ua.QualifiedName("MotionDeviceSystem", ns))
+        devices = await system.add_folder(ua.NodeId("MotionDeviceSystem.MotionDevices", ns), ua.QualifiedName("MotionDevices", ns))
+        robot = await devices.add_object(ua.NodeId("Robot", ns), ua.QualifiedName("Robot", ns))
+        await _identification(robot, ns, "Robot", {"Manufacturer": "actgen cell", "Model": cell.robot_model(),
+                                                   "ProductCode": cell.name, "SerialNumber": cell.spec})
+        parameters = await robot.add_object(ua.NodeId("Robot.ParameterSet", ns), ua.QualifiedName("ParameterSet", 0))
+        pose = await parameters.add_variable(ua.NodeId("Robot.TcpPose", ns), ua.QualifiedName("TcpPose", ns),
+                                             ua.Variant(list(cell.pose), ua.VariantType.Double, is_array=True))
+        count = await parameters.add_variable(ua.NodeId("Robot.MotionCount", ns), ua.QualifiedName("MotionCount", ns),
+                                              ua.Variant(0, ua.VariantType.UInt64))
+        loop = asyncio.get_running_loop()
+
+        def publish() -> None:  # called in the cell's thread
+            values = (list(cell.pose), cell.motions)
+            loop.call_soon_threadsafe(lambda: loop.create_task(_write_robot(pose, count, *values)))
+
+        cell.on_pose = publish
+        controllers = await system.add_folder(ua.NodeId("MotionDeviceSystem.Controllers", ns), ua.QualifiedName("Controllers", ns))
+        controller = await controllers.add_object(ua.NodeId("Controller", ns), ua.QualifiedName("Controller", ns))
+        await _identification(controller, ns, "Controller", {"Manufacturer": "actgen", "Model": f"{cell.kind} backend",
+                                                             "SoftwareRevision": __version__, "SerialNumber": cell.spec})
+
+    async def _programs(self, server: Server, ns: int, ids: StandardIds) -> None:
+        cell = self.cell
+        assert cell is not None
+        folders = {name: await server.nodes.objects.add_folder(ua.NodeId(name, ns), ua.QualifiedName(name, ns))
+                   for name in ("Skills", "Tasks", "Recipes")}
+        for activity in sorted(self.library.activities.values(), key=lambda a: a.name):
+            if activity.layer is Layer.PRIMITIVE:
+                continue
+            if not servable(activity):
+                self.skipped.append(activity.name)
+                continue
+            folder = "Skills" if activity.layer is Layer.SKILL else "Tasks"
+            await self._add(folders[folder], ns, ids, folder, activity.name, _activity_runner(cell, activity), activity, activity.doc)
+        for path, recipe in self._recipes():
+            runner = (lambda recipe: lambda inputs, control: cell.run_recipe(recipe, control))(recipe)
+            doc = f"recipe {path.name}: task {recipe.task}, {len(recipe.skills)} skill(s); Start runs them all in order"
+            await self._add(folders["Recipes"], ns, ids, "Recipes", path.stem.replace(".", "_"), runner, None, doc)
+
+    async def _add(self, folder: Node, ns: int, ids: StandardIds, kind: str, name: str, runner: Any, activity: Activity | None, doc: str) -> None:
+        program = ProgramObject(name, self.cell, runner, activity, ids)  # type: ignore[arg-type]
+        await program.build(folder, ns, doc or name)
+        self.programs[f"{kind}/{name}"] = program
+
+    def _recipes(self) -> list[tuple[Path, Any]]:
+        files = [Path(p) for p in self.options.recipes] or sorted((Path(self.options.library) / "recipes").glob("*.json"))
+        found = []
+        for path in files:
+            check = load_recipe(path, self.library)
+            recipe = check.raise_for_errors()
+            if self.cell is not None and self.cell.kind == "sim" and recipe.cell != self.cell.name:
+                log.warning("%s: for cell %s, not %s: not served", path, recipe.cell, self.cell.name)
+                continue
+            found.append((path, recipe))
+        return found
+
+
+def _activity_runner(cell: Cell, activity: Activity) -> Any:
+    return lambda inputs, control: cell.run_skill(activity.name, inputs, control)
+
+
+async def _identification(parent: Node, ns: int, prefix: str, values: dict[str, str]) -> None:
+    for name, value in values.items():
+        await parent.add_property(ua.NodeId(f"{prefix}.{name}", ns), ua.QualifiedName(name, ns), ua.Variant(str(value), ua.VariantType.String))
+
+
+async def _write_robot(pose: Node, count: Node, values: list[float], motions: int) -> None:
+    await pose.write_value(ua.Variant(values, ua.VariantType.Double, is_array=True))
+    await count.write_value(ua.Variant(motions, ua.VariantType.UInt64))
