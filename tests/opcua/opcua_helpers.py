@@ -1,0 +1,145 @@
+"""The OPC UA test server and client helpers (a uniquely named module: in rootdir mode every
+folder's ``conftest`` is the same module name). The server is ``actgen serve opcua`` in its own
+process on a free loopback port, so a pybullet crash fails the tests of one server only."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from asyncua import Client, Node, ua
+
+ROOT = Path(__file__).resolve().parents[2]
+MODELS = ROOT / "activity_models"
+CELL = MODELS / "cells" / "iiwa_cell.yaml"
+NAMESPACE = "urn:actgen:skills"
+DOWN = [0.0, 1.0, 0.0, 0.0]  # tool pointing down (w, x, y, z)
+START_TIMEOUT_S = 120.0
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+class ServerProcess:
+    """``actgen serve opcua ARGS`` until ``stop``; ``lines`` is what it printed."""
+
+    def __init__(self, *args: str, port: int | None = None):
+        self.port = port or free_port()
+        self.url = f"opc.tcp://127.0.0.1:{self.port}"
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
+        command = [sys.executable, "-m", "actgen", "serve", "opcua", "--library", str(MODELS), "--endpoint", self.url, *args]
+        self.process = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.lines: list[str] = []
+        self.errors: list[str] = []
+        self._ready = threading.Event()
+        threading.Thread(target=self._pump, args=(self.process.stdout, self.lines, True), daemon=True).start()
+        threading.Thread(target=self._pump, args=(self.process.stderr, self.errors, False), daemon=True).start()
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while not self._ready.wait(0.1):
+            if self.process.poll() is not None or time.monotonic() > deadline:
+                self.stop()
+                raise AssertionError(f"server did not start: {self.lines}\n{''.join(self.errors)[-3000:]}")
+
+    def _pump(self, stream: Any, into: list[str], watch: bool) -> None:
+        for line in stream:
+            into.append(line)
+            if watch and "listening on" in line:
+                self._ready.set()
+
+    def stop(self) -> int:
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)
+            try:
+                self.process.wait(30)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        return self.process.returncode
+
+
+def pose(x: float, y: float, z: float) -> ua.Variant:
+    return ua.Variant([x, y, z, *DOWN], ua.VariantType.Double)
+
+
+def run(coroutine: Any) -> Any:
+    return asyncio.run(coroutine)
+
+
+async def ns_of(client: Client) -> int:
+    return await client.get_namespace_index(NAMESPACE)
+
+
+async def program(client: Client, folder: str, name: str) -> Node:
+    ns = await ns_of(client)
+    return await client.nodes.objects.get_child([f"{ns}:{folder}", f"{ns}:{name}"])
+
+
+async def robot_variable(client: Client, name: str) -> Node:
+    ns = await ns_of(client)
+    return await client.nodes.objects.get_child([f"{ns}:MotionDeviceSystem", f"{ns}:MotionDevices", f"{ns}:Robot", "0:ParameterSet", f"{ns}:{name}"])
+
+
+async def state(node: Node) -> str:
+    return (await (await node.get_child("0:CurrentState")).read_value()).Text
+
+
+async def wait_state(node: Node, wanted: str, timeout: float = 60.0) -> str:
+    deadline = time.monotonic() + timeout
+    current = await state(node)
+    while current != wanted and time.monotonic() < deadline:
+        await asyncio.sleep(0.01)
+        current = await state(node)
+    return current
+
+
+async def child_value(node: Node, *path: str) -> Any:
+    return await (await node.get_child(list(path))).read_value()
+
+
+class StateLog:
+    """A subscription handler that records every CurrentState value it is told of."""
+
+    def __init__(self) -> None:
+        self.states: list[str] = []
+        self.changed = asyncio.Event()
+
+    def datachange_notification(self, node: Node, value: Any, data: Any) -> None:
+        self.states.append(value.Text)
+        self.changed.set()
+
+    async def until(self, wanted: list[str], timeout: float = 60.0) -> list[str]:
+        deadline = time.monotonic() + timeout
+        while self.states[-len(wanted):] != wanted and time.monotonic() < deadline:
+            self.changed.clear()
+            try:
+                await asyncio.wait_for(self.changed.wait(), max(0.01, deadline - time.monotonic()))
+            except asyncio.TimeoutError:
+                break
+        return self.states
+
+
+async def watch_state(client: Client, node: Node) -> StateLog:
+    handler = StateLog()
+    subscription = await client.create_subscription(0, handler)
+    await subscription.subscribe_data_change(await node.get_child("0:CurrentState"), queuesize=50)
+    return handler
+
+
+async def call_raw(client: Client, obj: Node, method: str, *args: ua.Variant) -> ua.CallMethodResult:
+    """A method call whose result (status, per-argument results) is returned, not raised."""
+    request = ua.CallMethodRequest()
+    request.ObjectId = obj.nodeid
+    request.MethodId = (await obj.get_child(f"0:{method}")).nodeid
+    request.InputArguments = list(args)
+    return (await client.uaclient.call([request]))[0]
