@@ -13,7 +13,7 @@ from asyncua import Client, ua
 from asyncua.crypto.cert_gen import setup_self_signed_certificate
 from cryptography.x509.oid import ExtendedKeyUsageOID
 
-from opcua_helpers import MODELS, ROOT, ServerProcess, pose, program, run, wait_state
+from opcua_helpers import MODELS, ROOT, ServerProcess, pose, program, run, state, wait_state
 
 pytestmark = pytest.mark.opcua
 PASSWORD = "cell-operator-7"
@@ -101,3 +101,37 @@ def test_the_secure_server_takes_only_encrypted_user_logins(secure_server):
     assert wrong_password.startswith("refused")
     assert operator == "Ready"
     assert "Basic256Sha256 SignAndEncrypt" in "".join(server.lines)
+
+
+def test_a_trust_folder_admits_only_its_client_certificates(tmp_path):
+    async def certificates():
+        trusted = await _client_certificate(tmp_path / "trusted")
+        stranger = await _client_certificate(tmp_path / "stranger")
+        return trusted, stranger
+
+    (tmp_path / "trusted").mkdir()
+    (tmp_path / "stranger").mkdir()
+    trusted, stranger = run(certificates())
+    (tmp_path / "trust").mkdir()
+    (tmp_path / "trust" / "client.der").write_bytes((tmp_path / "trusted" / "client-cert.der").read_bytes())
+    assert actgen("serve", "opcua", "--make-cert", str(tmp_path / "pki")).returncode == 0
+    assert actgen("serve", "opcua", "--add-user", str(tmp_path / "users"), "operator", stdin=PASSWORD + "\n").returncode == 0
+    server = ServerProcess("--cell", "dry", "--cert", str(tmp_path / "pki"), "--users", str(tmp_path / "users"), "--trust", str(tmp_path / "trust"))
+
+    async def browse(security: str) -> str:
+        client = Client(server.url)
+        client.application_uri = "urn:actgen:test-client"
+        await client.set_security_string(security)
+        client.set_user("operator")
+        client.set_password(PASSWORD)
+        try:
+            async with client:
+                return await state(await program(client, "Skills", "pick"))
+        except (ua.UaError, OSError, TimeoutError) as exc:
+            return f"refused: {type(exc).__name__}"
+
+    try:
+        admitted, refused = run(browse(trusted)), run(browse(stranger))
+    finally:
+        assert server.stop() == 0
+    assert admitted == "Ready" and refused.startswith("refused")

@@ -25,6 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opcua.add_argument("--endpoint", default=DEFAULT_ENDPOINT, help=f"opc.tcp://HOST:PORT (default {DEFAULT_ENDPOINT})")
     opcua.add_argument("--cert", metavar="DIR", help="server certificate folder (needed off loopback)")
     opcua.add_argument("--users", metavar="FILE", help="users file (needed off loopback; see --add-user)")
+    opcua.add_argument("--trust", metavar="DIR", help="accept only the client certificates in DIR (with --cert)")
     opcua.add_argument("--recipe", action="append", default=[], metavar="FILE", help="recipe to serve (default: LIBRARY/recipes/*.json)")
     opcua.add_argument("--seed", type=int, help="part start poses of the pybullet cell")
     opcua.add_argument("--make-cert", metavar="DIR", help="write a self-signed certificate and key to DIR and exit")
@@ -53,7 +54,7 @@ async def _serve(args: argparse.Namespace) -> int:
     from actgen.serve.opcua import OpcuaService, ServeOptions
 
     options = ServeOptions(library=args.library or str(SHIPPED_MODELS), cell=args.cell, endpoint=args.endpoint, cert=args.cert,
-                           users=args.users, seed=args.seed, recipes=list(args.recipe))
+                           users=args.users, trust=args.trust, seed=args.seed, recipes=list(args.recipe))
     service = OpcuaService(options)  # refuses bad options before anything is opened
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()

@@ -3,7 +3,8 @@
 A server bound to any address other than loopback (127.0.0.0/8, ::1, localhost) refuses to
 start unless it has a certificate (``--cert DIR``, made by ``--make-cert DIR``) and a users file
 (``--users FILE``, lines written by ``--add-user``): only the Basic256Sha256 SignAndEncrypt
-endpoint is then offered and only user-name logins are accepted. Passwords are stored as salted
+endpoint is then offered and only user-name logins are accepted; ``--trust DIR`` further limits
+the channel to the client certificates in DIR. Passwords are stored as salted
 PBKDF2-SHA256 hashes, never in clear.
 """
 
@@ -129,6 +130,18 @@ def read_users(path: str | Path) -> dict[str, str]:
     if not users:
         raise InputError(f"{path}: no users (add one with actgen serve opcua --add-user {path} NAME)")
     return users
+
+
+async def trusted_clients(folder: str | Path) -> Any:
+    """A validator that admits only client certificates found in ``folder`` (time, URI, key
+    usage checked too): ``--trust DIR``."""
+    from asyncua.crypto.truststore import TrustStore
+    from asyncua.crypto.validator import CertificateValidator, CertificateValidatorOptions
+
+    store = TrustStore([Path(folder)], [])
+    await store.load()
+    options = CertificateValidatorOptions.TRUSTED_VALIDATION | CertificateValidatorOptions.PEER_CLIENT
+    return CertificateValidator(options, store)
 
 
 class PasswordUsers:

@@ -28,7 +28,7 @@ from actgen.recipe.validate import load_recipe
 from actgen.serve.opcua.arguments import servable
 from actgen.serve.opcua.cellside import Cell
 from actgen.serve.opcua.program import ProgramObject, StandardIds, standard_ids
-from actgen.serve.opcua.security import APP_URI, PasswordUsers, cert_files, parse_endpoint, read_users
+from actgen.serve.opcua.security import APP_URI, PasswordUsers, cert_files, parse_endpoint, read_users, trusted_clients
 
 NAMESPACE = "urn:actgen:skills"
 DEFAULT_ENDPOINT = "opc.tcp://127.0.0.1:4840"
@@ -42,6 +42,7 @@ class ServeOptions:
     endpoint: str = DEFAULT_ENDPOINT
     cert: str | None = None
     users: str | None = None
+    trust: str | None = None  # folder of client certificates; without it any client certificate may open a channel
     seed: int | None = None
     recipes: list[str] = field(default_factory=list)  # recipe files; default: LIBRARY/recipes/*.json
 
@@ -61,6 +62,10 @@ class OpcuaService:
             raise InputError("--cert and --users go together: Sign&Encrypt with user-name logins")
         self.certificate = cert_files(options.cert) if options.cert else None
         self.users = PasswordUsers(read_users(options.users)) if options.users else None
+        if options.trust and not self.certificate:
+            raise InputError("--trust needs --cert and --users: client certificates are checked on encrypted channels")
+        if options.trust and not Path(options.trust).is_dir():
+            raise InputError(f"--trust {options.trust}: not a folder of client certificates (.der or .pem)")
         self.library = Library.load(options.library)
         self.library.raise_for_errors()
         self.cell: Cell | None = None
@@ -80,6 +85,8 @@ class OpcuaService:
             server.set_identity_tokens([ua.UserNameIdentityToken])
             await server.load_certificate(str(self.certificate[0]))
             await server.load_private_key(str(self.certificate[1]))
+            if self.options.trust:
+                server.set_certificate_validator(await trusted_clients(self.options.trust))
         else:
             server.set_security_policy([ua.SecurityPolicyType.NoSecurity])
             server.set_identity_tokens([ua.AnonymousIdentityToken])
@@ -104,6 +111,8 @@ class OpcuaService:
             kinds[path.split("/")[0]] += 1
         counts = ", ".join(f"{n} {k.lower()}" for k, n in kinds.items())
         mode = "Basic256Sha256 SignAndEncrypt, user names" if self.certificate else "anonymous, loopback only"
+        if self.options.trust:
+            mode += f", client certificates from {self.options.trust}"
         return f"OPC UA server listening on {self.endpoint.url} ({counts}; cell {self.cell.name if self.cell else '?'}; {mode})"
 
     # -- address space -----------------------------------------------------------------------
