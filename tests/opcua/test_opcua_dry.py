@@ -35,7 +35,7 @@ def test_browse_lists_every_skill_task_and_recipe_as_a_program(dry_server):
 
     names, type_definition, arguments, methods, scan_args, identification = run(scenario())
     assert names["Skills"] == ["localize_object", "pick", "pick_localized", "place", "place_localized", "scan", "scan_localized"]
-    assert names["Tasks"] == ["assembly"] and names["Recipes"] == ["assembly", "scan_tracked"]
+    assert names["Tasks"] == ["assembly"] and names["Recipes"] == ["RunRecipe", "assembly", "scan_tracked"]
     assert type_definition == ua.NodeId(ua.ObjectIds.ProgramStateMachineType)
     assert methods == ["Halt", "Reset", "Resume", "Start", "Suspend"]
     assert [a.Name for a in arguments] == ["approach", "grip", "depart"]
@@ -169,3 +169,30 @@ def test_a_recipe_program_runs_every_skill_of_the_recipe(dry_server):
     recipe = json.loads((MODELS / "recipes" / "assembly.json").read_text(encoding="utf-8"))
     assert [s["type"] for s in result["skills"]] == [s["type"] for s in sorted(recipe["skills"], key=lambda s: s["order"])]
     assert all(s["status"] == "succeeded" for s in result["skills"]) and len(result["skills"]) >= 2
+
+
+def test_run_recipe_takes_a_checked_recipe_as_json(dry_server):
+    recipe = json.loads((MODELS / "recipes" / "scan_tracked.json").read_text(encoding="utf-8"))
+    broken = json.loads(json.dumps(recipe))
+    broken["skills"][0]["type"] = "scan_sideways"
+
+    async def scenario():
+        async with Client(dry_server.url) as client:
+            ns = await ns_of(client)
+            runner = await program(client, "Recipes", "RunRecipe")
+            motions = await robot_variable(client, "MotionCount")
+            before = await motions.read_value()
+            refused = {}
+            for case, text in {"not JSON": "{", "unknown skill": json.dumps(broken)}.items():
+                result = await call_raw(client, runner, "Start", ua.Variant(text, ua.VariantType.String))
+                refused[case] = (result.StatusCode.value, await child_value(runner, f"{ns}:LastMethodMessage"))
+            unmoved = await motions.read_value() == before
+            await runner.call_method("0:Start", ua.Variant(json.dumps(recipe), ua.VariantType.String))
+            final = await wait_state(runner, "Ready", 20)
+            return refused, unmoved, final, json.loads(await child_value(runner, f"{ns}:LastResult")), await motions.read_value() - before
+
+    refused, unmoved, final, result, motions = run(scenario())
+    assert all(status == ua.StatusCodes.BadInvalidArgument for status, _ in refused.values()) and unmoved
+    assert "not JSON" in refused["not JSON"][1] and "scan_sideways" in refused["unknown skill"][1]
+    assert final == "Ready" and result["status"] == "succeeded"
+    assert [s["type"] for s in result["skills"]] == [s["type"] for s in recipe["skills"]] and motions > 0

@@ -18,9 +18,10 @@ from typing import Any, Awaitable, Callable, Sequence
 
 from asyncua import Node, ua
 
-from actgen.model.elements import Activity
+from actgen.cell import LimitsSpec
+from actgen.model.elements import Activity, Parameter
 from actgen.model.types import ValueType, parse_type
-from actgen.serve.opcua.arguments import ArgumentError, argument, decode_inputs, pose_numbers, wire_type
+from actgen.serve.opcua.arguments import ArgumentError, argument, decode_inputs, pose_numbers, wire_parameters, wire_type
 from actgen.serve.opcua.cellside import Cell, Outcome
 from actgen.serve.opcua.control import RunControl
 from actgen.serve.opcua.machine import METHOD_DOCS, METHODS, InvalidState, ProgramMachine, State
@@ -29,6 +30,31 @@ HALT_WAIT_S = 30.0  # Halt answers once the run has stopped (a motion stops with
 log = logging.getLogger("actgen.opcua")
 
 Runner = Callable[[dict[str, Any], RunControl], Outcome]
+Decoder = Callable[[Sequence[ua.Variant]], dict[str, Any]]  # raises ArgumentError
+
+
+@dataclass(frozen=True)
+class Signature:
+    """What Start takes and what a run leaves in FinalResultData."""
+
+    arguments: list[ua.Argument]
+    decode: Decoder
+    outputs: tuple[Parameter, ...] = ()
+
+
+def activity_signature(activity: Activity, limits: LimitsSpec) -> Signature:
+    """A skill or task: its parameters in, its outputs out."""
+    return Signature([argument(p) for p in wire_parameters(activity)], lambda values: decode_inputs(activity, values, limits),
+                     activity.outputs)
+
+
+def _nothing(values: Sequence[ua.Variant]) -> dict[str, Any]:
+    if values:
+        raise ArgumentError(0, "?", ua.StatusCodes.BadTooManyArguments, f"Start takes no arguments, got {len(values)}")
+    return {}
+
+
+NO_ARGUMENTS = Signature([], _nothing)
 
 
 @dataclass(frozen=True)
@@ -56,8 +82,8 @@ async def standard_ids(server_nodes: Callable[[int], Node]) -> StandardIds:
 class ProgramObject:
     """The nodes of one Program and the callbacks of its methods."""
 
-    def __init__(self, name: str, cell: Cell, runner: Runner, activity: Activity | None, ids: StandardIds):
-        self.name, self.cell, self.runner, self.activity, self.ids = name, cell, runner, activity, ids
+    def __init__(self, name: str, cell: Cell, runner: Runner, signature: Signature, ids: StandardIds):
+        self.name, self.cell, self.runner, self.signature, self.ids = name, cell, runner, signature, ids
         self.machine = ProgramMachine()
         self.control: RunControl | None = None
         self.done: asyncio.Event = asyncio.Event()
@@ -74,7 +100,7 @@ class ProgramObject:
                      "LastTransition/Number", "LastTransition/TransitionTime"):
             self.nodes[path] = await obj.get_child([f"0:{p}" for p in path.split("/")])
         results = await obj.add_object(ua.NodeId(f"{base}.FinalResultData", ns), ua.QualifiedName("FinalResultData", 0))
-        for output in self.activity.outputs if self.activity else ():
+        for output in self.signature.outputs:
             wire = wire_type(output.type)
             if wire is not None:
                 self.nodes[f"out:{output.name}"] = await _variable(results, ns, f"{base}.FinalResultData.{output.name}", output.name,
@@ -90,7 +116,7 @@ class ProgramObject:
     async def _add_methods(self, obj: Node, ns: int, base: str) -> None:
         handlers: dict[str, Callable[..., Awaitable[Any]]] = {
             "Start": self.start, "Suspend": self.suspend, "Resume": self.resume, "Halt": self.halt, "Reset": self.reset}
-        params = [argument(p) for p in self.activity.parameters if wire_type(p.type) is not None] if self.activity else []
+        params = self.signature.arguments
         for method, handler in handlers.items():
             node = await obj.add_method(ua.NodeId(f"{base}.{method}", ns), ua.QualifiedName(method, 0), handler,
                                         params if method == "Start" else [], [])
@@ -101,7 +127,7 @@ class ProgramObject:
     async def start(self, parent: ua.NodeId, *values: ua.Variant) -> ua.CallMethodResult | list:
         try:
             self.machine.target("Start")
-            inputs = decode_inputs(self.activity, values, self.cell.limits) if self.activity else {}
+            inputs = self.signature.decode(values)
         except InvalidState as exc:
             return await self._refuse(ua.StatusCodes.BadInvalidState, str(exc))
         except ArgumentError as exc:
@@ -180,7 +206,7 @@ class ProgramObject:
         self.done.set()
 
     async def _write_result(self, outcome: Outcome) -> None:
-        for output in self.activity.outputs if self.activity else ():
+        for output in self.signature.outputs:
             node = self.nodes.get(f"out:{output.name}")
             if node is not None:
                 await node.write_value(_wire_value(output.type, outcome.outputs.get(output.name)))

@@ -8,15 +8,17 @@ Address space (namespace ``urn:actgen:skills``; details in docs/opcua.md)::
           ParameterSet/TcpPose, MotionCount   where the robot is, how many motions it was sent
         Controllers/Controller                Manufacturer, Model (the backend), SoftwareRevision
       Skills/<skill>, Tasks/<task>, Recipes/<recipe>   ProgramStateMachineType instances
+      Recipes/RunRecipe                      Start(recipe JSON): any checked control recipe
 """
 
 from __future__ import annotations
 
 import asyncio
+import json
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from asyncua import Node, Server, ua
 
@@ -24,14 +26,18 @@ from actgen import __version__
 from actgen.errors import InputError
 from actgen.library import Library
 from actgen.model.elements import Activity, Layer
-from actgen.recipe.validate import load_recipe
-from actgen.serve.opcua.arguments import servable
+from actgen.errors import Severity
+from actgen.recipe.model import Recipe
+from actgen.recipe.validate import check_recipe, load_recipe
+from actgen.serve.opcua.arguments import ArgumentError, servable
 from actgen.serve.opcua.cellside import Cell
-from actgen.serve.opcua.program import ProgramObject, StandardIds, standard_ids
+from actgen.serve.opcua.program import NO_ARGUMENTS, ProgramObject, Signature, StandardIds, activity_signature, standard_ids
 from actgen.serve.opcua.security import APP_URI, PasswordUsers, cert_files, parse_endpoint, read_users, trusted_clients
 
 NAMESPACE = "urn:actgen:skills"
 DEFAULT_ENDPOINT = "opc.tcp://127.0.0.1:4840"
+RECIPE_PROGRAM = "RunRecipe"  # Recipes/RunRecipe: Start(recipe JSON)
+MAX_RECIPE_CHARS = 8_000_000  # as the model files' limit
 log = logging.getLogger("actgen.opcua")
 
 
@@ -98,6 +104,9 @@ class OpcuaService:
         await server.start()
 
     async def stop(self) -> None:
+        for program in self.programs.values():  # a run in progress stops where it is
+            if program.control is not None:
+                program.control.halt()
         if self.server is not None:
             await self.server.stop()
             self.server = None
@@ -153,16 +162,19 @@ class OpcuaService:
                 self.skipped.append(activity.name)
                 continue
             folder = "Skills" if activity.layer is Layer.SKILL else "Tasks"
-            await self._add(folders[folder], ns, ids, folder, activity.name, _activity_runner(cell, activity), activity, activity.doc)
+            await self._add(folders[folder], ns, ids, f"{folder}/{activity.name}", _activity_runner(cell, activity),
+                            activity_signature(activity, cell.limits), activity.doc)
         for path, recipe in self._recipes():
-            runner = (lambda recipe: lambda inputs, control: cell.run_recipe(recipe, control))(recipe)
             doc = f"recipe {path.name}: task {recipe.task}, {len(recipe.skills)} skill(s); Start runs them all in order"
-            await self._add(folders["Recipes"], ns, ids, "Recipes", path.stem.replace(".", "_"), runner, None, doc)
+            await self._add(folders["Recipes"], ns, ids, f"Recipes/{path.stem.replace('.', '_')}", _recipe_runner(cell, recipe),
+                            NO_ARGUMENTS, doc)
+        await self._add(folders["Recipes"], ns, ids, f"Recipes/{RECIPE_PROGRAM}", lambda inputs, control: cell.run_recipe(inputs["recipe"], control),
+                        recipe_signature(self.library, cell), "Start(recipe) runs a control recipe sent as JSON (docs/recipe.md)")
 
-    async def _add(self, folder: Node, ns: int, ids: StandardIds, kind: str, name: str, runner: Any, activity: Activity | None, doc: str) -> None:
-        program = ProgramObject(name, self.cell, runner, activity, ids)  # type: ignore[arg-type]
-        await program.build(folder, ns, doc or name)
-        self.programs[f"{kind}/{name}"] = program
+    async def _add(self, folder: Node, ns: int, ids: StandardIds, path: str, runner: Any, signature: Signature, doc: str) -> None:
+        program = ProgramObject(path.split("/")[1], self.cell, runner, signature, ids)  # type: ignore[arg-type]
+        await program.build(folder, ns, doc or path)
+        self.programs[path] = program
 
     def _recipes(self) -> list[tuple[Path, Any]]:
         files = [Path(p) for p in self.options.recipes] or sorted((Path(self.options.library) / "recipes").glob("*.json"))
@@ -179,6 +191,36 @@ class OpcuaService:
 
 def _activity_runner(cell: Cell, activity: Activity) -> Any:
     return lambda inputs, control: cell.run_skill(activity.name, inputs, control)
+
+
+def _recipe_runner(cell: Cell, recipe: Recipe) -> Any:
+    return lambda inputs, control: cell.run_recipe(recipe, control)
+
+
+def recipe_signature(library: Library, cell: Cell) -> Signature:
+    """One String argument, the recipe's JSON, checked as ``actgen recipe validate`` checks it."""
+    text = ua.Argument()
+    text.Name, text.DataType, text.ValueRank = "recipe", ua.NodeId(ua.ObjectIds.String), -1
+    text.Description = ua.LocalizedText("control recipe JSON (actgen-recipe/1, docs/recipe.md), checked against the library")
+
+    def decode(values: Sequence[ua.Variant]) -> dict[str, Any]:
+        if len(values) != 1 or values[0].VariantType != ua.VariantType.String:
+            raise ArgumentError(0, "recipe", ua.StatusCodes.BadTypeMismatch, "expected one String: the recipe's JSON")
+        if len(values[0].Value or "") > MAX_RECIPE_CHARS:
+            raise ArgumentError(0, "recipe", ua.StatusCodes.BadOutOfRange, f"a recipe of at most {MAX_RECIPE_CHARS} characters")
+        try:
+            document = json.loads(values[0].Value or "")
+        except ValueError as exc:
+            raise ArgumentError(0, "recipe", ua.StatusCodes.BadTypeMismatch, f"not JSON: {exc}") from None
+        check = check_recipe(document, library, "<recipe argument>")
+        errors = [d for d in check.diagnostics if d.severity is Severity.ERROR]
+        if errors or check.recipe is None:
+            raise ArgumentError(0, "recipe", ua.StatusCodes.BadInvalidArgument, "; ".join(d.format() for d in errors[:3]))
+        if cell.kind == "sim" and check.recipe.cell != cell.name:
+            raise ArgumentError(0, "recipe", ua.StatusCodes.BadInvalidArgument, f"the recipe is for cell {check.recipe.cell}, this is {cell.name}")
+        return {"recipe": check.recipe}
+
+    return Signature([text], decode)
 
 
 async def _identification(parent: Node, ns: int, prefix: str, values: dict[str, str]) -> None:
