@@ -7,7 +7,7 @@ import pytest
 from opcua_helpers import CELL, ServerProcess
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def dry_server():
     server = ServerProcess("--cell", "dry")
     yield server

@@ -5,6 +5,8 @@ process on a free loopback port, so a pybullet crash fails the tests of one serv
 from __future__ import annotations
 
 import asyncio
+import contextlib
+import io
 import os
 import signal
 import socket
@@ -12,6 +14,7 @@ import subprocess
 import sys
 import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -66,6 +69,28 @@ class ServerProcess:
                 self.process.kill()
                 self.process.wait()
         return self.process.returncode
+
+
+@dataclass
+class Done:
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def actgen(*args: str, stdin: str = "") -> Done:
+    """Run the actgen command line in this process (its ``main``), with ``stdin`` as input."""
+    from actgen.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    saved = sys.stdin
+    sys.stdin = io.StringIO(stdin)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = main(list(args))
+    finally:
+        sys.stdin = saved
+    return Done(code, out.getvalue(), err.getvalue())
 
 
 def pose(x: float, y: float, z: float) -> ua.Variant:

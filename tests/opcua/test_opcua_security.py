@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import os
 import stat
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -13,15 +10,10 @@ from asyncua import Client, ua
 from asyncua.crypto.cert_gen import setup_self_signed_certificate
 from cryptography.x509.oid import ExtendedKeyUsageOID
 
-from opcua_helpers import MODELS, ROOT, ServerProcess, pose, program, run, state, wait_state
+from opcua_helpers import MODELS, ServerProcess, actgen, pose, program, run, state, wait_state
 
 pytestmark = pytest.mark.opcua
 PASSWORD = "cell-operator-7"
-
-
-def actgen(*args: str, stdin: str = "") -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-    return subprocess.run([sys.executable, "-m", "actgen", *args], input=stdin, capture_output=True, text=True, cwd=ROOT, env=env, timeout=120)
 
 
 @pytest.mark.parametrize("address", ["0.0.0.0", "192.0.2.10", "[::]", "cell-pc.example"])

@@ -1,0 +1,33 @@
+"""``actgen serve opcua`` refuses bad options with exit 2, a message and no traceback."""
+
+from __future__ import annotations
+
+import socket
+
+import pytest
+
+from opcua_helpers import MODELS, actgen
+
+pytestmark = pytest.mark.opcua
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--cell", "tcp://127.0.0.1:7000"], "robot over TCP"),
+    (["--cell", "nowhere.yaml"], "nowhere.yaml"),
+    (["--cell", "robot"], "expected 'dry', a cell file"),
+    (["--cert", "pki"], "--cert and --users go together"),
+    (["--library", "no/such/models"], "no such file or directory"),
+])
+def test_bad_options_exit_2(options, message, tmp_path):
+    done = actgen("serve", "opcua", "--library", str(MODELS), "--endpoint", "opc.tcp://127.0.0.1:1", *options)
+    assert done.returncode == 2, done.stderr
+    assert message in done.stderr and "Traceback" not in done.stderr and "listening" not in done.stdout
+
+
+def test_a_port_in_use_is_named(tmp_path):
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        done = actgen("serve", "opcua", "--library", str(MODELS), "--endpoint", f"opc.tcp://127.0.0.1:{port}")
+    assert done.returncode == 2 and f"opc.tcp://127.0.0.1:{port}: cannot listen there" in done.stderr, done.stderr
