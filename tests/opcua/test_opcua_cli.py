@@ -12,7 +12,8 @@ pytestmark = pytest.mark.opcua
 
 
 @pytest.mark.parametrize("options, message", [
-    (["--cell", "tcp://127.0.0.1:7000"], "robot over TCP"),
+    (["--cell", "tcp://127.0.0.1:7000"], "give --robot-cell CELL.yaml"),
+    (["--robot-cell", "cell.yaml"], "--robot-cell, --camera and --generated work only with --cell tcp://"),
     (["--cell", "nowhere.yaml"], "nowhere.yaml"),
     (["--cell", "robot"], "expected 'dry', a cell file"),
     (["--cert", "pki"], "--cert and --users go together"),

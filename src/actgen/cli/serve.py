@@ -21,7 +21,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest="protocol", metavar="PROTOCOL", required=True)
     opcua = sub.add_parser("opcua", help="OPC UA server: one Part 10 Program per skill, task and recipe")
     opcua.add_argument("--library", help="model tree (default: the shipped activity_models)")
-    opcua.add_argument("--cell", default="dry", help="dry or a cell file (.yaml): the backend the skills run on")
+    opcua.add_argument("--cell", default="dry", help="dry, a cell file (.yaml) or tcp://HOST:PORT (a robot controller connects there)")
+    opcua.add_argument("--robot-cell", metavar="CELL.yaml", help="with --cell tcp://: the cell the robot program was generated for")
+    opcua.add_argument("--camera", metavar="HOST:PORT", help="with --cell tcp://: the cell service for vision operations")
+    opcua.add_argument("--generated", metavar="DIR", help="with --cell tcp://: the generated code (default: generated now)")
     opcua.add_argument("--endpoint", default=DEFAULT_ENDPOINT, help=f"opc.tcp://HOST:PORT (default {DEFAULT_ENDPOINT})")
     opcua.add_argument("--cert", metavar="DIR", help="server certificate folder (needed off loopback)")
     opcua.add_argument("--users", metavar="FILE", help="users file (needed off loopback; see --add-user)")
@@ -54,7 +57,8 @@ async def _serve(args: argparse.Namespace) -> int:
     from actgen.serve.opcua import OpcuaService, ServeOptions
 
     options = ServeOptions(library=args.library or str(SHIPPED_MODELS), cell=args.cell, endpoint=args.endpoint, cert=args.cert,
-                           users=args.users, trust=args.trust, seed=args.seed, recipes=list(args.recipe))
+                           users=args.users, trust=args.trust, robot_cell=args.robot_cell, camera=args.camera,
+                           generated=args.generated, seed=args.seed, recipes=list(args.recipe))
     service = OpcuaService(options)  # refuses bad options before anything is opened
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()

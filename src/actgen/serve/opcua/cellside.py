@@ -55,33 +55,31 @@ def one_skill_recipe(skill: str, cell: str, parameters: dict[str, Any] | None = 
     })
 
 
-class Cell:
-    """Opens the backend and runs one skill or recipe at a time on it, in its own thread."""
+class CellBase:
+    """What every cell gives the server: one worker thread, one run at a time, the robot's pose
+    and motion count (published through ``on_pose``)."""
 
-    def __init__(self, spec: str, library: Library, seed: int | None = None):
-        kind = backend_kind(spec)
-        if kind == "tcp":
-            raise InputError(f"--cell {spec}: a robot over TCP is served through the runtime's 'tcp' backend, "
-                             "which this build does not have; use dry or a cell file")
-        self.spec, self.kind, self.library, self.seed = spec, kind, library, seed
-        self.cell_file = load_cell(spec) if kind == "sim" else None
-        self.limits = self.cell_file.limits if self.cell_file else LimitsSpec()
-        self.name = self.cell_file.cell if self.cell_file else "dry"
+    kind = "cell"
+
+    def __init__(self, spec: str, library: Library):
+        self.spec, self.library = spec, library
+        self.limits = LimitsSpec()
+        self.name = "dry"
         self.motions = 0
         self.pose: list[float] = []
         self.on_pose: Callable[[], None] = lambda: None  # the server publishes pose and motion count
         self.busy: str | None = None
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="actgen-cell")
         self._lock = threading.Lock()
-        first = next(iter(sorted(a.name for a in library.activities.values() if a.layer.value == "skill")), None)
-        if first is None:
-            raise InputError("the library has no skills to serve")
-        options = {"seed": seed} if seed is not None else {}
-        self.backend = self._worker.submit(open_backend, spec, one_skill_recipe(first, self.name), library, options).result()
-        self._worker.submit(self._read_pose).result()
 
     def robot_model(self) -> str:
-        return self.cell_file.robot.urdf if self.cell_file else "dry cell (no robot)"
+        raise NotImplementedError
+
+    def run_skill(self, skill: str, inputs: dict[str, Any], control: RunControl) -> Outcome:
+        raise NotImplementedError
+
+    def run_recipe(self, recipe: Recipe, control: RunControl) -> Outcome:
+        raise NotImplementedError
 
     def claim(self, owner: str) -> str | None:
         """Reserve the cell for a run; returns who holds it when it is busy."""
@@ -97,6 +95,40 @@ class Cell:
 
     def submit(self, work: Callable[[], Outcome]) -> "Future[Outcome]":
         return self._worker.submit(work)
+
+    def close(self) -> None:
+        self._worker.shutdown(wait=True)
+
+
+def open_cell(spec: str, library: Library, seed: int | None = None, robot_cell: str | None = None, camera: str | None = None,
+              generated: str | None = None) -> CellBase:
+    """The cell a ``--cell`` value names: a runtime backend, or a robot controller over TCP."""
+    if backend_kind(spec) == "tcp":
+        from actgen.serve.opcua.robotlink import RobotCell
+
+        return RobotCell(spec, library, robot_cell, camera, generated)
+    return Cell(spec, library, seed)
+
+
+class Cell(CellBase):
+    """A runtime backend (dry or the pybullet cell), opened in the worker thread and kept."""
+
+    def __init__(self, spec: str, library: Library, seed: int | None = None):
+        super().__init__(spec, library)
+        self.kind = backend_kind(spec)
+        self.seed = seed
+        self.cell_file = load_cell(spec) if self.kind == "sim" else None
+        if self.cell_file:
+            self.limits, self.name = self.cell_file.limits, self.cell_file.cell
+        first = next(iter(sorted(a.name for a in library.activities.values() if a.layer.value == "skill")), None)
+        if first is None:
+            raise InputError("the library has no skills to serve")
+        options = {"seed": seed} if seed is not None else {}
+        self.backend = self._worker.submit(open_backend, spec, one_skill_recipe(first, self.name), library, options).result()
+        self._worker.submit(self._read_pose).result()
+
+    def robot_model(self) -> str:
+        return self.cell_file.robot.urdf if self.cell_file else "dry cell (no robot)"
 
     # -- runs (in the worker thread) ----------------------------------------------------------
     def run_skill(self, skill: str, inputs: dict[str, Any], control: RunControl) -> Outcome:
@@ -140,7 +172,7 @@ class Cell:
         try:
             self._worker.submit(self.backend.close).result()
         finally:
-            self._worker.shutdown(wait=True)
+            super().close()
 
 
 def _last_target(log: list[Any]) -> list[float]:

@@ -22,7 +22,7 @@ from actgen.cell import LimitsSpec
 from actgen.model.elements import Activity, Parameter
 from actgen.model.types import ValueType, parse_type
 from actgen.serve.opcua.arguments import ArgumentError, argument, decode_inputs, pose_numbers, wire_parameters, wire_type
-from actgen.serve.opcua.cellside import Cell, Outcome
+from actgen.serve.opcua.cellside import CellBase, Outcome
 from actgen.serve.opcua.control import RunControl
 from actgen.serve.opcua.machine import METHOD_DOCS, METHODS, InvalidState, ProgramMachine, State
 
@@ -82,7 +82,7 @@ async def standard_ids(server_nodes: Callable[[int], Node]) -> StandardIds:
 class ProgramObject:
     """The nodes of one Program and the callbacks of its methods."""
 
-    def __init__(self, name: str, cell: Cell, runner: Runner, signature: Signature, ids: StandardIds):
+    def __init__(self, name: str, cell: CellBase, runner: Runner, signature: Signature, ids: StandardIds):
         self.name, self.cell, self.runner, self.signature, self.ids = name, cell, runner, signature, ids
         self.machine = ProgramMachine()
         self.control: RunControl | None = None

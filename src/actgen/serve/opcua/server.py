@@ -30,7 +30,7 @@ from actgen.errors import Severity
 from actgen.recipe.model import Recipe
 from actgen.recipe.validate import check_recipe, load_recipe
 from actgen.serve.opcua.arguments import ArgumentError, servable
-from actgen.serve.opcua.cellside import Cell
+from actgen.serve.opcua.cellside import CellBase, open_cell
 from actgen.serve.opcua.program import NO_ARGUMENTS, ProgramObject, Signature, StandardIds, activity_signature, standard_ids
 from actgen.serve.opcua.security import APP_URI, PasswordUsers, cert_files, parse_endpoint, read_users, trusted_clients
 
@@ -48,7 +48,10 @@ class ServeOptions:
     endpoint: str = DEFAULT_ENDPOINT
     cert: str | None = None
     users: str | None = None
-    trust: str | None = None  # folder of client certificates; without it any client certificate may open a channel
+    trust: str | None = None
+    robot_cell: str | None = None  # --cell tcp://: the cell file the robot program was generated for
+    camera: str | None = None  # --cell tcp://: the cell service answering vision ops, HOST:PORT
+    generated: str | None = None  # --cell tcp://: generated code to use (default: generated fresh)  # folder of client certificates; without it any client certificate may open a channel
     seed: int | None = None
     recipes: list[str] = field(default_factory=list)  # recipe files; default: LIBRARY/recipes/*.json
 
@@ -66,6 +69,8 @@ class OpcuaService:
                              "give --cert DIR (made by --make-cert DIR) and --users FILE (see docs/opcua.md, Security)")
         if self.secure and not (options.cert and options.users):
             raise InputError("--cert and --users go together: Sign&Encrypt with user-name logins")
+        if (options.robot_cell or options.camera or options.generated) and not options.cell.startswith("tcp://"):
+            raise InputError("--robot-cell, --camera and --generated work only with --cell tcp://HOST:PORT")
         self.certificate = cert_files(options.cert) if options.cert else None
         self.users = PasswordUsers(read_users(options.users)) if options.users else None
         if options.trust and not self.certificate:
@@ -74,13 +79,15 @@ class OpcuaService:
             raise InputError(f"--trust {options.trust}: not a folder of client certificates (.der or .pem)")
         self.library = Library.load(options.library)
         self.library.raise_for_errors()
-        self.cell: Cell | None = None
+        self.cell: CellBase | None = None
         self.server: Server | None = None
         self.programs: dict[str, ProgramObject] = {}
         self.skipped: list[str] = []
 
     async def start(self) -> None:
-        self.cell = await asyncio.to_thread(Cell, self.options.cell, self.library, self.options.seed)
+        options = self.options
+        self.cell = await asyncio.to_thread(open_cell, options.cell, self.library, options.seed, options.robot_cell, options.camera,
+                                            options.generated)
         server = Server(user_manager=self.users) if self.users else Server()
         await server.init()
         server.set_endpoint(self.endpoint.url)
@@ -182,22 +189,22 @@ class OpcuaService:
         for path in files:
             check = load_recipe(path, self.library)
             recipe = check.raise_for_errors()
-            if self.cell is not None and self.cell.kind == "sim" and recipe.cell != self.cell.name:
+            if self.cell is not None and self.cell.kind != "dry" and recipe.cell != self.cell.name:
                 log.warning("%s: for cell %s, not %s: not served", path, recipe.cell, self.cell.name)
                 continue
             found.append((path, recipe))
         return found
 
 
-def _activity_runner(cell: Cell, activity: Activity) -> Any:
+def _activity_runner(cell: CellBase, activity: Activity) -> Any:
     return lambda inputs, control: cell.run_skill(activity.name, inputs, control)
 
 
-def _recipe_runner(cell: Cell, recipe: Recipe) -> Any:
+def _recipe_runner(cell: CellBase, recipe: Recipe) -> Any:
     return lambda inputs, control: cell.run_recipe(recipe, control)
 
 
-def recipe_signature(library: Library, cell: Cell) -> Signature:
+def recipe_signature(library: Library, cell: CellBase) -> Signature:
     """One String argument, the recipe's JSON, checked as ``actgen recipe validate`` checks it."""
     text = ua.Argument()
     text.Name, text.DataType, text.ValueRank = "recipe", ua.NodeId(ua.ObjectIds.String), -1
@@ -216,7 +223,7 @@ def recipe_signature(library: Library, cell: Cell) -> Signature:
         errors = [d for d in check.diagnostics if d.severity is Severity.ERROR]
         if errors or check.recipe is None:
             raise ArgumentError(0, "recipe", ua.StatusCodes.BadInvalidArgument, "; ".join(d.format() for d in errors[:3]))
-        if cell.kind == "sim" and check.recipe.cell != cell.name:
+        if cell.kind != "dry" and check.recipe.cell != cell.name:
             raise ArgumentError(0, "recipe", ua.StatusCodes.BadInvalidArgument, f"the recipe is for cell {check.recipe.cell}, this is {cell.name}")
         return {"recipe": check.recipe}
 

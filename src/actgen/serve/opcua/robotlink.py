@@ -1,0 +1,129 @@
+"""``--cell tcp://HOST:PORT``: skills run on a robot controller over actgen's robot protocol.
+
+This is ``actgen run --cell tcp://`` kept open: the generated Python task controller (fresh for
+the library and ``--robot-cell``, or ``--generated DIR``, whose library hash must match) listens
+at HOST:PORT, the robot controller connects once and stays connected, and every Start runs the
+skill's generated function (robot cases over TCP, vision ops at ``--camera HOST:PORT``). The
+protocol has no stop command: a robot case, once sent, completes its bounded sequence (the
+controller's own safety stops still apply), so Halt takes effect before the next robot command.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import threading
+from pathlib import Path
+from typing import Any, Mapping
+
+from actgen.cell import load_cell
+from actgen.codegen import support
+from actgen.errors import InputError
+from actgen.library import Library
+from actgen.recipe.model import Recipe
+from actgen.runtime.interpreter import SUCCESS_OUTPUTS, resolve_parameters
+from actgen.semantics.devices import DeviceError
+from actgen.serve.opcua.cellside import CellBase, Outcome
+from actgen.serve.opcua.control import RunControl
+
+
+class GuardedContext(support.Context):
+    """The generated controller's context, asking the run's control before each robot command."""
+
+    def __init__(self, activities: Any, link: support.RobotLink, devices: support.StandardDevices, control: RunControl, cell: "RobotCell"):
+        super().__init__(activities, link, devices)
+        self.control, self.cell = control, cell
+
+    def robot(self, skill_id: int, params: Mapping[str, Any]) -> dict:
+        try:
+            self.control.check()
+        except DeviceError as exc:
+            raise support.RunError(str(exc)) from None
+        self.cell.count_motion()
+        return super().robot(skill_id, params)
+
+
+class RobotCell(CellBase):
+    kind = "tcp"
+
+    def __init__(self, spec: str, library: Library, robot_cell: str | None, camera: str | None = None, generated: str | None = None):
+        if not robot_cell:
+            raise InputError(f"--cell {spec}: give --robot-cell CELL.yaml, the cell the robot program was generated for")
+        from actgen.sim.remote import CellClient
+        from actgen.sim.virtual import CellCamera, load_controller, prepare_code
+
+        super().__init__(spec, library)
+        self.cell_file = load_cell(robot_cell)
+        self.limits, self.name = self.cell_file.limits, self.cell_file.cell
+        self._scratch = tempfile.TemporaryDirectory(prefix="actgen-opcua-")
+        folder, self.code_note = prepare_code(library, robot_cell, generated, Path(self._scratch.name))
+        self.module = load_controller(folder)
+        host, port = _address(spec.removeprefix("tcp://"), "--cell tcp://HOST:PORT")
+        self.link = support.RobotLink(support.RobotConfig(host, port, self.module.ROBOT.language), self.module.SKILL_TABLE,
+                                      self.module.LIBRARY_HASH).listen()
+        self.camera = CellClient(*_address(camera, "--camera HOST:PORT")) if camera else None
+        self.devices = support.StandardDevices(ops=CellCamera(self.camera).ops() if self.camera else {})
+        self.connect_error = ""
+        threading.Thread(target=self._accept, name="actgen-robot-accept", daemon=True).start()
+
+    def _accept(self) -> None:
+        try:
+            self.link.accept(None)  # a robot controller connects when it is ready
+        except (support.RunError, OSError) as exc:
+            self.connect_error = str(exc)
+
+    def robot_model(self) -> str:
+        return f"{self.module.ROBOT.language} robot controller at {self.spec}"
+
+    def count_motion(self) -> None:
+        self.motions += 1
+        self.on_pose()
+
+    def run_skill(self, skill: str, inputs: dict[str, Any], control: RunControl) -> Outcome:
+        if self.link.conn is None:
+            reason = self.connect_error or f"no robot controller has connected to {self.spec} yet"
+            return Outcome("failed", reason)
+        context = GuardedContext(self.module.ACTIVITIES, self.link, self.devices, control, self)
+        try:
+            outputs = context.call(skill, inputs)
+        except (support.RunError, InputError) as exc:
+            return Outcome("halted" if control.halted else "failed", str(exc))
+        bad = next((f for f in SUCCESS_OUTPUTS if f in self.library.get(skill).output_map and outputs.get(f) is not True), None)
+        status = "failed" if bad else "succeeded"
+        message = f"skill reported {bad} = {outputs.get(bad)!r}" if bad else ""
+        return Outcome(status, message, 0.0, outputs, [{"order": 1, "type": skill, "status": status, "message": message}])
+
+    def run_recipe(self, recipe: Recipe, control: RunControl) -> Outcome:
+        produced: dict[int, dict[str, Any]] = {}
+        rows: list[dict[str, Any]] = []
+        last = Outcome("succeeded")
+        for step in recipe.ordered():
+            if not last.succeeded:
+                rows.append({"order": step.order, "type": step.type, "status": "skipped", "message": "not run: an earlier skill failed"})
+                continue
+            try:
+                inputs = resolve_parameters(step, produced)
+            except InputError as exc:
+                last = Outcome("failed", str(exc))
+            else:
+                last = self.run_skill(step.type, inputs, control)
+            produced[step.order] = last.outputs
+            rows.append({"order": step.order, "type": step.type, "status": last.status, "message": last.message})
+        failed = next((r for r in rows if r["status"] in ("failed", "halted")), None)
+        status = "succeeded" if failed is None else ("halted" if control.halted else "failed")
+        return Outcome(status, failed["message"] if failed else "", 0.0, last.outputs if failed is None else {}, rows)
+
+    def close(self) -> None:
+        try:
+            self.link.close()
+            if self.camera is not None:
+                self.camera.close()
+        finally:
+            self._scratch.cleanup()
+            super().close()
+
+
+def _address(text: str, what: str) -> tuple[str, int]:
+    host, _, port = text.rpartition(":")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise InputError(f"{what}: expected HOST:PORT, got {text!r}")
+    return host, int(port)
