@@ -196,3 +196,30 @@ def test_run_recipe_takes_a_checked_recipe_as_json(dry_server):
     assert "not JSON" in refused["not JSON"][1] and "scan_sideways" in refused["unknown skill"][1]
     assert final == "Ready" and result["status"] == "succeeded"
     assert [s["type"] for s in result["skills"]] == [s["type"] for s in recipe["skills"]] and motions > 0
+
+
+def test_a_task_program_runs_the_task_activity_with_its_arguments(dry_server):
+    recipe = json.loads((MODELS / "recipes" / "assembly.json").read_text(encoding="utf-8"))
+    features = json.dumps(recipe["skills"][0]["parameters"]["features"])
+    values = {"wait_pose": pose(0.3, 0.0, 0.5), "block_features": ua.Variant(features, ua.VariantType.String),
+              "grip_approach": pose(0.0, 0.0, 0.08), "grip": pose(0.0, 0.0, 0.015), "grip_depart": pose(0.0, 0.0, 0.1)}
+    for n in (1, 2, 3):
+        y = 0.2 + 0.05 * n
+        values.update({f"slot{n}_approach": pose(0.6, y, 0.15), f"slot{n}": pose(0.6, y, 0.061), f"slot{n}_depart": pose(0.6, y, 0.2)})
+
+    async def scenario():
+        async with Client(dry_server.url) as client:
+            ns = await ns_of(client)
+            task = await program(client, "Tasks", "assembly")
+            arguments = await child_value(await task.get_child("0:Start"), "0:InputArguments")
+            motions = await robot_variable(client, "MotionCount")
+            before = await motions.read_value()
+            await task.call_method("0:Start", *[values[a.Name] for a in arguments])
+            final = await wait_state(task, "Ready", 20)
+            return (final, await child_value(task, "0:FinalResultData", f"{ns}:ok"), await motions.read_value() - before,
+                    await (await robot_variable(client, "TcpPose")).read_value())
+
+    final, ok, motions, tcp = run(scenario())
+    assert final == "Ready" and ok is True
+    assert motions >= 12  # three picks and three places, each several motions
+    assert tcp[:3] == pytest.approx([0.6, 0.35, 0.2])  # the last place departs above slot 3

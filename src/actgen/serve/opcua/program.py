@@ -24,7 +24,7 @@ from actgen.model.types import ValueType, parse_type
 from actgen.serve.opcua.arguments import ArgumentError, argument, decode_inputs, pose_numbers, wire_parameters, wire_type
 from actgen.serve.opcua.cellside import CellBase, Outcome
 from actgen.serve.opcua.control import RunControl
-from actgen.serve.opcua.machine import METHOD_DOCS, METHODS, InvalidState, ProgramMachine, State
+from actgen.serve.opcua.machine import METHOD_DOCS, TRANSITIONS, InvalidState, ProgramMachine, State
 
 HALT_WAIT_S = 30.0  # Halt answers once the run has stopped (a motion stops within a physics step)
 log = logging.getLogger("actgen.opcua")
@@ -73,8 +73,6 @@ async def standard_ids(server_nodes: Callable[[int], Node]) -> StandardIds:
         return node_id, int(value)
 
     states = {s.value: await number(s.value, "StateNumber") for s in State}
-    from actgen.serve.opcua.machine import TRANSITIONS
-
     transitions = {name: await number(name, "TransitionNumber") for name in TRANSITIONS.values()}
     return StandardIds(states, transitions)
 
