@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import json
 import math
 
@@ -223,3 +224,33 @@ def test_a_task_program_runs_the_task_activity_with_its_arguments(dry_server):
     assert final == "Ready" and ok is True
     assert motions >= 12  # three picks and three places, each several motions
     assert tcp[:3] == pytest.approx([0.6, 0.35, 0.2])  # the last place departs above slot 3
+
+
+def test_transitions_are_announced_as_program_transition_events(dry_server):
+    class Events:
+        def __init__(self):
+            self.seen = []
+
+        def event_notification(self, event):
+            self.seen.append((event.Transition.Text, event.FromState.Text, event.ToState.Text, event.SourceName))
+
+    async def scenario():
+        async with Client(dry_server.url) as client:
+            place = await program(client, "Skills", "place")
+            if await state(place) == "Halted":
+                await place.call_method("0:Reset")
+            handler = Events()
+            subscription = await client.create_subscription(0, handler)
+            event_type = client.get_node(ua.ObjectIds.ProgramTransitionEventType)
+            await subscription.subscribe_events(place, event_type)
+            await place.call_method("0:Start", pose(0.6, 0.25, 0.15), pose(0.6, 0.25, 0.061), pose(0.6, 0.25, 0.2))
+            await wait_state(place, "Ready", 10)
+            for _ in range(100):
+                if len(handler.seen) >= 2:
+                    break
+                await asyncio.sleep(0.02)
+            return handler.seen
+
+    seen = run(scenario())
+    assert [s[:3] for s in seen[-2:]] == [("ReadyToRunning", "Ready", "Running"), ("RunningToReady", "Running", "Ready")]
+    assert all(s[3] == "place" for s in seen)

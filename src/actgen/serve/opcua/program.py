@@ -87,9 +87,11 @@ class ProgramObject:
         self.done: asyncio.Event = asyncio.Event()
         self.done.set()
         self.nodes: dict[str, Node] = {}
+        self.events: Any = None  # asyncua EventGenerator of ProgramTransitionEventType
 
     # -- building ----------------------------------------------------------------------------
-    async def build(self, parent: Node, ns: int, doc: str) -> Node:
+    async def build(self, parent: Node, ns: int, doc: str, events: Callable[[Node], Awaitable[Any]]) -> Node:
+        """Instantiate the Program under ``parent``; ``events`` makes its ProgramTransitionEvent generator."""
         base = f"{parent.nodeid.Identifier}.{self.name}"
         obj = await parent.add_object(ua.NodeId(base, ns), ua.QualifiedName(self.name, ns), objecttype=ua.ObjectIds.ProgramStateMachineType,
                                    instantiate_optional=False)
@@ -108,6 +110,8 @@ class ProgramObject:
         self.nodes["LastMethodMessage"] = await _variable(obj, ns, f"{base}.LastMethodMessage", "LastMethodMessage", "",
                                                           "why the last method call was refused (empty when it was accepted)")
         await self._add_methods(obj, ns, base)
+        await obj.set_event_notifier([ua.EventNotifier.SubscribeToEvents])
+        self.events = await events(obj)
         await self.publish(None)
         return obj
 
@@ -223,6 +227,18 @@ class ProgramObject:
             await self.nodes["LastTransition/Number"].write_value(transition_number, ua.VariantType.UInt32)
             await self.nodes["LastTransition/TransitionTime"].write_value(datetime.datetime.now(datetime.timezone.utc), ua.VariantType.DateTime)
             await self.nodes["LastTransition"].write_value(ua.LocalizedText(transition), ua.VariantType.LocalizedText)
+            await self._event(transition)
+
+    async def _event(self, transition: str) -> None:
+        """A ProgramTransitionEvent (Part 10): Transition, FromState, ToState with their ids."""
+        source, target = next(pair for pair, name in TRANSITIONS.items() if name == transition)
+        event = self.events.event
+        event.Transition, event.FromState, event.ToState = (ua.LocalizedText(v) for v in (transition, source.value, target.value))
+        for field, node_id in (("Transition/Id", self.ids.transitions[transition][0]), ("FromState/Id", self.ids.states[source.value][0]),
+                               ("ToState/Id", self.ids.states[target.value][0])):
+            setattr(event, field, ua.Variant(node_id, ua.VariantType.NodeId))  # the type declares these BaseDataType
+        event.Severity = 100
+        await self.events.trigger(message=f"{self.name}: {transition}")
 
 
 async def _variable(parent: Node, ns: int, node_id: str, name: str, value: ua.Variant | Any, doc: str) -> Node:

@@ -169,18 +169,18 @@ class OpcuaService:
                 self.skipped.append(activity.name)
                 continue
             folder = "Skills" if activity.layer is Layer.SKILL else "Tasks"
-            await self._add(folders[folder], ns, ids, f"{folder}/{activity.name}", _activity_runner(cell, activity),
+            await self._add(server, folders[folder], ns, ids, f"{folder}/{activity.name}", _activity_runner(cell, activity),
                             activity_signature(activity, cell.limits), activity.doc)
         for path, recipe in self._recipes():
             doc = f"recipe {path.name}: task {recipe.task}, {len(recipe.skills)} skill(s); Start runs them all in order"
-            await self._add(folders["Recipes"], ns, ids, f"Recipes/{path.stem.replace('.', '_')}", _recipe_runner(cell, recipe),
+            await self._add(server, folders["Recipes"], ns, ids, f"Recipes/{path.stem.replace('.', '_')}", _recipe_runner(cell, recipe),
                             NO_ARGUMENTS, doc)
-        await self._add(folders["Recipes"], ns, ids, f"Recipes/{RECIPE_PROGRAM}", lambda inputs, control: cell.run_recipe(inputs["recipe"], control),
+        await self._add(server, folders["Recipes"], ns, ids, f"Recipes/{RECIPE_PROGRAM}", lambda inputs, control: cell.run_recipe(inputs["recipe"], control),
                         recipe_signature(self.library, cell), "Start(recipe) runs a control recipe sent as JSON (docs/recipe.md)")
 
-    async def _add(self, folder: Node, ns: int, ids: StandardIds, path: str, runner: Any, signature: Signature, doc: str) -> None:
+    async def _add(self, server: Server, folder: Node, ns: int, ids: StandardIds, path: str, runner: Any, signature: Signature, doc: str) -> None:
         program = ProgramObject(path.split("/")[1], self.cell, runner, signature, ids)  # type: ignore[arg-type]
-        await program.build(folder, ns, doc or path)
+        await program.build(folder, ns, doc or path, lambda node: server.get_event_generator(ua.ObjectIds.ProgramTransitionEventType, node))
         self.programs[path] = program
 
     def _recipes(self) -> list[tuple[Path, Any]]:
