@@ -64,9 +64,10 @@ def test_halt_stops_a_running_scan_mid_path(sim_server):
             await scan.call_method("0:Start", *scan_arguments())
             await wait_on_path(client, before)
             again = (await call_raw(client, scan, "Start", *scan_arguments())).StatusCode.value
+            tcp = await robot_variable(client, "TcpPose")
+            asked_at = await tcp.read_value()
             await scan.call_method("0:Halt")  # answers once the motion has stopped
             halted_state = await state(scan)
-            tcp = await robot_variable(client, "TcpPose")
             stopped_at = await tcp.read_value()
             await asyncio.sleep(0.5)
             still_at = await tcp.read_value()
@@ -75,14 +76,15 @@ def test_halt_stops_a_running_scan_mid_path(sim_server):
             sent = await motions.read_value() - before
             start_halted = (await call_raw(client, scan, "Start", *scan_arguments())).StatusCode.value
             await scan.call_method("0:Reset")
-            return again, halted_state, stopped_at, still_at, result, transition, sent, start_halted, await state(scan)
+            return again, halted_state, asked_at, stopped_at, still_at, result, transition, sent, start_halted, await state(scan)
 
-    again, halted_state, stopped_at, still_at, result, transition, sent, start_halted, reset_state = run(scenario())
+    again, halted_state, asked_at, stopped_at, still_at, result, transition, sent, start_halted, reset_state = run(scenario())
     assert again == ua.StatusCodes.BadInvalidState  # Start while Running
     assert halted_state == "Halted" and transition == "RunningToHalted"
     assert result["status"] == "halted" and "halted" in result["message"]
     assert PATH_X[0] + 0.05 < stopped_at[0] < PATH_X[1] - 0.05, stopped_at  # mid-path
     assert abs(stopped_at[2] - 0.1) < 0.01  # on the path, not at the depart pose
+    assert 0 <= stopped_at[0] - asked_at[0] < 0.05  # promptly: a few cm at most after Halt was asked
     assert sent == 2  # approach and path; the depart motion was never sent
     assert still_at == stopped_at  # the cell reports the robot standing still
     assert start_halted == ua.StatusCodes.BadInvalidState and reset_state == "Ready"
