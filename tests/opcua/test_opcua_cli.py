@@ -32,3 +32,11 @@ def test_a_port_in_use_is_named(tmp_path):
         port = taken.getsockname()[1]
         done = actgen("serve", "opcua", "--library", str(MODELS), "--endpoint", f"opc.tcp://127.0.0.1:{port}")
     assert done.returncode == 2 and f"opc.tcp://127.0.0.1:{port}: cannot listen there" in done.stderr, done.stderr
+
+
+def test_a_bad_recipe_file_is_refused_with_its_location(tmp_path):
+    recipe = tmp_path / "bad.json"
+    recipe.write_text('{"format": "actgen-recipe/1", "task": "t", "cell": "dry", "units": {"length": "mm", "orientation": "quaternion_wxyz"},'
+                      ' "skills": []}', encoding="utf-8")
+    done = actgen("serve", "opcua", "--library", str(MODELS), "--endpoint", "opc.tcp://127.0.0.1:1", "--recipe", str(recipe))
+    assert done.returncode == 2 and str(recipe) in done.stderr and "Traceback" not in done.stderr, done.stderr

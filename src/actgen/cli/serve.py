@@ -69,6 +69,9 @@ async def _serve(args: argparse.Namespace) -> int:
     except OSError as exc:
         await service.stop()
         raise InputError(f"--endpoint {args.endpoint}: cannot listen there: {exc.strerror or exc}") from None
+    except BaseException:  # a bad recipe file, an interrupt: close the cell that was opened
+        await service.stop()
+        raise
     try:
         if service.skipped:
             print(f"not served (a parameter cannot cross OPC UA): {', '.join(service.skipped)}", flush=True)
