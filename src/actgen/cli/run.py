@@ -15,6 +15,7 @@ from typing import Any, Callable, Mapping
 
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.cli.recipe import load_library
+from actgen.cli.report import add_html_option, check_html_option, pictures_of, write_html_option
 from actgen.errors import InputError
 from actgen.recipe import load_recipe
 from actgen.runtime import backend_kind, open_backend, run_recipe
@@ -39,6 +40,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="NAME=true|false",
         help="dry cell: hold a digital input at a value (rehearse a failed grip); repeatable",
     )
+    add_html_option(parser)
+
+
+def _html(args: argparse.Namespace, library, result: dict) -> None:
+    """The ``--html`` report of a run: its results, the skills it ran, the pictures it recorded."""
+    names = list(dict.fromkeys(s["type"] for s in result.get("skills", []) if s.get("type") in library.activities))
+    write_html_option(args, library, names, run=result, simulate=False, pictures=pictures_of(args.record) if args.record else [])
 
 
 def _stuck_inputs(items: list[str]) -> dict[str, bool]:
@@ -66,6 +74,7 @@ def _refuse_ignored_options(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     _refuse_ignored_options(args)
+    check_html_option(args)
     options = {"stuck_inputs": _stuck_inputs(args.stuck_input), "seed": args.seed, "record": args.record}
     library = load_library(args.library, args.recipe)
     check = load_recipe(args.recipe, library)
@@ -82,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
     result = {**report.to_json(), **extra}
     if "parts" in extra:
         conclude(result, extra["parts"])
+    _html(args, library, result)
     if args.json:
         print_json(result)
     else:
@@ -133,6 +143,7 @@ def _run_via_controller(args: argparse.Namespace, recipe, library, progress: Cal
     else:
         report = run_via_controller(recipe, library, args.cell, [models], seed=args.seed, record=args.record, generated=args.generated,
                                     on_skill=shown)
+    _html(args, library, report)
     if args.json:
         print_json(report)
     else:

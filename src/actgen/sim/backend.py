@@ -9,7 +9,7 @@ pictures, trace and Gantt chart), ``take_away`` / ``omit`` (fault injection: par
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import Any, Callable
 
 from actgen.cell import load_cell
 from actgen.library import Library
@@ -66,6 +66,10 @@ class SimBackend(Backend):
 
     def end_skill(self, skill: RecipeSkill, report: Any) -> None:
         self.skills[-1].update(end=self.devices.clock, status=report.status.value)
+
+    def set_interrupt(self, check: Callable[[], None] | None) -> None:
+        """Every physics step calls ``check`` (see ``Backend.set_interrupt``)."""
+        self.devices.interrupt = check
 
     def safe_stop(self, reason: str) -> None:
         """The arm holds where it is (its motors keep the last commanded joints); the vacuum
