@@ -93,7 +93,7 @@ def scratch(tmp_path_factory) -> Path:
     """A user's clone as far as the docs' commands see it: the models, the generated code and the
     test fixtures the docs show (tests/data/xmi)."""
     folder = tmp_path_factory.mktemp("docs")
-    for name in ("activity_models", "generated", "tests/data/xmi"):
+    for name in ("activity_models", "generated", "tests/data/xmi", "tests/verify/data"):
         shutil.copytree(ROOT / name, folder / name)
     return folder
 

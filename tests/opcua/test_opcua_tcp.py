@@ -11,12 +11,14 @@ import sys
 import pytest
 from asyncua import Client
 
+from actgen.linktoken import CELL_TOKEN_ENV
 from opcua_helpers import CELL, MODELS, ROOT, ServerProcess, actgen, child_value, free_port, ns_of, pose, program, robot_variable, run, wait_state
 
 pytestmark = [pytest.mark.opcua, pytest.mark.sim]
 
 
-def test_pick_runs_on_a_robot_controller_connected_over_tcp(tmp_path):
+def test_pick_runs_on_a_robot_controller_connected_over_tcp(tmp_path, monkeypatch):
+    monkeypatch.setenv(CELL_TOKEN_ENV, "opcua-tcp-test-token")  # the camera service's token, for both processes
     generated = tmp_path / "generated"
     done = actgen("generate", str(MODELS), "--target", "python", "--cell", str(CELL), "--out", str(generated))
     assert done.returncode == 0, done.stderr

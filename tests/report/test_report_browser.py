@@ -224,7 +224,7 @@ def test_report_of_a_pybullet_run_shows_its_part_errors_and_pictures(open_report
     assert done.returncode in (0, 1), done.stderr
     run = json.loads(done.stdout)
     page = open_report(report)
-    rows = page.page.eval_on_selector_all("#run table.parts tbody tr", "els => els.map(e => [e.children[0].textContent, e.children[1].textContent])")
+    rows = page.page.eval_on_selector_all("#run table.parts tbody tr", "els => els.map(e => [e.children[0].textContent, e.children[2].textContent])")  # part, placed by, position error
     assert rows == [[part["id"], str(part["position_error_mm"])] for part in run["parts"]] and rows
     pictures = sorted(p.name for p in record.rglob("*.png"))
     shown = page.page.eval_on_selector_all("#run .pictures img", "els => els.map(e => [e.alt, e.naturalWidth > 0])")

@@ -20,6 +20,8 @@ FILES = {"python": "python/task_controller.py", "krl": "krl/actgen_selector.src"
 # lines that end a node's block at its own indentation: a decision's branches, the case's reply
 # (loops a node emits, with their closing ``end``/``ENDWHILE``, stay in its block)
 STRUCTURE = re.compile(r"^\s*(IF|ELSE|ELSEIF|ENDIF|WAIT FOR TRUE|if|elif|else|SendReply|send_reply|tx_v|reply_)")
+# ... except the URScript link watchdog's guard around each operation, which is the node's own
+LINK_GUARD = re.compile(r"^\s*if not link_lost:")
 
 
 def _indent(line: str) -> int:
@@ -54,7 +56,7 @@ def robot_lines(text: str, language: str, activity: Activity) -> dict[str, Any] 
         hit = marker.match(line)
         if hit and hit.group(1) in ids:
             current, depth = hit.group(1), _indent(line)
-        elif current is not None and (_indent(line) < depth or (_indent(line) == depth and STRUCTURE.match(line))):
+        elif current is not None and (_indent(line) < depth or (_indent(line) == depth and STRUCTURE.match(line) and not LINK_GUARD.match(line))):
             current = None
         if current is not None:
             nodes.setdefault(current, []).append(number + 1)
