@@ -26,6 +26,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "generate": ("actgen.cli.generate", "generate Python controllers and robot skill selectors"),
     "recipe": ("actgen.cli.recipe", "control recipes: schema, validate, make"),
     "run": ("actgen.cli.run", "execute a control recipe (dry, pybullet cell, or TCP)"),
+    "sweep": ("actgen.cli.sweep", "robustness sweep: success rate under drawn variation, local cores or Ray"),
     "cad": ("actgen.cli.cad", "STEP assemblies: parts, skill annotations, pictures"),
     "demo": ("actgen.cli.demo", "the end-to-end pipeline on the shipped models and cell"),
 }

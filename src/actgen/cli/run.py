@@ -27,6 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--controller", choices=["krl", "urscript", "rapid"], help="pybullet cell: run the generated skill selector of this language in its interpreter (actgen.robotcode) as the robot side")
     parser.add_argument("--generated", metavar="DIR", help="with --via-controller or tcp://: generated code to run (default: generate it for this run)")
     parser.add_argument("--camera", metavar="HOST:PORT", help="with tcp://: the cell service that provides the camera (vision operations)")
+    parser.add_argument("--vary", action="append", default=[], metavar="SPEC", help="dry cell or cell file: draw this variation for --seed as a sweep sample does (docs/sweep.md); repeatable")
     parser.add_argument(
         "--stuck-input",
         action="append",
@@ -68,7 +69,11 @@ def run(args: argparse.Namespace) -> int:
     if not args.json:
         print_diagnostics(check.warnings, show_source=False)
     if args.via_controller or args.controller or backend_kind(args.cell) == "tcp":
+        if args.vary:
+            raise InputError("--vary works with --cell dry or a cell file run in process, not with --via-controller, --controller or tcp://")
         return _run_via_controller(args, recipe, library)
+    if args.vary:
+        recipe = _varied(args, recipe, options)
     with open_backend(args.cell, recipe, library, options) as backend:
         report = run_recipe(recipe, library, backend, seed=args.seed or 0)
         extra = backend.summary()
@@ -79,6 +84,17 @@ def run(args: argparse.Namespace) -> int:
         for part in extra.get("parts", []):
             print(f"      part {part['id']}: {part['position_error_mm']} mm, {part['orientation_error_deg']} deg from its target")
     return 0 if report.succeeded else 1
+
+
+def _varied(args: argparse.Namespace, recipe, options: dict):
+    """A sweep sample's variation for this seed (``actgen.sweep``): sample k of a sweep is this run."""
+    from actgen.cell import load_cell
+    from actgen.sweep import parse_vary, prepare
+
+    cell = load_cell(args.cell) if backend_kind(args.cell) == "sim" else None
+    prepared = prepare(recipe, cell, parse_vary(args.vary), args.seed)
+    options["variation"] = prepared.variation
+    return prepared.recipe
 
 
 def print_report(report: RunReport) -> None:

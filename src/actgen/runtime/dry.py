@@ -16,6 +16,7 @@ from typing import Any, Callable, Mapping
 from actgen.errors import InputError
 from actgen.geometry import FRAME_OPS, Pose
 from actgen.runtime.backends import Backend, BackendRequest
+from actgen.runtime.variation import Variation
 from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpResult
 
 Outputs = dict[str, Any]
@@ -40,6 +41,7 @@ class DryDevices(DeviceHandler):
     stuck_inputs: Mapping[str, bool] = field(default_factory=dict)
     inputs: dict[str, bool] = field(default_factory=lambda: {"vacuum_ok": False})
     log: list[DryOp] = field(default_factory=list)
+    variation: Variation | None = None  # a sweep sample: only its vacuum failures apply here
 
     def run(self, request: OpRequest) -> OpResult:
         operation = DRY_OPS.get(request.op)
@@ -74,7 +76,7 @@ class DryDevices(DeviceHandler):
         return {}
 
     def vacuum_on(self, args: Mapping[str, Any]) -> Outputs:
-        self.inputs["vacuum_ok"] = True
+        self.inputs["vacuum_ok"] = self.variation is None or self.variation.vacuum_grips()
         return {}
 
     def vacuum_off(self, args: Mapping[str, Any]) -> Outputs:
@@ -138,7 +140,10 @@ class DryBackend(Backend):
             if name not in read:  # a typo would otherwise rehearse nothing and report success
                 raise InputError(f"--stuck-input {name!r}: the skills of task {request.recipe.task!r} read no such input; "
                                  f"they read: {', '.join(sorted(read)) or 'none'}")
-        return cls(DryDevices(stuck_inputs=dict(stuck)))
+        variation = request.options.get("variation")
+        if variation is not None and variation.physical:
+            raise InputError("the dry cell has no world to vary: only vacuum.failure applies there (use a cell file for poses, camera, speed)")
+        return cls(DryDevices(stuck_inputs=dict(stuck), variation=variation))
 
     @property
     def handler(self) -> DryDevices:

@@ -3,7 +3,8 @@
 The recipe interpreter drives ``SimDevices`` in this process (one ``actgen run`` is one process,
 so a pybullet crash ends that run only; the tests start one process per scenario). Options from
 the CLI: ``seed`` (part start poses; default the cell's ``sim.seed``), ``record`` (a folder for
-pictures, trace and Gantt chart), ``take_away`` / ``omit`` (fault injection: parts).
+pictures, trace and Gantt chart), ``take_away`` / ``omit`` (fault injection: parts), ``variation``
+(a sweep sample's ``actgen.runtime.variation.Variation``).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import Any
 from actgen.cell import load_cell
 from actgen.recipe.model import RecipeSkill
 from actgen.runtime.backends import Backend, BackendRequest
+from actgen.runtime.variation import Variation
 from actgen.sim.devices import Faults, SimDevices
 from actgen.sim.record import render_views, write_record
 from actgen.sim.report import cell_report
@@ -24,12 +26,12 @@ class SimBackend(Backend):
     name = "sim"
 
     def __init__(self, cell_path: str, seed: int | None = None, faults: Faults = Faults(), omit: frozenset[str] = frozenset(),
-                 record: str | None = None, task: str = "run"):
+                 record: str | None = None, task: str = "run", variation: Variation | None = None):
         self.started = time.perf_counter()
         self.task = task
         self.cell = load_cell(cell_path)
-        self.scene = build_scene(self.cell, seed=seed, omit=omit)
-        self.devices = SimDevices(self.scene, faults)
+        self.scene = build_scene(self.cell, seed=seed, omit=omit, variation=variation)
+        self.devices = SimDevices(self.scene, faults, variation)
         self.record_dir = record
         self.start_views = render_views(self.devices, "start") if record else []
         self.skills: list[dict[str, Any]] = []
@@ -47,6 +49,7 @@ class SimBackend(Backend):
             omit=frozenset(options.get("omit", ())),
             record=options.get("record"),
             task=request.recipe.task,
+            variation=options.get("variation"),
         )
 
     @property

@@ -16,9 +16,11 @@ import numpy as np
 
 from actgen.errors import InputError
 from actgen.geometry import FRAME_OPS, Pose
+from actgen.runtime.variation import Variation
 from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpResult
 from actgen.sim.robot import MotionError
 from actgen.sim.scene import Scene
+from actgen.sim.transforms import pose_of
 from actgen.sim.vision import PointCloud, capture, estimate, resolve_part
 
 SETTLE_TOLERANCE = 5e-5  # m: a motion ends when the TCP is this close to its goal ...
@@ -61,9 +63,10 @@ Outcome = tuple[dict[str, Any], float, dict[str, Any]]  # outputs, duration, tra
 class SimDevices(DeviceHandler):
     """Drives one ``Scene``; keeps the physics clock, the vacuum state and the contact log."""
 
-    def __init__(self, scene: Scene, faults: Faults = Faults()):
+    def __init__(self, scene: Scene, faults: Faults = Faults(), variation: Variation | None = None):
         self.scene = scene
         self.faults = faults
+        self.variation = variation  # a sweep sample's deviations (actgen.runtime.variation)
         self.clock = 0.0
         self.records: list[OpRecord] = []
         self.table_contacts: list[tuple[float, int]] = []  # (time, robot link index)
@@ -81,7 +84,8 @@ class SimDevices(DeviceHandler):
         start = self.clock
         self._request = request
         try:
-            outputs, duration, detail = operation(self, request.args)
+            args = request.args if self.variation is None else self.variation.motion_arguments(request.op, request.args)
+            outputs, duration, detail = operation(self, args)
         except MotionError as exc:
             self.records.append(OpRecord(request.op, request.path, request.lane, start, 0.0, False, {"error": str(exc)}))
             raise DeviceError(f"{request.path}: {request.op} refused before any motion: {exc}") from None
@@ -148,7 +152,7 @@ class SimDevices(DeviceHandler):
     def vacuum_on(self, args: Mapping[str, Any]) -> Outcome:
         self._take_away_faults()
         self.vacuum = True
-        if self.grip is None:
+        if self.grip is None and (self.variation is None or self.variation.vacuum_grips()):
             part = self._part_at_cup()
             if part is not None:
                 scene = self.scene
@@ -208,7 +212,11 @@ class SimDevices(DeviceHandler):
         if camera != "camera":
             raise InputError(f"no camera {camera!r} in cell {self.scene.cell.cell} (known: camera)")
         labels = {body: part for part, body in self.scene.parts.items()}
-        cloud, image = capture(self.scene.world, self.scene.cell.camera, self.scene.base, labels)
+        spec = self.scene.cell.camera
+        cloud, image = capture(self.scene.world, spec, self.scene.base, labels)
+        if self.variation is not None:
+            image = self.variation.camera_image(image, pose_of(spec.pose.position, spec.pose.quaternion), spec.near, spec.far)
+            cloud = PointCloud(image, self.scene.base, labels)
         self.images.append((f"capture_{len(self.images) + 1}", image))
         return {"cloud": cloud}, self._nominal(), {"points": len(cloud)}
 

@@ -22,6 +22,7 @@ from actgen.sim.bullet import DATA_PATH, World
 from actgen.sim.robot import Arm, ArmBodies
 from actgen.geometry import Pose
 from actgen.geometry.rotation import quaternion_multiply
+from actgen.runtime.variation import Variation
 from actgen.sim.transforms import pose_of, qyaw
 
 TCP_LINK = "actgen_suction_tcp"
@@ -72,8 +73,9 @@ def start_poses(cell: Cell, seed: int) -> dict[str, Pose]:
     return poses
 
 
-def build_scene(cell: Cell, seed: int | None = None, omit: frozenset[str] = frozenset()) -> Scene:
-    """The world of ``cell``; ``omit`` leaves parts out (a missing-part scenario)."""
+def build_scene(cell: Cell, seed: int | None = None, omit: frozenset[str] = frozenset(), variation: Variation | None = None) -> Scene:
+    """The world of ``cell``; ``omit`` leaves parts out (a missing-part scenario); ``variation``
+    (a sweep sample, ``actgen.runtime.variation``) moves the start poses of the parts it varies."""
     unknown = sorted(omit - {p.id for p in cell.parts})
     if unknown:
         raise InputError(f"cell {cell.cell}: cannot omit unknown part(s) {', '.join(unknown)}")
@@ -95,6 +97,8 @@ def build_scene(cell: Cell, seed: int | None = None, omit: frozenset[str] = froz
     table = _add_table(world, cell)
     scene = Scene(cell, world, kinematics, arm, base, table, robot_body=body, _tmp=tmp)
     scene.starts = start_poses(cell, seed)
+    if variation is not None:
+        scene.starts = variation.start_poses({p.id: frame_of(p.start) for p in cell.parts}, scene.starts)
     for part in cell.parts:
         if part.id not in omit:
             scene.parts[part.id] = _add_part(world, part, scene.starts[part.id])

@@ -1,0 +1,81 @@
+"""One sweep sample: exactly what ``actgen run RECIPE --cell CELL --seed S --vary ...`` does in
+process, returned as a plain JSON-able dict (the same on every engine and every machine).
+
+``run_sample`` is the function the engines ship to their workers. A worker loads the library,
+recipe and cell once (``_loaded`` caches them per process) and opens one pybullet DIRECT world
+per sample, closed before the next, so samples never share physics state.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+from actgen.cell import Cell, load_cell
+from actgen.library import Library
+from actgen.recipe import load_recipe
+from actgen.recipe.model import Recipe
+from actgen.runtime import backend_kind, open_backend, run_recipe
+from actgen.sweep.draw import prepare
+from actgen.sweep.spec import parse_vary
+
+SEED_MASK = 0x7FFFFFFF  # seeds stay positive 31-bit integers: valid for every RNG and CLI
+
+
+@dataclass(frozen=True)
+class SampleJob:
+    """What a worker needs for one sample: files by path (they exist on every node) and a seed."""
+
+    index: int
+    seed: int
+    recipe: str
+    cell: str
+    library: str | None
+    vary: tuple[str, ...]
+
+
+def sample_seeds(base: int, count: int) -> list[int]:
+    """Sample k's seed: drawn from ``base`` and k by numpy's SeedSequence (independent streams)."""
+    import numpy as np
+
+    return [int(np.random.SeedSequence([base, k]).generate_state(1)[0]) & SEED_MASK for k in range(count)]
+
+
+@lru_cache(maxsize=4)
+def _loaded(recipe_path: str, library_path: str | None, cell: str) -> tuple[Recipe, Library, Cell | None]:
+    from actgen.cli.recipe import load_library
+
+    library = load_library(library_path, recipe_path)
+    recipe = load_recipe(recipe_path, library).raise_for_errors()
+    return recipe, library, (load_cell(cell) if backend_kind(cell) == "sim" else None)
+
+
+def run_sample(job: SampleJob) -> dict[str, Any]:
+    """Run one sample; a device error or failed skill is a result, not an exception."""
+    started = time.perf_counter()
+    recipe, library, cell = _loaded(job.recipe, job.library, job.cell)
+    prepared = prepare(recipe, cell, parse_vary(job.vary), job.seed)
+    options = {"seed": job.seed, "variation": prepared.variation, "stuck_inputs": {}, "record": None}
+    with open_backend(job.cell, prepared.recipe, library, options) as backend:
+        report = run_recipe(prepared.recipe, library, backend, seed=job.seed)
+        extra = backend.summary()
+    payload = {**report.to_json(), **extra}
+    failure = report.failure
+    return {
+        "index": job.index,
+        "seed": job.seed,
+        "status": payload["status"],
+        "skills": [{"order": s["order"], "type": s["type"], "status": s["status"], "message": s["message"]} for s in payload["skills"]],
+        "parts": payload.get("parts", []),
+        "failure": None if failure is None else {"order": failure.order, "skill": failure.type, "message": failure.message},
+        "noise": prepared.noise,
+        "vacuum_failures": prepared.variation.vacuum_failures,
+        "sim_seconds": payload.get("sim_seconds"),
+        "wall_seconds": round(time.perf_counter() - started, 4),
+    }
+
+
+# The fields that depend on the machine's speed, not on the seed (left out when comparing runs).
+TIMING_FIELDS = ("wall_seconds",)
