@@ -11,7 +11,7 @@ $(BIN)/python:
 
 $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[sim,cad,test]'
+	$(BIN)/python -m pip install -q -e '.[sim,cad,test,cluster]'
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -7,9 +7,10 @@ Both deliver every finished sample to ``on_result`` as soon as it is done, so a 
 interrupted or loses a worker keeps everything finished so far.
 
 A local worker that dies (killed, out of memory, a crash in C) breaks the pool; the samples that
-were running in it are run again in a new pool, up to ``MAX_ATTEMPTS`` times each, and every such
-retry is reported (``Outcome.retried``). Only ``jobs`` samples are in flight at a time, so the
-samples a broken pool takes down are exactly those that were running.
+were running in it are run again, each by itself (so a second death is that sample's own), up to
+``MAX_ATTEMPTS`` runs in all; every retry is reported (``Outcome.retried``), a sample that kills
+every worker is reported lost, and the others go on in a new pool. Only ``jobs`` samples are in
+flight at a time, so the samples a broken pool takes down are exactly those that were running.
 """
 
 from __future__ import annotations
@@ -45,20 +46,27 @@ def run_local(task: Task, jobs: Sequence[Any], workers: int, on_result: OnResult
     """Run ``task(job)`` for every job on ``workers`` processes; results go to ``on_result(i, result)``."""
     outcome = Outcome()
     pending = list(range(len(jobs)))
-    attempts = {i: 0 for i in pending}
     while pending:
-        survivors = _one_pool(task, jobs, pending, workers, on_result, attempts)
-        for index in survivors:
-            if attempts[index] >= MAX_ATTEMPTS:
-                outcome.lost.append({"index": index, "reason": f"its worker process died {MAX_ATTEMPTS} times"})
-            else:
-                outcome.retried.append({"index": index, "attempt": attempts[index] + 1, "reason": "its worker process died"})
-        pending = [i for i in survivors if attempts[i] < MAX_ATTEMPTS]
+        casualties, pending = _one_pool(task, jobs, pending, workers, on_result)
+        for index in casualties:
+            _alone(task, jobs, index, on_result, outcome)
     return outcome
 
 
-def _one_pool(task: Task, jobs: Sequence[Any], pending: list[int], workers: int, on_result: OnResult, attempts: dict[int, int]) -> list[int]:
-    """Run ``pending`` in one pool until done or the pool breaks; return the samples it took down."""
+def _alone(task: Task, jobs: Sequence[Any], index: int, on_result: OnResult, outcome: Outcome) -> None:
+    """A sample that was running when its pool broke runs again by itself, so that a death is its
+    own and not a neighbour's; it is lost when it has taken its worker down ``MAX_ATTEMPTS`` times."""
+    for attempt in range(2, MAX_ATTEMPTS + 1):
+        outcome.retried.append({"index": index, "attempt": attempt, "reason": "a worker process died while it ran"})
+        died, _ = _one_pool(task, jobs, [index], 1, on_result)
+        if not died:
+            return
+    outcome.lost.append({"index": index, "reason": f"its worker process died {MAX_ATTEMPTS} times"})
+
+
+def _one_pool(task: Task, jobs: Sequence[Any], pending: list[int], workers: int, on_result: OnResult) -> tuple[list[int], list[int]]:
+    """Run ``pending`` in one pool until done or the pool breaks; return the samples it took down
+    (they were running) and those it had not started."""
     queue = list(pending)
     running: dict[Future, int] = {}
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint)
@@ -66,7 +74,6 @@ def _one_pool(task: Task, jobs: Sequence[Any], pending: list[int], workers: int,
         while queue or running:
             while queue and len(running) < workers:
                 index = queue.pop(0)
-                attempts[index] += 1
                 running[pool.submit(task, jobs[index])] = index
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for future in done:
@@ -74,9 +81,9 @@ def _one_pool(task: Task, jobs: Sequence[Any], pending: list[int], workers: int,
                 try:
                     result = future.result()
                 except BrokenProcessPool:
-                    return sorted([index, *running.values()])
+                    return sorted([index, *running.values()]), queue
                 on_result(index, result)
-        return []
+        return [], []
     except BaseException:
         _stop(pool)
         raise
