@@ -54,8 +54,8 @@ def _loaded(recipe_path: str, library_path: str | None, cell: str) -> tuple[Reci
 
 def run_sample(job: SampleJob) -> dict[str, Any]:
     """Run one sample; a device error or failed skill is a result, not an exception."""
-    started = time.perf_counter()
     recipe, library, cell = _loaded(job.recipe, job.library, job.cell)
+    started = time.perf_counter()  # the sample's own time: loading the library once per worker is overhead
     prepared = prepare(recipe, cell, parse_vary(job.vary), job.seed)
     options = {"seed": job.seed, "variation": prepared.variation, "stuck_inputs": {}, "record": None}
     with open_backend(job.cell, prepared.recipe, library, options) as backend:
@@ -69,12 +69,19 @@ def run_sample(job: SampleJob) -> dict[str, Any]:
         "status": payload["status"],
         "skills": [{"order": s["order"], "type": s["type"], "status": s["status"], "message": s["message"]} for s in payload["skills"]],
         "parts": payload.get("parts", []),
-        "failure": None if failure is None else {"order": failure.order, "skill": failure.type, "message": failure.message},
+        "failure": None if failure is None else {"order": failure.order, "skill": failure.type, "message": _message(failure.message, prepared.variation)},
         "noise": prepared.noise,
         "vacuum_failures": prepared.variation.vacuum_failures,
         "sim_seconds": payload.get("sim_seconds"),
         "wall_seconds": round(time.perf_counter() - started, 4),
     }
+
+
+def _message(message: str, variation) -> str:
+    """A failure's message, saying when a drawn vacuum failure was behind it."""
+    if variation.vacuum_failures:
+        return f"{message} (after {variation.vacuum_failures} drawn vacuum failure(s))"
+    return message
 
 
 # The fields that depend on the machine's speed, not on the seed (left out when comparing runs).
