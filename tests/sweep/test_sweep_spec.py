@@ -56,9 +56,9 @@ def test_unknown_part_is_refused(cell, shipped_recipe):
 
 @pytest.fixture(scope="module")
 def shipped_recipe():
-    from actgen.sweep.sample import _loaded
+    from actgen.sweep.sample import load_inputs
 
-    return _loaded(RECIPE, None, "dry")[0]
+    return load_inputs(RECIPE, None, "dry")[0]
 
 
 def test_draws_depend_on_the_seed_only_and_stay_in_range(cell, shipped_recipe):

@@ -21,7 +21,7 @@ from actgen.cli.output import print_json
 from actgen.errors import InputError
 from actgen.runtime import backend_kind
 from actgen.sweep import Sweep, envelope, parse_vary, prepare, report
-from actgen.sweep.sample import _loaded
+from actgen.sweep.sample import load_inputs
 from actgen.sweep.stats import reason_of
 
 DEFAULT_TOLERANCE = (2.0, 2.0)  # mm, deg: actgen.sim.report.within's defaults
@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     import os
 
     sweep = Sweep(args.recipe, args.cell, args.samples, args.seed, specs, args.library, args.engine, args.jobs or os.cpu_count() or 1, args.address)
-    recipe, _, cell = _loaded(args.recipe, args.library, args.cell)  # bad input stops here, before any worker starts
+    recipe, _, cell = load_inputs(args.recipe, args.library, args.cell)  # bad input stops here, before any worker starts
     prepare(recipe, cell, specs, 0)
     tolerance = _tolerances(cell)
     ran = sweep.run(progress=sys.stderr)

@@ -2,7 +2,7 @@
 process, returned as a plain JSON-able dict (the same on every engine and every machine).
 
 ``run_sample`` is the function the engines ship to their workers. A worker loads the library,
-recipe and cell once (``_loaded`` caches them per process) and opens one pybullet DIRECT world
+recipe and cell once (``load_inputs`` caches them per process) and opens one pybullet DIRECT world
 per sample, closed before the next, so samples never share physics state.
 """
 
@@ -44,7 +44,7 @@ def sample_seeds(base: int, count: int) -> list[int]:
 
 
 @lru_cache(maxsize=4)
-def _loaded(recipe_path: str, library_path: str | None, cell: str) -> tuple[Recipe, Library, Cell | None]:
+def load_inputs(recipe_path: str, library_path: str | None, cell: str) -> tuple[Recipe, Library, Cell | None]:
     from actgen.cli.recipe import load_library
 
     library = load_library(library_path, recipe_path)
@@ -54,7 +54,7 @@ def _loaded(recipe_path: str, library_path: str | None, cell: str) -> tuple[Reci
 
 def run_sample(job: SampleJob) -> dict[str, Any]:
     """Run one sample; a device error or failed skill is a result, not an exception."""
-    recipe, library, cell = _loaded(job.recipe, job.library, job.cell)
+    recipe, library, cell = load_inputs(job.recipe, job.library, job.cell)
     started = time.perf_counter()  # the sample's own time: loading the library once per worker is overhead
     prepared = prepare(recipe, cell, parse_vary(job.vary), job.seed)
     options = {"seed": job.seed, "variation": prepared.variation, "stuck_inputs": {}, "record": None}
