@@ -133,3 +133,22 @@ def test_summary_groups_failures_and_ranks_the_worst():
     skills = {row["type"]: row for row in summary["skills"]}
     assert skills["pick"]["total"] == 4 and skills["pick"]["succeeded"] == 2 and skills["place"]["total"] == 2
     assert reason_of("joint 3 at 1.2e-3 rad") == "joint # at # rad"
+
+
+def test_progress_bar_draws_on_a_terminal_only():
+    import io
+
+    from actgen.sweep.runner import Progress
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal, pipe = Terminal(), io.StringIO()
+    for stream in (terminal, pipe):
+        bar = Progress(4, stream)
+        bar.update(True)
+        bar.update(False)
+        bar.close()
+    assert "\r[###############...............] 2/4  ok 1  failed 1" in terminal.getvalue() and terminal.getvalue().endswith("\n")
+    assert pipe.getvalue() == ""
