@@ -152,3 +152,10 @@ def test_progress_bar_draws_on_a_terminal_only():
         bar.close()
     assert "\r[###############...............] 2/4  ok 1  failed 1" in terminal.getvalue() and terminal.getvalue().endswith("\n")
     assert pipe.getvalue() == ""
+
+
+def test_wilson_is_exact_at_the_ends():
+    """Regression: for 10, 13, 25, ... successes out of as many the upper bound came out a rounding
+    error below 1, below the rate itself (a negative error bar, which matplotlib refuses)."""
+    assert all(wilson(n, n)[1] == 1.0 and wilson(0, n)[0] == 0.0 for n in range(1, 400))
+    assert all(wilson(k, n)[0] <= k / n <= wilson(k, n)[1] for n in range(1, 60) for k in range(n + 1))

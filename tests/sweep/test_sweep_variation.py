@@ -96,3 +96,28 @@ def test_envelope_finds_the_largest_failure_rate_meeting_the_target():
 def test_run_vary_refusals(extra, words, capsys):
     assert main(["run", RECIPE, *extra]) == 2
     assert words in capsys.readouterr().err
+
+
+def test_pictures_of_a_sweep_where_every_sample_succeeded(tmp_path):
+    """Regression: Wilson's upper bound at a rate of 1 is a rounding error below it, which made
+    matplotlib refuse a negative error bar after a 200-sample sweep had run."""
+    from actgen.sweep.plots import error_histograms, success_vs_noise
+
+    parts = [{"id": "b", "position_error_mm": 0.1, "orientation_error_deg": 0.2}]
+    samples = [{"status": "succeeded", "noise": {"part.position": k / 100}, "parts": parts} for k in range(200)]
+    success_vs_noise(samples, None, {"b": (2.0, 2.0)}, tmp_path / "s.png")
+    error_histograms(samples, {"b": (2.0, 2.0)}, tmp_path / "e.png")
+    assert (tmp_path / "s.png").stat().st_size > 1000 and (tmp_path / "e.png").stat().st_size > 1000
+
+
+def test_results_are_written_before_the_pictures(tmp_path, monkeypatch, capsys):
+    import actgen.sweep.plots as plots
+
+    def broken(*args, **kwargs):
+        raise ValueError("drawing failed")
+
+    monkeypatch.setattr(plots, "success_vs_noise", broken)
+    out = tmp_path / "o"
+    assert main(["sweep", RECIPE, "--cell", "dry", "--samples", "2", "--jobs", "1", "--out", str(out)]) == 3
+    assert '"completed": 2' in (out / "sweep.json").read_text()
+    assert not (out / "success_vs_noise.png").exists()

@@ -101,14 +101,16 @@ def _tolerances(cell: Any) -> dict[str, tuple[float, float]]:
 
 
 def _write(out: Path, result: dict[str, Any], tolerance: dict[str, tuple[float, float]]) -> list[Path]:
+    """sweep.json first and on its own, so that a failure while drawing loses no sample."""
+    from actgen.atomic import write_file
     from actgen.sweep.plots import error_histograms, success_vs_noise
 
+    written = [write_file(out / "sweep.json", json.dumps(result, indent=2) + "\n")]
     with staged_tree(out) as tree:
-        tree.write("sweep.json", json.dumps(result, indent=2) + "\n")
         success_vs_noise(result["results"], result.get("envelope"), tolerance, tree.path("success_vs_noise.png"))
         if any(r.get("parts") for r in result["results"]):
             error_histograms(result["results"], tolerance, tree.path("part_errors.png"))
-    return sorted(p for p in out.iterdir() if p.name in ("sweep.json", "success_vs_noise.png", "part_errors.png"))
+    return written + sorted(p for p in out.iterdir() if p.name in ("success_vs_noise.png", "part_errors.png"))
 
 
 def _percent(row: dict[str, Any]) -> str:

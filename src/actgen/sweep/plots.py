@@ -73,8 +73,8 @@ def _binned(axis: Any, levels: np.ndarray, hits: np.ndarray, label: str, style: 
             value = float(hits[chosen].mean())
             centres.append((lo + hi) / 2)
             rates.append(value)
-            lows.append(value - low)
-            highs.append(high - value)
+            lows.append(max(0.0, value - low))  # Wilson's bounds may sit a rounding error inside the rate
+            highs.append(max(0.0, high - value))
     axis.errorbar(centres, rates, yerr=[lows, highs], fmt=style, capsize=3, label=label)
 
 
@@ -90,8 +90,8 @@ def _envelope_panel(axis: Any, envelope: dict[str, Any]) -> None:
     probes = sorted(envelope["probes"], key=lambda p: p["value"])
     values = [p["value"] for p in probes]
     rates = [p["rate"] for p in probes]
-    lows = [p["rate"] - p["ci95"][0] for p in probes]
-    highs = [p["ci95"][1] - p["rate"] for p in probes]
+    lows = [max(0.0, p["rate"] - p["ci95"][0]) for p in probes]
+    highs = [max(0.0, p["ci95"][1] - p["rate"]) for p in probes]
     axis.errorbar(values, rates, yerr=[lows, highs], fmt="s-", capsize=3, color="tab:red")
     axis.axhline(envelope["target"], linestyle="--", color="grey")
     axis.set_ylim(-0.05, 1.05)
