@@ -159,3 +159,13 @@ def test_wilson_is_exact_at_the_ends():
     error below 1, below the rate itself (a negative error bar, which matplotlib refuses)."""
     assert all(wilson(n, n)[1] == 1.0 and wilson(0, n)[0] == 0.0 for n in range(1, 400))
     assert all(wilson(k, n)[0] <= k / n <= wilson(k, n)[1] for n in range(1, 60) for k in range(n + 1))
+
+
+def test_a_part_row_that_names_its_tolerance_is_judged_by_it():
+    from actgen.sweep.stats import row_tolerance
+
+    row = {"id": "b", "position_error_mm": 1.5, "orientation_error_deg": 0.1, "tolerance": {"position_mm": 1.0, "orientation_deg": 3.0}}
+    assert row_tolerance(row, {"b": (2.0, 2.0)}) == (1.0, 3.0)
+    assert row_tolerance({"id": "b"}, {"b": (4.0, 5.0)}) == (4.0, 5.0)
+    summary = summarise([_sample(0, "succeeded", parts=[row])], {"b": (2.0, 2.0)})
+    assert summary["parts"][0]["within_tolerance"]["succeeded"] == 0

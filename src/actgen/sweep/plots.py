@@ -13,7 +13,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from actgen.sweep.stats import wilson
+from actgen.sweep.stats import row_tolerance, wilson
 
 UNITS = {"position": "mm", "angle": "deg", "noise": "mm", "speed": "factor", "failure": ""}
 BINS = 6
@@ -80,7 +80,7 @@ def _binned(axis: Any, levels: np.ndarray, hits: np.ndarray, label: str, style: 
 
 def all_within(sample: dict[str, Any], tolerance: dict[str, tuple[float, float]]) -> bool:
     for part in sample.get("parts", []):
-        mm, deg = tolerance.get(part["id"], (2.0, 2.0))
+        mm, deg = row_tolerance(part, tolerance)
         if part["position_error_mm"] is None or part["position_error_mm"] > mm or part["orientation_error_deg"] > deg:
             return False
     return True
@@ -111,7 +111,8 @@ def error_histograms(samples: Sequence[dict[str, Any]], tolerance: dict[str, tup
             values = [p[key] for s in samples for p in s.get("parts", []) if p["id"] == part and p[key] is not None]
             if values:
                 axis.hist(values, bins=20, color="tab:blue", alpha=0.8)
-            axis.axvline(tolerance.get(part, (2.0, 2.0))[limit], color="tab:red", label="tolerance")
+            rows = [p for s in samples for p in s.get("parts", []) if p["id"] == part]
+            axis.axvline(row_tolerance(rows[0], tolerance)[limit] if rows else 2.0, color="tab:red", label="tolerance")
             axis.set_xlabel(f"{part} {key.split('_')[0]} error ({unit})")
             axis.set_ylabel("samples")
             if row == 0 and column == 0:

@@ -21,6 +21,11 @@ from actgen.runtime import backend_kind, open_backend, run_recipe
 from actgen.sweep.draw import prepare
 from actgen.sweep.spec import parse_vary
 
+try:  # run's judgement of the placed parts against their tolerance (branch c-run), as `actgen run` applies it
+    from actgen.runtime.outcome import conclude
+except ImportError:  # before that branch is merged, a run's status is its skills' alone
+    conclude = None
+
 SEED_MASK = 0x7FFFFFFF  # seeds stay positive 31-bit integers: valid for every RNG and CLI
 
 
@@ -62,6 +67,8 @@ def run_sample(job: SampleJob) -> dict[str, Any]:
         report = run_recipe(prepared.recipe, library, backend, seed=job.seed)
         extra = backend.summary()
     payload = {**report.to_json(), **extra}
+    if conclude is not None and "parts" in extra:
+        conclude(payload, extra["parts"])
     failure = report.failure
     return {
         "index": job.index,
@@ -69,7 +76,7 @@ def run_sample(job: SampleJob) -> dict[str, Any]:
         "status": payload["status"],
         "skills": [{"order": s["order"], "type": s["type"], "status": s["status"], "message": s["message"]} for s in payload["skills"]],
         "parts": payload.get("parts", []),
-        "failure": None if failure is None else {"order": failure.order, "skill": failure.type, "message": _message(failure.message, prepared.variation)},
+        "failure": _failure(payload, failure, prepared.variation),
         "noise": prepared.noise,
         "vacuum_failures": prepared.variation.vacuum_failures,
         "sim_seconds": payload.get("sim_seconds"),
@@ -77,11 +84,16 @@ def run_sample(job: SampleJob) -> dict[str, Any]:
     }
 
 
-def _message(message: str, variation) -> str:
-    """A failure's message, saying when a drawn vacuum failure was behind it."""
+def _failure(payload: dict[str, Any], failed: Any, variation: Any) -> dict[str, Any] | None:
+    """The failed skill and why; a run whose skills all succeeded may still fail on its parts."""
+    if payload["status"] == "succeeded":
+        return None
+    if failed is None:
+        return {"order": None, "skill": "(parts)", "message": str(payload.get("failure") or "a part is outside its tolerance")}
+    message = failed.message
     if variation.vacuum_failures:
-        return f"{message} (after {variation.vacuum_failures} drawn vacuum failure(s))"
-    return message
+        message = f"{message} (after {variation.vacuum_failures} drawn vacuum failure(s))"
+    return {"order": failed.order, "skill": failed.type, "message": message}
 
 
 # The fields that depend on the machine's speed, not on the seed (left out when comparing runs).

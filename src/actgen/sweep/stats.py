@@ -42,6 +42,14 @@ def reason_of(message: str) -> str:
     return text[:160]
 
 
+def row_tolerance(row: dict[str, Any], tolerance: dict[str, tuple[float, float]]) -> tuple[float, float]:
+    """A part row's own tolerance (a run that judged its parts says it), else the cell's, else 2 mm / 2 deg."""
+    own = row.get("tolerance")
+    if isinstance(own, dict) and own.get("position_mm") is not None:
+        return float(own["position_mm"]), float(own.get("orientation_deg") or 2.0)
+    return tolerance.get(row["id"], (2.0, 2.0))
+
+
 def summarise(samples: Sequence[dict[str, Any]], tolerance: dict[str, tuple[float, float]], worst: int = 5) -> dict[str, Any]:
     """Everything the report shows; ``tolerance`` is part id -> (mm, deg)."""
     ok = sum(s["status"] == "succeeded" for s in samples)
@@ -72,7 +80,8 @@ def _part_errors(samples: Sequence[dict[str, Any]], tolerance: dict[str, tuple[f
     for part in ids:
         pos = [p["position_error_mm"] for s in samples for p in s["parts"] if p["id"] == part and p["position_error_mm"] is not None]
         ang = [p["orientation_error_deg"] for s in samples for p in s["parts"] if p["id"] == part and p["orientation_error_deg"] is not None]
-        mm, deg = tolerance.get(part, (2.0, 2.0))
+        first = next(p for s in samples for p in s["parts"] if p["id"] == part)
+        mm, deg = row_tolerance(first, tolerance)
         inside = sum(a <= mm and b <= deg for a, b in zip(pos, ang))
         rows.append({"id": part, "tolerance_mm": mm, "tolerance_deg": deg, "position_mm": _quantiles(pos),
                      "orientation_deg": _quantiles(ang), "within_tolerance": rate(inside, len(samples))})
@@ -104,7 +113,7 @@ def badness(sample: dict[str, Any], tolerance: dict[str, tuple[float, float]]) -
     """Failed samples first, then the largest part error relative to its tolerance."""
     ratios = [0.0]
     for part in sample.get("parts", []):
-        mm, deg = tolerance.get(part["id"], (2.0, 2.0))
+        mm, deg = row_tolerance(part, tolerance)
         if part["position_error_mm"] is None:
             ratios.append(math.inf)
         else:
