@@ -103,9 +103,10 @@ def _tolerances(cell: Any) -> dict[str, tuple[float, float]]:
 def _write(out: Path, result: dict[str, Any], tolerance: dict[str, tuple[float, float]]) -> list[Path]:
     """sweep.json first and on its own, so that a failure while drawing loses no sample."""
     from actgen.atomic import write_file
-    from actgen.sweep.plots import error_histograms, success_vs_noise
 
     written = [write_file(out / "sweep.json", json.dumps(result, indent=2) + "\n")]
+    from actgen.sweep.plots import error_histograms, success_vs_noise  # matplotlib: after the results are safe
+
     with staged_tree(out) as tree:
         success_vs_noise(result["results"], result.get("envelope"), tolerance, tree.path("success_vs_noise.png"))
         if any(r.get("parts") for r in result["results"]):
