@@ -12,7 +12,10 @@ import pytest
 from actgen.sweep import Sweep, parse_vary
 from sweep_helpers import CELL, RECIPE, ROOT
 
-import ray  # the cluster extra; `make test` installs it
+import os
+
+os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report leaves the machine
+import ray  # noqa: E402 - the cluster extra; `make test` installs it
 
 SIM_VARY = ["part.position=uniform:2", "part.angle=uniform:2", "camera.noise=uniform:0.5", "robot.speed=uniform:0.1"]
 

@@ -16,6 +16,7 @@ flight at a time, so the samples a broken pool takes down are exactly those that
 from __future__ import annotations
 
 import multiprocessing
+import os
 import signal
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -101,6 +102,8 @@ def _stop(pool: ProcessPoolExecutor) -> None:
 def run_ray(task: Task, jobs: Sequence[Any], address: str | None, on_result: OnResult) -> Outcome:
     """Each sample is a Ray task on the cluster at ``address`` (or an already started local Ray);
     Ray retries a task whose worker died (``max_retries``); one that still fails is reported lost."""
+    # Ray reports usage statistics to its vendor unless told not to; actgen never phones home
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
     try:
         import ray
     except ImportError:
