@@ -33,6 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--controller", choices=["krl", "urscript", "rapid"], help="pybullet cell: run the generated skill selector of this language in its interpreter (actgen.robotcode) as the robot side")
     parser.add_argument("--generated", metavar="DIR", help="with --via-controller or tcp://: generated code to run (default: generate it for this run)")
     parser.add_argument("--camera", metavar="HOST:PORT", help="with tcp://: the cell service that provides the camera (vision operations)")
+    parser.add_argument("--vary", action="append", default=[], metavar="SPEC", help="dry cell or cell file: draw this variation for --seed as a sweep sample does (docs/sweep.md); repeatable")
     parser.add_argument(
         "--stuck-input",
         action="append",
@@ -83,7 +84,11 @@ def run(args: argparse.Namespace) -> int:
         print_diagnostics(check.warnings, show_source=False)
     progress = None if args.json else print_skill
     if args.via_controller or args.controller or backend_kind(args.cell) == "tcp":
+        if args.vary:
+            raise InputError("--vary works with --cell dry or a cell file run in process, not with --via-controller, --controller or tcp://")
         return _run_via_controller(args, recipe, library, progress)
+    if args.vary:
+        recipe = _varied(args, recipe, options)
     with open_backend(args.cell, recipe, library, options) as backend:
         report = run_recipe(recipe, library, backend, seed=args.seed or 0,
                             on_skill=None if progress is None else lambda skill: progress(skill.to_json()))
@@ -105,6 +110,18 @@ def print_skill(skill: Mapping[str, Any], clock: str = "s") -> None:
     """One line per skill, printed as it finishes (flushed: a long run shows its progress)."""
     note = f"  {skill['message']}" if skill.get("message") else ""
     print(f"{skill['order']:>4}  {skill['type']:<18} {skill['status']:<10} {skill['seconds']:8.2f} {clock}{note}", flush=True)
+
+
+def _varied(args: argparse.Namespace, recipe, options: dict):
+    """A sweep sample's variation for this seed (``actgen.sweep``): sample k of a sweep is this run."""
+    from actgen.cell import load_cell
+    from actgen.sweep import parse_vary, prepare
+
+    cell = load_cell(args.cell) if backend_kind(args.cell) == "sim" else None
+    prepared = prepare(recipe, cell, parse_vary(args.vary), args.seed)
+    options["variation"] = prepared.variation
+    return prepared.recipe
+
 
 
 def print_parts(parts: list[Mapping[str, Any]]) -> None:

@@ -3,7 +3,8 @@
 The recipe interpreter drives ``SimDevices`` in this process (one ``actgen run`` is one process,
 so a pybullet crash ends that run only; the tests start one process per scenario). Options from
 the CLI: ``seed`` (part start poses; default the cell's ``sim.seed``), ``record`` (a folder for
-pictures, trace and Gantt chart), ``take_away`` / ``omit`` (fault injection: parts).
+pictures, trace and Gantt chart), ``take_away`` / ``omit`` (fault injection: parts), ``variation``
+(a sweep sample's ``actgen.runtime.variation.Variation``).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from actgen.library import Library
 from actgen.recipe.model import Recipe, RecipeSkill
 from actgen.runtime.backends import Backend, BackendRequest
 from actgen.runtime.outcome import conclude, judge_parts
+from actgen.runtime.variation import Variation
 from actgen.sim.devices import Faults, SimDevices
 from actgen.sim.localisation import check_localised_parts
 from actgen.sim.record import render_views, write_record
@@ -27,15 +29,16 @@ class SimBackend(Backend):
     name = "sim"
 
     def __init__(self, cell_path: str, seed: int | None = None, faults: Faults = Faults(), omit: frozenset[str] = frozenset(),
-                 record: str | None = None, task: str = "run", recipe: Recipe | None = None, library: Library | None = None):
+                 record: str | None = None, task: str = "run", recipe: Recipe | None = None, library: Library | None = None,
+                 variation: Variation | None = None):
         self.started = time.perf_counter()
         self.task = task
         self.cell = load_cell(cell_path)
         self.recipe, self.library = recipe, library
         if recipe is not None:
             check_localised_parts(self.cell, recipe.skills)  # refused before the scene is built
-        self.scene = build_scene(self.cell, seed=seed, omit=omit)
-        self.devices = SimDevices(self.scene, faults)
+        self.scene = build_scene(self.cell, seed=seed, omit=omit, variation=variation)
+        self.devices = SimDevices(self.scene, faults, variation)
         self.record_dir = record
         self.start_views = render_views(self.devices, "start") if record else []
         self.skills: list[dict[str, Any]] = []
@@ -55,6 +58,7 @@ class SimBackend(Backend):
             task=request.recipe.task,
             recipe=request.recipe,
             library=request.library,
+            variation=options.get("variation"),
         )
 
     @property
