@@ -3,7 +3,8 @@
 Each stage is an ordinary actgen command (the same contract users script against), run in this
 process and printed as ``$ actgen ...`` so that it can be copied and run as it stands; the one
 stage that is no command (the closing comparison table, read from the runs' records) prints no
-``$`` line. The demo stops at the first stage that fails and says which.
+``$`` line. The demo stops at the first stage that fails and says which; it exits with that
+stage's code when the stage refused bad input (2) or was interrupted (130), else with 1.
 """
 
 from __future__ import annotations
@@ -142,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
         code = _timed(stage.call or (lambda: actgen_main(list(stage.argv))))
         if code != 0:
             print(f"\ndemo stopped: stage {number} ({stage.title}) exited with {code}")
-            return 1
+            return code if code in (2, 130) else 1  # bad input stays bad input for scripts
     print(f"\ndemo complete in {time.perf_counter() - started:.1f} s; pictures, code and reports are in {args.out}")
     return 0
 
