@@ -16,7 +16,15 @@ BOUND_TOKENS = (1 << (BITS - 1)) - 1  # 127: more on one place stops a search
 
 
 def mask(places: Iterable[int], value: int = 1) -> int:
-    return sum(value << (BITS * p) for p in places)
+    """``value`` in the field of each (distinct) place. Built as bytes, one per place: summing
+    shifted integers costs O(n^2) for a net of n places (seconds at 100,000 places)."""
+    places = list(places)
+    if not places or BITS != 8 or not 0 <= value <= FIELD:
+        return sum(value << (BITS * p) for p in places)
+    fields = bytearray(max(places) + 1)
+    for p in places:
+        fields[p] = value
+    return int.from_bytes(fields, "little")
 
 
 def decode(marking: int, n_places: int) -> dict[int, int]:

@@ -20,7 +20,7 @@ Transitions with resets or inhibitor places (finals, inlined call ends) are neve
 
 from __future__ import annotations
 
-from collections import Counter
+from collections import Counter, deque
 
 from actgen.verify.net import CHANNEL, DONE, EDGE, Choice, InnerConflict, Leaf, Net, Par, Seq, Transition, Tree
 
@@ -30,6 +30,21 @@ def _seq(first: Tree, second: Tree) -> Seq:
     head = first if isinstance(first, Seq) else Seq([first])
     head.children.extend(second.children if isinstance(second, Seq) else [second])
     return head
+
+
+def _joined_lanes(first, second) -> deque:
+    """The lane footprints of ``first`` then ``second``. A deque is the reducer's own (its
+    transition is being removed), so the longer one is extended in place and only the shorter is
+    copied: a chain of n actions costs O(n log n), not the O(n^2) of concatenating tuples."""
+    if isinstance(first, deque) and len(first) >= len(second):
+        first.extend(second)
+        return first
+    if isinstance(second, deque):
+        second.extendleft(reversed(first))
+        return second
+    joined = deque(first)
+    joined.extend(second)
+    return joined
 
 
 CONFLICTS_PER_LANE = 50  # witnesses recorded per lane when many branches share it
@@ -105,7 +120,7 @@ class _Reducer:
             return False
         self.remove(tid)
         self.remove(uid)
-        self.add(Transition(t.label, t.node, dict(t.pre), dict(u.post), lanes=t.lanes + u.lanes, tree=_seq(t.tree, u.tree), conflicts=t.conflicts + u.conflicts))
+        self.add(Transition(t.label, t.node, dict(t.pre), dict(u.post), lanes=_joined_lanes(t.lanes, u.lanes), tree=_seq(t.tree, u.tree), conflicts=t.conflicts + u.conflicts))
         return True
 
     def branches(self, fid: int) -> bool:
@@ -211,6 +226,8 @@ class _Reducer:
                 break
         kernel = Net(self.net.activity, self.net.places, [], dict(self.net.initial), self.net.done, self.net.nodes, self.net.sequential_lanes)
         kernel.transitions = [self.alive[tid] for tid in sorted(self.alive)]
+        for t in kernel.transitions:
+            t.lanes = tuple(t.lanes)  # the chains' deques become the tuples the searches expect
         return kernel
 
 
