@@ -7,7 +7,7 @@ import socket
 
 import pytest
 
-from hostile_helpers import MODELS, RECIPE, assert_bad_input, cli
+from hostile_helpers import CELL, MODELS, RECIPE, assert_bad_input, cli
 
 
 def test_a_port_in_use_an_unresolvable_host_and_a_foreign_address_are_bad_input():
@@ -34,7 +34,7 @@ def test_a_damaged_previous_skill_table_is_bad_input_and_nothing_is_written(tmp_
     out = tmp_path / "out"
     out.mkdir()
     (out / "skill_table.json").write_text(json.dumps(table))
-    done = cli("generate", MODELS, "--target", "krl", "--out", out)
+    done = cli("generate", MODELS, "--target", "krl", "--cell", CELL, "--out", out)
     assert_bad_input(done, "skill table")
     assert sorted(p.name for p in out.iterdir()) == ["skill_table.json"]
 

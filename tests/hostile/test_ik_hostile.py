@@ -54,8 +54,9 @@ def test_nan_input_to_inverse_kinematics_is_refused_at_once():
 def test_ctrl_c_stops_a_running_cell_with_exit_130_and_no_traceback():
     run = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL)], cwd=ROOT,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    time.sleep(4.0)  # imports, scene, and into the first motions
-    run.send_signal(signal.SIGINT)
+    first = run.stdout.readline()  # the first skill's progress line: the cell is up and moving
+    assert first.split()[:1] == ["1"], first
+    run.send_signal(signal.SIGINT)  # five skills (seconds of physics) are still to run
     try:
         _, err = run.communicate(timeout=20)
     except subprocess.TimeoutExpired:

@@ -45,7 +45,7 @@ def test_dry_run_of_the_demo_succeeds_in_order(library, recipe):
     assert [s.order for s in report.skills] == [1, 2, 3, 4, 5, 6]
     assert all(s.seconds > 0 for s in report.skills)
     assert backend.calls == [c for o in range(1, 7) for c in (f"begin {o}", f"end {o} succeeded")]
-    assert report.to_json()["skills"][0].keys() == {"order", "type", "status", "seconds", "message"}
+    assert report.to_json()["skills"][0].keys() == {"order", "type", "status", "seconds", "wall_seconds", "message"}
 
 
 def test_dry_cell_computes_the_world_grip_from_the_localised_pose(library, recipe, recipe_data):

@@ -91,10 +91,13 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result["status"] == "succeeded" else 1
 
 
-def print_skill(skill: Mapping[str, Any], clock: str = "s") -> None:
-    """One line per skill, printed as it finishes (flushed: a long run shows its progress)."""
+def print_skill(skill: Mapping[str, Any], clock: str = "simulated") -> None:
+    """One line per skill, printed as it finishes (flushed: a long run shows its progress), naming
+    its clock: ``seconds`` are simulated in a simulated cell and real on a real robot (``wall``)."""
     note = f"  {skill['message']}" if skill.get("message") else ""
-    print(f"{skill['order']:>4}  {skill['type']:<18} {skill['status']:<10} {skill['seconds']:8.2f} {clock}{note}", flush=True)
+    seconds = "       -" if skill.get("seconds") is None else f"{skill['seconds']:8.2f}"
+    wall = f" ({skill['wall_seconds']:.2f} s wall)" if clock != "wall" and skill.get("wall_seconds") is not None else ""
+    print(f"{skill['order']:>4}  {skill['type']:<18} {skill['status']:<10} {seconds} s {clock}{wall}{note}", flush=True)
 
 
 def print_parts(parts: list[Mapping[str, Any]]) -> None:
@@ -119,7 +122,8 @@ def _run_via_controller(args: argparse.Namespace, recipe, library, progress: Cal
     from actgen.sim.virtual import find_cell, run_on_robot, run_via_controller
 
     models = str(args.library or default_library_path(args.recipe))
-    shown = None if progress is None else lambda skill: progress(skill, "s wall")
+    clock = "wall" if backend_kind(args.cell) == "tcp" else "simulated"  # a real robot's time is real time
+    shown = None if progress is None else lambda skill: progress(skill, clock)
     if backend_kind(args.cell) == "tcp":
         report = run_on_robot(recipe, library, args.cell, args.generated, find_cell(models, recipe.cell), camera=args.camera,
                               on_skill=shown, notify=_notice)

@@ -10,6 +10,7 @@ failed and why, and what was skipped.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Callable, Mapping
@@ -33,6 +34,9 @@ class SkillStatus(str, Enum):
 
 @dataclass
 class SkillReport:
+    """One skill's outcome. ``seconds`` is simulated time (the skill's makespan on the backend's
+    clock), the same meaning as in ``--via-controller`` runs; ``wall_seconds`` is real time."""
+
     order: int
     type: str
     part: str
@@ -40,9 +44,11 @@ class SkillReport:
     seconds: float = 0.0
     message: str = ""
     outputs: dict[str, Any] = field(default_factory=dict)
+    wall_seconds: float = 0.0
 
     def to_json(self) -> dict[str, Any]:
-        return {"order": self.order, "type": self.type, "status": self.status.value, "seconds": round(self.seconds, 6), "message": self.message}
+        return {"order": self.order, "type": self.type, "status": self.status.value, "seconds": round(self.seconds, 6),
+                "wall_seconds": round(self.wall_seconds, 4), "message": self.message}
 
 
 @dataclass
@@ -132,7 +138,9 @@ def run_recipe(
                 report = SkillReport(skill.order, skill.type, skill.part, SkillStatus.FAILED, message=str(exc))
             else:
                 backend.begin_skill(skill)
+                begun = time.perf_counter()
                 report = run_skill(library, skill, backend, inputs, seed, max_steps)
+                report.wall_seconds = time.perf_counter() - begun
                 backend.end_skill(skill, report)
             produced[skill.order] = report.outputs
             if report.status is SkillStatus.FAILED:

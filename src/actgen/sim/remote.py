@@ -6,6 +6,7 @@ process; the task controller's frame arithmetic is computed here, as on a real P
 
 from __future__ import annotations
 
+import math
 import os
 import socket
 from typing import Any
@@ -54,6 +55,13 @@ class CellClient:
 
     def report(self) -> dict[str, Any]:
         return self.call({"report": True})["report"]
+
+    def clock(self) -> float:
+        """The cell's physics clock in seconds (simulated time since the cell process started)."""
+        value = self.call({"clock": True}).get("clock")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise DeviceError(f"the cell process answered the clock with {str(value)[:40]!r}, not a number of seconds")
+        return float(value)
 
     def record(self, folder: str) -> list[str]:
         return self.call({"record": folder})["written"]

@@ -4,8 +4,9 @@ In a real cell the vision system is its own networked device. In the virtual cel
 lives in the same process as the physics, so the cell process offers it on a loopback port: one
 JSON object per line in each direction. Requests: ``{"op": NAME, "args": {...}, "nominal": s}``
 for a device operation (point clouds stay in the cell and travel as handles), ``{"report": true}``,
+``{"clock": true}`` (the physics clock, so the PC can give each skill its simulated seconds),
 ``{"record": DIR}``, ``{"shutdown": true}``. Replies: ``{"outputs": ..., "duration": s}``,
-``{"report": ...}``, ``{"written": [...]}`` or ``{"error": message}``.
+``{"report": ...}``, ``{"clock": s}``, ``{"written": [...]}`` or ``{"error": message}``.
 
 Anyone on the machine can reach a loopback port, so the service trusts nobody by default
 (docs/security.md): the first line of a connection must be ``{"token": T}`` with the token the
@@ -114,6 +115,9 @@ class CellService:
         if request.get("report"):
             with self.lock:
                 return {"report": self.report()}
+        if request.get("clock"):
+            with self.lock:
+                return {"clock": self.devices.clock}
         if "record" in request:
             folder = self._record_folder(request["record"])
             with self.lock:

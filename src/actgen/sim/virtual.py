@@ -221,7 +221,7 @@ def _drive(recipe: Recipe, library: Library, module: ModuleType, link: support.R
         raise InputError(f"cell process: {ready.get('error', 'not ready')}")
     client = CellClient("127.0.0.1", ready["service_port"], token=token)
     try:
-        return _drive_with(recipe, library, module, link, client, record, CONNECT_TIMEOUT_S, judge, on_skill)
+        return _drive_with(recipe, library, module, link, client, record, CONNECT_TIMEOUT_S, judge, on_skill, clock=client.clock)
     finally:
         client.close()
 
@@ -239,15 +239,18 @@ def _ready_line(cell: subprocess.Popen) -> dict[str, Any]:
 
 
 def _drive_with(recipe: Recipe, library: Library, module: ModuleType, link: support.RobotLink, client: CellClient | None,
-                record: str | None, accept_timeout: float, judge: Judge, on_skill: SkillCallback | None = None) -> dict:
-    """Accept the robot, run the skills, then ask the cell service (if any) for its report."""
+                record: str | None, accept_timeout: float, judge: Judge, on_skill: SkillCallback | None = None,
+                clock: Callable[[], float] | None = None) -> dict:
+    """Accept the robot, run the skills, then ask the cell service (if any) for its report.
+    ``clock`` is the cell's physics clock (a simulated cell); without one (a real robot) a
+    skill's ``seconds`` are its wall seconds, the robot's own time."""
     try:
         link.accept(accept_timeout)
     except support.RunError as exc:
         raise DeviceError(f"the robot controller did not connect: {exc}") from None
     ops = CellCamera(client).ops() if client is not None else {}
     ctx = support.Context(module.ACTIVITIES, link, support.StandardDevices(ops=ops))
-    skills = _run_skills(recipe, library, ctx, on_skill)
+    skills = _run_skills(recipe, library, ctx, on_skill, clock)
     report: dict[str, Any] = {"status": "succeeded" if all(s["status"] == "succeeded" for s in skills) else "failed", "skills": skills}
     if client is not None:
         try:
@@ -262,34 +265,40 @@ def _drive_with(recipe: Recipe, library: Library, module: ModuleType, link: supp
     return report
 
 
-def _run_skills(recipe: Recipe, library: Library, ctx: support.Context, on_skill: SkillCallback | None = None) -> list[dict[str, Any]]:
+def _run_skills(recipe: Recipe, library: Library, ctx: support.Context, on_skill: SkillCallback | None = None,
+                clock: Callable[[], float] | None = None) -> list[dict[str, Any]]:
     """The recipe's skills in order through the generated functions; stop at the first failure."""
     rows: list[dict[str, Any]] = []
     produced: dict[int, dict[str, Any]] = {}
     failed = False
     for skill in recipe.ordered():
-        row = {"order": skill.order, "type": skill.type, "status": "skipped", "seconds": 0.0, "message": ""}
+        row = {"order": skill.order, "type": skill.type, "status": "skipped", "seconds": 0.0, "wall_seconds": 0.0, "message": ""}
         rows.append(row)
-        failed = _run_one(skill, row, produced, failed, library, ctx)
+        failed = _run_one(skill, row, produced, failed, library, ctx, clock)
         if on_skill is not None:
             on_skill(row)
     return rows
 
 
 def _run_one(skill: Any, row: dict[str, Any], produced: dict[int, dict[str, Any]], failed: bool, library: Library,
-             ctx: support.Context) -> bool:
-    """Run one skill into ``row`` (unless an earlier one failed); True when the run has failed."""
+             ctx: support.Context, clock: Callable[[], float] | None = None) -> bool:
+    """Run one skill into ``row`` (unless an earlier one failed); True when the run has failed.
+    ``seconds`` is the physics time between the skill's start and end read from ``clock`` (as
+    in-process runs report), ``wall_seconds`` the elapsed real time."""
     if failed:
         row["message"] = "not run: an earlier skill failed"
         return True
-    begun = time.perf_counter()
+    begun, sim_begun = time.perf_counter(), _read(clock)
     try:
         outputs = ctx.call(skill.type, resolve_parameters(skill, produced))
     except (support.RunError, InputError) as exc:
         row.update(status="failed", message=str(exc))
         return True
     finally:
-        row["seconds"] = round(time.perf_counter() - begun, 4)
+        row["wall_seconds"] = round(time.perf_counter() - begun, 4)
+        sim_ended = _read(clock)
+        row["seconds"] = row["wall_seconds"] if clock is None else (
+            None if sim_begun is None or sim_ended is None else round(sim_ended - sim_begun, 6))
     produced[skill.order] = outputs
     activity = library.get(skill.type)
     bad = next((f for f in SUCCESS_OUTPUTS if f in activity.output_map and outputs.get(f) is not True), None)
@@ -297,6 +306,17 @@ def _run_one(skill: Any, row: dict[str, Any], produced: dict[int, dict[str, Any]
     if bad:
         row["message"] = f"skill reported {bad} = {outputs.get(bad)!r}"
     return bad is not None
+
+
+def _read(clock: Callable[[], float] | None) -> float | None:
+    """The cell's clock, or None without one or when the cell cannot answer (the skill's row
+    then has no simulated seconds rather than a made-up figure)."""
+    if clock is None:
+        return None
+    try:
+        return clock()
+    except DeviceError:
+        return None
 
 
 def _judge(recipe: Recipe, library: Library, cell: Cell | None) -> Judge:
