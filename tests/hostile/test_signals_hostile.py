@@ -22,7 +22,8 @@ def test_sigterm_to_a_controller_run_cleans_up_and_exits_143(tmp_path):
     deadline = time.monotonic() + 60
     while not any(tmp_path.glob("actgen-virtual-*")) and time.monotonic() < deadline:
         time.sleep(0.1)
-    time.sleep(3.0)  # the cell process is up and the recipe is running
+    first = run.stdout.readline()  # the first skill's progress line: the cell process is up and the recipe running
+    assert first.split()[:1] == ["1"], first
     run.send_signal(signal.SIGTERM)
     try:
         _, err = run.communicate(timeout=40)
