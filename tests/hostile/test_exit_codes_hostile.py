@@ -10,7 +10,15 @@ import pytest
 from hostile_helpers import CELL, MODELS, RECIPE, assert_bad_input, cli
 
 
-def test_a_port_in_use_an_unresolvable_host_and_a_foreign_address_are_bad_input():
+def test_a_port_in_use_an_unresolvable_host_and_a_foreign_address_are_bad_input(monkeypatch):
+    real = socket.getaddrinfo
+
+    def no_dns(host, *args, **kwargs):  # the test sends no query to a name server: the name fails here
+        if str(host).endswith(".invalid"):
+            raise socket.gaierror(socket.EAI_NONAME, "Name or service not known")
+        return real(host, *args, **kwargs)
+
+    monkeypatch.setattr(socket, "getaddrinfo", no_dns)
     with socket.create_server(("127.0.0.1", 0)) as busy:
         port = busy.getsockname()[1]
         assert_bad_input(cli("run", RECIPE, "--cell", f"tcp://127.0.0.1:{port}"), "Address already in use")

@@ -109,8 +109,9 @@ class RobotLink:
     def listen(self) -> "RobotLink":
         server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        try:
-            server.bind((self.config.host, self.config.port))
+        try:  # resolved here, in Python, so that the address bound is the one looked up
+            address = socket.getaddrinfo(self.config.host, self.config.port, socket.AF_INET, socket.SOCK_STREAM)[0][4]
+            server.bind(address)
         except (OSError, OverflowError) as exc:
             server.close()
             detail = getattr(exc, "strerror", None) or exc
