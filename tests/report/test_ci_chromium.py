@@ -30,7 +30,9 @@ def tree(tmp_path):
 
 
 def _run(repo, fake, chromium: str):
-    env = {**os.environ, "PATH": f"{fake}:{os.environ['PATH']}", "ACTGEN_CHROMIUM": chromium}
+    # as CI starts it: not inside another make (MAKELEVEL would make the inner make announce its folder)
+    outer = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MAKELEVEL", "MFLAGS")}
+    env = {**outer, "PATH": f"{fake}:{os.environ['PATH']}", "ACTGEN_CHROMIUM": chromium}
     return subprocess.run(["bash", str(repo / ".ci" / "run")], capture_output=True, text=True, timeout=60, env=env)
 
 

@@ -4,6 +4,7 @@ never skips them. Run on a copy of the script in a scratch tree whose Makefile o
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 
@@ -28,13 +29,19 @@ def tree(tmp_path):
 def test_ci_run_exports_the_corpus_folder_as_an_absolute_path(tree, tmp_path):
     corpus = tmp_path / "work" / "shared" / "data" / "xmi"
     corpus.mkdir(parents=True)
-    done = subprocess.run(["bash", str(tree / ".ci" / "run")], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    done = subprocess.run(["bash", str(tree / ".ci" / "run")], cwd=tmp_path, capture_output=True, text=True, timeout=60, env=_as_ci())
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == f"corpus={corpus.resolve()}"
 
 
 def test_ci_run_stops_when_the_corpus_is_missing(tree, tmp_path):
-    done = subprocess.run(["bash", str(tree / ".ci" / "run")], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    done = subprocess.run(["bash", str(tree / ".ci" / "run")], cwd=tmp_path, capture_output=True, text=True, timeout=60, env=_as_ci())
     assert done.returncode == 2
     assert "corpus=" not in done.stdout  # make test never ran
     assert f"{(tmp_path / 'work').resolve()}/shared/data/xmi is missing" in done.stderr
+
+
+def _as_ci() -> dict[str, str]:
+    """The environment as CI starts .ci/run: not inside another make (under ``make test``
+    MAKELEVEL would make the inner make announce its folder on standard output)."""
+    return {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MAKELEVEL", "MFLAGS")}

@@ -114,7 +114,7 @@ def compare_records(reference: Path, runs: dict[str, Path]) -> int:
         rotation = max((p["orientation_error_deg"] for p in parts if p.get("orientation_error_deg") is not None), default=float("nan"))
         same = "-" if name == "virtual" else ("yes" if _same_poses(traces["virtual"], trace) else "NO")
         same_everywhere &= same != "NO"
-        robot = PROGRAMS[name][1] if name in PROGRAMS else "virtual cell"
+        robot = PROGRAMS[name][1] if name in PROGRAMS else "KUKA LBR iiwa 14"  # the virtual controller runs the iiwa cell
         print(f"    {name:<10} {robot:<16} {position:>9.3f} mm {rotation:>8.3f} deg {trace.get('sim_seconds') or 0:>7.1f}  {same}")
     return 0 if same_everywhere else 1
 

@@ -123,6 +123,10 @@ class World:
         half = [s / 2 for s in size]
         shape = _pb.createCollisionShape(_pb.GEOM_BOX, halfExtents=half, physicsClientId=self._id)
         visual = _pb.createVisualShape(_pb.GEOM_BOX, halfExtents=half, rgbaColor=list(color), physicsClientId=self._id)
+        return self._body(shape, visual, mass, position, quaternion, friction)
+
+    def _body(self, shape: int, visual: int, mass: float, position: Sequence[float], quaternion: Sequence[float], friction: float) -> int:
+        """One rigid body of a collision and a visual shape, placed and with its friction set."""
         body = _pb.createMultiBody(
             baseMass=mass,
             baseCollisionShapeIndex=shape,
@@ -147,16 +151,7 @@ class World:
         """An upright cylinder: its axis along the body's z, centred on ``position``."""
         shape = _pb.createCollisionShape(_pb.GEOM_CYLINDER, radius=radius, height=height, physicsClientId=self._id)
         visual = _pb.createVisualShape(_pb.GEOM_CYLINDER, radius=radius, length=height, rgbaColor=list(color), physicsClientId=self._id)
-        body = _pb.createMultiBody(
-            baseMass=mass,
-            baseCollisionShapeIndex=shape,
-            baseVisualShapeIndex=visual,
-            basePosition=list(position),
-            baseOrientation=_xyzw(quaternion),
-            physicsClientId=self._id,
-        )
-        self.set_friction(body, -1, friction)
-        return body
+        return self._body(shape, visual, mass, position, quaternion, friction)
 
     def remove_body(self, body: int) -> None:
         _pb.removeBody(body, physicsClientId=self._id)
