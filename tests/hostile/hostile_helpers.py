@@ -83,3 +83,20 @@ def cli(*args: object, seconds: int = 30) -> Done:
         except SystemExit as exc:  # argparse refusing an argument
             code = exc.code if isinstance(exc.code, int) else 2
     return Done(code, out.getvalue(), err.getvalue())
+
+
+def signal_after_first_skill(run: subprocess.Popen, signum: int, timeout: float) -> str:
+    """Send ``signum`` to a running ``actgen run`` once its first skill's progress line arrived
+    (the cell is up and five skills are still to run, however fast the machine), and return its
+    standard error after it ended; fails when it did not end within ``timeout`` or had finished."""
+    assert run.stdout is not None
+    first = run.stdout.readline()
+    assert first.split()[:1] == ["1"], first
+    run.send_signal(signum)
+    try:
+        _, err = run.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        run.kill()
+        raise AssertionError(f"the run did not stop within {timeout:g} s of signal {signum}") from None
+    assert run.returncode != 0, "the run finished before the signal arrived"
+    return err

@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from hostile_helpers import CELL, RECIPE, ROOT
+from hostile_helpers import CELL, RECIPE, ROOT, signal_after_first_skill
 
 pytestmark = pytest.mark.sim
 
@@ -54,14 +54,5 @@ def test_nan_input_to_inverse_kinematics_is_refused_at_once():
 def test_ctrl_c_stops_a_running_cell_with_exit_130_and_no_traceback():
     run = subprocess.Popen([sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL)], cwd=ROOT,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    first = run.stdout.readline()  # the first skill's progress line: the cell is up and moving
-    assert first.split()[:1] == ["1"], first
-    run.send_signal(signal.SIGINT)  # five skills (seconds of physics) are still to run
-    try:
-        _, err = run.communicate(timeout=20)
-    except subprocess.TimeoutExpired:
-        run.kill()
-        raise AssertionError("the run did not stop within 20 s of Ctrl-C")
-    if run.returncode == 0:
-        pytest.fail("the run finished before Ctrl-C; the machine is too fast for this timing")
+    err = signal_after_first_skill(run, signal.SIGINT, timeout=20)
     assert run.returncode == 130 and "interrupted" in err and "Traceback" not in err, (run.returncode, err[-2000:])

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from hostile_helpers import CELL, RECIPE, ROOT
+from hostile_helpers import CELL, RECIPE, ROOT, signal_after_first_skill
 
 pytestmark = pytest.mark.sim
 
@@ -22,16 +22,7 @@ def test_sigterm_to_a_controller_run_cleans_up_and_exits_143(tmp_path):
     deadline = time.monotonic() + 60
     while not any(tmp_path.glob("actgen-virtual-*")) and time.monotonic() < deadline:
         time.sleep(0.1)
-    first = run.stdout.readline()  # the first skill's progress line: the cell process is up and the recipe running
-    assert first.split()[:1] == ["1"], first
-    run.send_signal(signal.SIGTERM)
-    try:
-        _, err = run.communicate(timeout=40)
-    except subprocess.TimeoutExpired:
-        run.kill()
-        raise AssertionError("the run did not stop within 40 s of SIGTERM")
-    if run.returncode == 0:
-        pytest.fail("the run finished before SIGTERM arrived")
+    err = signal_after_first_skill(run, signal.SIGTERM, timeout=40)
     assert run.returncode == 143 and "terminated" in err, (run.returncode, err[-2000:])
     assert "Traceback" not in err and "BrokenPipeError" not in err, err[-3000:]
     assert not list(tmp_path.glob("actgen-virtual-*"))
