@@ -16,7 +16,8 @@ markings), so their floor is building the net of the same model, which every met
 ``--pm4py`` also times pm4py's Woflan soundness check on FJ(4,5) and FJ(5,5) in the same run (several
 minutes): pm4py is AGPL and never imported here; ``crosscheck_pm4py.py`` keeps it in its own venv
 (``.venv-pm4py/``, created from PyPI on first use), and the nets reach it as ``actgen export --format
-pnml`` files. The FJ(4,5) goal (>= 1000x) is then judged against pm4py, else against the brute force.
+pnml`` files. The FJ(4,5) goal (issue 4: >= 1000x faster than Woflan) is judged only there; the default
+run prints the ratio to the brute-force explorer as ``reported`` (that explorer is not the goal's reference).
 """
 
 from __future__ import annotations
@@ -116,6 +117,8 @@ def against_pm4py(timeout: float, venv: Path | None) -> list[str]:
         woflan,
     )
 
+    from goals import goal
+
     failures = []
     print("\n== FJ(N,5): the reduced search against pm4py's Woflan, same run (goal on FJ(4,5): >= 1000x) ==")
     try:
@@ -143,8 +146,11 @@ def against_pm4py(timeout: float, venv: Path | None) -> list[str]:
         print(f"FJ({lanes},5): Woflan {woflan_says} in {result['cpu']:.1f} s CPU ({result['wall']:.1f} s wall); auto sound in {mine * 1000:.3f} ms -> {ratio:,.0f}x faster")
         if not result["sound"]:
             failures.append(f"FJ({lanes},5): Woflan says unsound ({result['reason']}), actgen sound")
-        if lanes == 4 and ratio < 1000:
-            failures.append(f"FJ(4,5) ratio {ratio:.0f}x < 1000x against pm4py")
+        if lanes == 4:
+            goal("verify FJ(4,5) auto vs pm4py's Woflan", f"{mine * 1000:.3f} ms", f"{result['cpu']:.1f} s (pm4py Woflan, CPU)",
+                 mine / result["cpu"], ">= 1000x faster", ratio >= 1000)
+            if ratio < 1000:
+                failures.append(f"FJ(4,5) ratio {ratio:.0f}x < 1000x against pm4py")
     return failures
 
 
@@ -185,8 +191,9 @@ def main(argv: list[str] | None = None) -> int:
     from goals import goal
 
     failures = []
-    judged = "reported only" if args.pm4py else "goal: >= 1000x, as pm4py is not run"
-    print(f"== FJ(4,5): the reduced search against the brute-force explorer ({judged}) ==")
+    # Issue 4's goal is ">= 1000x faster than pm4py's Woflan"; only --pm4py measures that reference.
+    # The brute-force explorer is a same-run reference, not the goal's, so its ratio is reported only.
+    print("== FJ(4,5): the reduced search against the brute-force explorer (reported; the goal needs --pm4py) ==")
     library = fork_join(4, 5)
     reference, ref_time = verify(library, "full")
     ref_time = min([ref_time] + [verify(library, "full")[1] for _ in range(2)])
@@ -195,16 +202,12 @@ def main(argv: list[str] | None = None) -> int:
     ratio = ref_time / auto_time
     print(f"brute force: {reference.verdict}, {reference.states} states, {ref_time * 1000:.1f} ms")
     print(f"auto:        {verify(library, 'auto')[0].verdict}, {auto_time * 1000:.3f} ms (mean of {repeat})  -> {ratio:,.0f}x faster")
-    # Honest about the goal: at 1,300 markings the brute force takes ~80 ms, while auto's fixed cost
-    # (the net, the guard analysis, the reduction, the report: ~0.4 ms) is most of its time; the
-    # ratio grows with N (FJ(6,5) below). Against pm4py's Woflan (the goal's reference) it is met.
+    # At 1,300 markings the brute force takes ~80 ms, while auto's fixed cost (the net, the guard
+    # analysis, the reduction, the report: ~0.4 ms) is most of its time; the ratio grows with N.
     goal("verify FJ(4,5) auto vs the brute-force explorer", f"{auto_time * 1000:.3f} ms", f"{ref_time * 1000:.1f} ms (brute force)",
-         auto_time / ref_time, "1000x faster", ratio >= 1000)
+         auto_time / ref_time, "reported (goal >= 1000x vs pm4py's Woflan: run with --pm4py)", None)
     if not args.pm4py:
-        print(f"             against pm4py's 194 s on FJ(4,5) on this machine class (run with --pm4py to measure): {194 / auto_time:,.0f}x")
-        if ratio < 1000:
-            failures.append(f"FJ(4,5) ratio {ratio:.0f}x < 1000x against the brute-force explorer "
-                            "(met against pm4py's Woflan: run with --pm4py)")
+        print("             pm4py's Woflan took 194 s on FJ(4,5) on this machine class (not measured here; --pm4py measures it)")
     library = fork_join(6, 5)
     reference, ref_time = verify(library, "full")
     auto_time = auto_seconds(library, repeat)
