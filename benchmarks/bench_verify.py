@@ -116,7 +116,6 @@ def against_pm4py(timeout: float, venv: Path | None) -> list[str]:
         pm4py_python,
         woflan,
     )
-
     from goals import goal
 
     failures = []
