@@ -110,6 +110,25 @@ def test_cad_modules_import_without_opencascade():
     assert done.stdout.strip() == "[]"
 
 
+def test_reading_an_assembly_does_not_import_the_recipe_package():
+    """``cad parts`` needs the assembly and its geometry, not recipes (about 0.5 s of the command);
+    the STEP reader of recipe sessions is registered by ``actgen.cad.step_reader`` only."""
+    code = (
+        "import sys, actgen.cad.assembly, actgen.cad.geometry, actgen.cli.cad; "
+        "print(sorted(m for m in sys.modules if m.startswith('actgen.recipe')))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+    code = (
+        "import actgen.cad.step_reader; from actgen.recipe.session_parts import GEOMETRY_READERS; "
+        "print(GEOMETRY_READERS['step'].__module__)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "actgen.cad.geometry"
+
+
 def test_a_crash_in_a_batch_fails_its_tests_not_the_session():
     from cad_helpers import batch, code
 

@@ -20,7 +20,6 @@ import numpy as np
 from actgen.cad import occt
 from actgen.cad.assembly import Assembly, Instance, read_assembly
 from actgen.geometry import Face, PartGeometry, Pose
-from actgen.recipe.session_parts import register_geometry_reader
 
 CHORD_TOLERANCE_MM = 0.01  # edge polylines deviate from the true curve by at most this
 
@@ -288,8 +287,6 @@ def cad_parts(assembly: Assembly) -> list[CadPart]:
 
 
 def part_geometries(step_path: str | Path) -> dict[str, PartGeometry]:
-    """The contract for ``actgen recipe make --step``: PartGeometry per part id, world metres."""
+    """The contract for ``actgen recipe make --step``: PartGeometry per part id, world metres
+    (``actgen.cad.step_reader`` registers it with the recipe sessions)."""
     return {part.id: part.to_part_geometry() for part in cad_parts(read_assembly(step_path))}
-
-
-register_geometry_reader("step", part_geometries)  # the STEP source of actgen.recipe sessions

@@ -12,6 +12,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
+
 from actgen.errors import InputError
 from actgen.loaders.limited import read_limited
 
@@ -20,12 +22,20 @@ MAX_NESTING = 64
 MAX_MAGNITUDE = 1e12  # millimetres (a million kilometres): beyond this a coordinate is garbage
 STEP_MAGIC = b"ISO-10303-21"
 
-# strings ('' escapes a quote), comments, parentheses, line ends, and reals with an exponent
-_TOKENS = re.compile(rb"'(?:[^']|'')*'|/\*.*?\*/|[()\n]|[-+]?\d+\.\d*[eE][-+]?\d+|\d{13,}\.\d*", re.DOTALL)
+# strings ('' escapes a quote) and comments: parentheses inside them do not nest
+_QUOTED = re.compile(rb"'(?:[^']|'')*'|/\*.*?\*/", re.DOTALL)
+# reals with an exponent, and integer parts too long for any real coordinate; tried only where a
+# run of digits starts, after its sign (a match never starts inside a run where it failed at the
+# run's start): a third faster than trying every digit
+_SUSPECT = re.compile(rb"[-+]?(?<!\d)\d+\.\d*[eE][-+]?\d+|(?<!\d)\d{13,}\.\d*")
 
 
 def prescan_step(path: str | Path) -> bytes:
-    """The bytes of a STEP file that is safe to hand to OCCT; ``InputError`` with a line if not."""
+    """The bytes of a STEP file that is safe to hand to OCCT; ``InputError`` with a line if not.
+
+    One pass in C per question, not a Python loop over every parenthesis (0.5 s for a 2,000-part
+    assembly): quoted text is blanked (same length, so offsets stay), the nesting depth is a
+    running sum of the parentheses in numpy, and lines are counted only for the message."""
     name = str(path)
     try:
         data = read_limited(path, MAX_STEP_BYTES)
@@ -33,24 +43,34 @@ def prescan_step(path: str | Path) -> bytes:
         raise InputError(f"{name}: cannot read STEP file: {exc.strerror or exc}") from None
     if not data.lstrip(b"\xef\xbb\xbf \t\r\n").startswith(STEP_MAGIC):
         raise InputError(f"{name}:1: not a STEP file (ISO 10303-21 files start with 'ISO-10303-21;')")
-    depth, line = 0, 1
-    for match in _TOKENS.finditer(data):
-        token = match.group()
-        first = token[:1]
-        if first == b"(":
-            depth += 1
-            if depth > MAX_NESTING:
-                raise InputError(
-                    f"{name}:{line}: parentheses nested deeper than {MAX_NESTING} levels; no real STEP file does that"
-                )
-        elif first == b")":
-            depth = max(depth - 1, 0)
-        elif first == b"\n":
-            line += 1
-        elif first in (b"'", b"/"):
-            line += token.count(b"\n")
-        elif not abs(float(token)) <= MAX_MAGNITUDE:
-            raise InputError(
-                f"{name}:{line}: number {token[:40].decode('ascii')} is out of range (|x| <= {MAX_MAGNITUDE:g} mm)"
-            )
+    plain = _QUOTED.sub(lambda m: b" " * len(m.group()), data)
+    problems = [p for p in (_too_deep(plain), _out_of_range(plain)) if p is not None]
+    if problems:
+        offset, message = min(problems)
+        line = data.count(b"\n", 0, offset) + 1
+        raise InputError(f"{name}:{line}: {message}")
     return data
+
+
+def _too_deep(plain: bytes) -> tuple[int, str] | None:
+    """The first ``(`` nested deeper than ``MAX_NESTING``; a stray ``)`` never takes the depth
+    below 0 (the depth is the running sum minus its lowest point so far, when that is negative)."""
+    chars = np.frombuffer(plain, dtype=np.uint8)
+    where = np.flatnonzero((chars == ord("(")) | (chars == ord(")")))
+    if not len(where):
+        return None
+    total = np.cumsum(np.where(chars[where] == ord("("), 1, -1))
+    depth = total - np.minimum(np.minimum.accumulate(total), 0)
+    deep = np.flatnonzero(depth > MAX_NESTING)
+    if not len(deep):
+        return None
+    return int(where[deep[0]]), f"parentheses nested deeper than {MAX_NESTING} levels; no real STEP file does that"
+
+
+def _out_of_range(plain: bytes) -> tuple[int, str] | None:
+    """The first number OCCT would read as Inf, NaN or an absurd coordinate."""
+    for match in _SUSPECT.finditer(plain):
+        token = match.group()
+        if not abs(float(token)) <= MAX_MAGNITUDE:
+            return match.start(), f"number {token[:40].decode('ascii')} is out of range (|x| <= {MAX_MAGNITUDE:g} mm)"
+    return None

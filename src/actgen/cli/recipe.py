@@ -97,7 +97,7 @@ def _make(args: argparse.Namespace) -> int:
         return make_recipe_file(args.step or _default_step(session), session, args.out, args.library)
     library = load_library(args.library, session)
     if args.step:
-        import actgen.cad.geometry  # noqa: F401 - registers the STEP geometry reader sessions plug in
+        import actgen.cad.step_reader  # noqa: F401 - registers the STEP geometry reader sessions plug in
 
     check = make_recipe(session, library, step=args.step)
     if not check.ok:

@@ -52,7 +52,7 @@ def step_loader(step: str | Path | None) -> Callable[[], dict[str, PartGeometry]
         reader = GEOMETRY_READERS.get("step")
         if reader is None:
             raise SessionProblem(
-                "--step needs actgen.cad, which registers the STEP geometry reader; import actgen.cad.geometry"
+                "--step needs actgen.cad, which registers the STEP geometry reader; import actgen.cad.step_reader"
             )
         return reader(step)
 

@@ -26,7 +26,7 @@ from actgen.recipe.model import PART_ID_PATTERN
 SIZE_TOLERANCE = 1e-6  # metres: the session's geometry must be the cell's part
 
 GeometryReader = Callable[[str | Path], dict[str, PartGeometry]]
-# Geometry sources that live above this package plug in here: ``actgen.cad.geometry`` registers
+# Geometry sources that live above this package plug in here: ``actgen.cad.step_reader`` registers
 # "step" (PartGeometry per part id, world metres). Inline YAML and OBJ meshes are read below.
 GEOMETRY_READERS: dict[str, GeometryReader] = {}
 

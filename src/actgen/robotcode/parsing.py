@@ -9,12 +9,13 @@ language's builder adds its own rules and overrides those its syntax shapes diff
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
-from functools import cache
+from functools import cache, partial
 from pathlib import Path
 from typing import Any
 
-from lark import Transformer, Tree, v_args
+from lark import Token, Transformer, Tree, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from actgen.loaders.limited import read_limited
@@ -23,6 +24,7 @@ from actgen.robotcode.errors import ProgramRefused
 from actgen.wire.language import LanguageDescription
 
 MAX_SOURCE_BYTES = 2_000_000
+_TOKENS: tuple[type, ...] = (Token,)  # and lark-cython's, once the check's parser is made
 
 
 def read_source(path: str | Path) -> str:
@@ -49,6 +51,49 @@ def parse(language: LanguageDescription, text: str, file: str, positions: bool =
         return language.grammar(positions).parse(text)
     except UnexpectedInput as exc:
         raise ProgramRefused(_describe(exc, text), file, _line(exc, text), "syntax") from None
+
+
+def parse_built(language: LanguageDescription, builder: type[Builder], text: str, file: str) -> Any:
+    """What ``builder(file).transform(parse(...))`` makes of ``text``, built while lark reduces
+    (no tree made and walked again: twice as fast), without source positions: the check of
+    generated code. The same grammar and tables, so the same programs parse and fail."""
+    if not text.endswith("\n"):
+        text += "\n"
+    parser, inline = _inline_parser(language, builder)
+    with _INLINE_LOCK:  # one builder per parser: its file is this parse's
+        inline.target.file = file
+        try:
+            return parser.parse(text)
+        except UnexpectedInput as exc:
+            raise ProgramRefused(_describe(exc, text), file, _line(exc, text), "syntax") from None
+
+
+_INLINE_LOCK = threading.Lock()
+
+
+class _Inline:
+    """A builder's rules as lark's reduce callbacks: ``rule(children)`` -> ``rule(meta, children)``
+    with no meta (``meta_line`` reads it as line 0, as when positions are off)."""
+
+    def __init__(self, target: Builder):
+        self.target = target
+        for name in _rules(type(target)):
+            setattr(self, name, partial(getattr(target, name).base_func, None))
+
+
+_INLINE: dict[tuple[Path, type], tuple[Any, _Inline]] = {}
+
+
+def _inline_parser(language: LanguageDescription, builder: type[Builder]) -> tuple[Any, _Inline]:
+    global _TOKENS
+    key = (language.grammar_file, builder)
+    if key not in _INLINE:
+        import lark_cython  # the compiled parser only where generated code is checked
+
+        _TOKENS = (Token, lark_cython.Token)
+        inline = _Inline(builder("<generated>"))
+        _INLINE[key] = (language.grammar(False, inline), inline)
+    return _INLINE[key]
 
 
 def _line(exc: UnexpectedInput, text: str) -> int:
@@ -106,6 +151,12 @@ def parse_file(language: LanguageDescription, path: str | Path, builder: Callabl
     """Read, parse and build one program file: what ``builder(file)`` makes of its tree."""
     file = str(path)
     return builder(file).transform(parse(language, read_source(path), file))
+
+
+def is_token(value: Any, kind: str | None = None) -> bool:
+    """A lexer token (of type ``kind``): lark's (a ``str``) or lark-cython's (the check's, not a
+    ``str``), so a builder never tells them apart by ``isinstance(value, str)``."""
+    return isinstance(value, _TOKENS) and (kind is None or value.type == kind)
 
 
 def meta_line(meta: Any) -> int:

@@ -80,9 +80,11 @@ class LanguageDescription:
     def words(self) -> WordList:
         return read_words(self.words_file, self.name, self.case_insensitive)
 
-    def grammar(self, positions: bool = True) -> Any:
-        """The language's LALR parser, built on first use and kept for the process."""
-        return _lark(self.grammar_file, positions)
+    def grammar(self, positions: bool = True, callbacks: Any = None) -> Any:
+        """The language's LALR parser, built on first use and kept for the process. ``callbacks``
+        (an object with a method per rule, called with the rule's children) makes a parser that
+        builds its result while it reduces, without positions: no tree is made and walked."""
+        return _lark(self.grammar_file, positions and callbacks is None, callbacks)
 
     def interpretation(self) -> Interpretation:
         return self.interpreter()
@@ -99,7 +101,22 @@ class Interpretation:
 
 
 @cache
-def _lark(path: Path, positions: bool) -> Any:
+def _lark(path: Path, positions: bool, callbacks: Any = None) -> Any:
+    """The interpreter's parser (lark's own tokens and trees), or with ``callbacks`` the check's:
+    lark-cython's compiled LALR loop and lexer over the same grammar and tables (its tokens are
+    not ``str``: builders test them with ``robotcode.parsing.is_token``)."""
     from lark import Lark  # the parser library only when a program is parsed
 
-    return Lark(path.read_text(encoding="utf-8"), parser="lalr", propagate_positions=positions, maybe_placeholders=True)
+    plugins = {}
+    if callbacks is not None:
+        import lark_cython
+
+        plugins = lark_cython.plugins
+    return Lark(
+        path.read_text(encoding="utf-8"),
+        parser="lalr",
+        propagate_positions=positions,
+        maybe_placeholders=True,
+        transformer=callbacks,
+        _plugins=plugins,
+    )

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lark import Token, v_args
+from lark import v_args
 
 from actgen.languages.krl import LANGUAGE
 from actgen.robotcode import ast as A
 from actgen.robotcode.errors import ProgramRefused
-from actgen.robotcode.parsing import Builder, meta_line, parse, read_source
+from actgen.robotcode.parsing import Builder, is_token, meta_line, parse, parse_built, read_source
 
 
 def fold(name: str) -> str:
@@ -23,7 +23,7 @@ def fold(name: str) -> str:
 
 def _unglobal(ch: list) -> list:
     """A routine's children without the ``GLOBAL`` keyword before ``DEF``/``DEFFCT``."""
-    return ch[1:] if isinstance(ch[0], Token) and ch[0].type == "GLOBAL" else ch
+    return ch[1:] if is_token(ch[0], "GLOBAL") else ch
 
 
 @v_args(meta=True)
@@ -62,9 +62,9 @@ class _Builder(Builder):
         return str(ch[0])
 
     def decl(self, meta, ch):
-        names = [c for c in ch if not (isinstance(c, Token) and c.type == "GLOBAL")]
+        names = [c for c in ch if not is_token(c, "GLOBAL")]
         type_name, items = names[0], names[1:]
-        storage = "GLOBAL" if any(isinstance(c, Token) and c.type == "GLOBAL" for c in ch) else "VAR"
+        storage = "GLOBAL" if any(is_token(c, "GLOBAL") for c in ch) else "VAR"
         return [A.Decl(n, type_name, dims, init, storage, meta_line(meta)) for n, dims, init in items]
 
     def decl_simple(self, meta, ch):
@@ -103,7 +103,7 @@ class _Builder(Builder):
         return None  # CONTINUE only stops the advance run pointer: nothing to do here
 
     def interrupt_decl(self, meta, ch):
-        number, cond, call = [c for c in ch if not isinstance(c, Token)]
+        number, cond, call = [c for c in ch if not is_token(c)]
         return A.InterruptDecl(number, cond, call, meta_line(meta))
 
     def interrupt_switch(self, meta, ch):
@@ -176,8 +176,8 @@ def parse_units(text: str, file: str, positions: bool = True) -> list:
 
 
 def parse_units_fast(text: str, file: str) -> list:
-    """``parse_units`` without source positions: the check of generated code."""
-    return parse_units(text, file, positions=False)
+    """``parse_units`` without source positions, built while parsing: the check of generated code."""
+    return parse_built(LANGUAGE, _Builder, text, file)
 
 
 def load(path: str | Path, dat: str | Path | None = None) -> A.Program:

@@ -10,13 +10,13 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from lark import Token, v_args
+from lark import v_args
 
 from actgen.languages.rapid import LANGUAGE
 from actgen.robotcode import ast as A
 from actgen.robotcode.checks import walk
 from actgen.robotcode.errors import ProgramError, ProgramRefused
-from actgen.robotcode.parsing import Builder, meta_line, parse, parse_file
+from actgen.robotcode.parsing import Builder, is_token, meta_line, parse_built, parse_file
 
 MAX_STRING = 80
 _ESCAPE = re.compile(r'""|\\\\|\\([0-9A-Fa-f]{2})')
@@ -38,7 +38,7 @@ def _unquote(text: str) -> str:
 
 
 def _strip_scope(ch: list) -> list:
-    return [c for c in ch if not (isinstance(c, Token) and c.type == "SCOPE")]
+    return [c for c in ch if not is_token(c, "SCOPE")]
 
 
 @v_args(meta=True)
@@ -100,9 +100,9 @@ class _Builder(Builder):
         return [p if len(ch) == 1 else A.Param(p.name, p.type, p.mode, True) for p in ch]
 
     def param(self, meta, ch):
-        optional = any(isinstance(c, Token) and c.type == "OPT" for c in ch)
-        mode = next((str(c).upper() for c in ch if isinstance(c, Token) and c.type == "PMODE"), None)
-        names = [c for c in ch if isinstance(c, Token) and c.type == "NAME"]
+        optional = any(is_token(c, "OPT") for c in ch)
+        mode = next((str(c).upper() for c in ch if is_token(c, "PMODE")), None)
+        names = [c for c in ch if is_token(c, "NAME")]
         is_array = any(c == "array" for c in ch)
         type_name = None if is_array else str(names[0])
         return A.Param(str(names[1]), type_name, "INOUT" if mode else "IN", optional)
@@ -152,7 +152,9 @@ class _Builder(Builder):
         return A.Halt(meta_line(meta))
 
     def unsupported(self, meta, ch):
-        words = [c.name if isinstance(c, A.Var) else str(c).strip() for c in ch if isinstance(c, (str, A.Var))]
+        words = [
+            c.name if isinstance(c, A.Var) else str(c).strip() for c in ch if is_token(c) or isinstance(c, (str, A.Var))
+        ]
         return A.Unsupported(" ".join(words), meta_line(meta))
 
     def unop(self, meta, ch):
@@ -176,8 +178,8 @@ class _Builder(Builder):
 
 
 def parse_units_fast(text: str, file: str) -> list:
-    """The units of one file without source positions: the check of generated code."""
-    return _Builder(file).transform(parse(LANGUAGE, text, file, positions=False))
+    """The units of one file without source positions, built while parsing: the check of generated code."""
+    return parse_built(LANGUAGE, _Builder, text, file)
 
 
 def load(path: str | Path) -> A.Program:

@@ -14,7 +14,7 @@ from lark import v_args
 from actgen.languages.urscript import LANGUAGE
 from actgen.robotcode import ast as A
 from actgen.robotcode.errors import ProgramRefused
-from actgen.robotcode.parsing import Builder, meta_line, parse, parse_file
+from actgen.robotcode.parsing import Builder, meta_line, parse_built, parse_file
 
 
 def fold(name: str) -> str:
@@ -120,8 +120,8 @@ def _hoist(body: tuple, routines: dict[str, A.Routine], file: str) -> tuple:
 
 
 def parse_units_fast(text: str, file: str) -> list:
-    """The units of one file without source positions: the check of generated code."""
-    return _Builder(file).transform(parse(LANGUAGE, text, file, positions=False))
+    """The units of one file without source positions, built while parsing: the check of generated code."""
+    return parse_built(LANGUAGE, _Builder, text, file)
 
 
 def load(path: str | Path) -> A.Program:
