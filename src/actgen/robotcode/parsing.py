@@ -234,6 +234,34 @@ class Builder(Transformer):
         return ("default", tuple(ch[0]))
 
     # -- expressions
+    PRECEDENCE: dict[str, int] = {}  # operator token type -> priority (higher binds tighter)
+
+    def chain(self, meta, ch):
+        """``a op b op c ...``, a grammar's flat chain of left-associative binary operators, nested
+        by the language's ``PRECEDENCE`` into the ``Bin`` tree one rule per priority would build.
+        A ``Bin`` is on the line where its left operand starts (a later operand's own line: in a
+        statement spread over lines, a parenthesis opened a line before its content is not seen)."""
+        priority = self.PRECEDENCE
+        operands, starts, ops = [ch[0]], [meta_line(meta)], []
+
+        def nest() -> None:
+            right, left, start = operands.pop(), operands.pop(), starts[-2]
+            del starts[-1]
+            operands.append(self.binary(ops.pop(), left, right, start))
+
+        for k in range(1, len(ch), 2):
+            while ops and priority[ops[-1].type] >= priority[ch[k].type]:
+                nest()
+            ops.append(ch[k])
+            operands.append(ch[k + 1])
+            starts.append(getattr(ch[k + 1], "line", 0) or starts[-1])
+        while ops:
+            nest()
+        return operands[0]
+
+    def binary(self, op: Any, left: Any, right: Any, line: int) -> A.Bin:
+        return A.Bin(str(op).upper(), left, right, line)
+
     def pos_arg(self, meta, ch):
         return A.Arg(None, ch[0])
 

@@ -138,7 +138,9 @@ class _Builder(Builder):
     def repeat_stmt(self, meta, ch):
         return A.Repeat(tuple(ch[0]), ch[1], meta_line(meta))
 
-    # -- expressions
+    # -- expressions: the KSS manual's priorities, comparisons lowest
+    PRECEDENCE = {"COMPARE": 1, "OR_OP": 2, "EXOR_OP": 3, "AND_OP": 4, "ADD_OP": 5, "MUL_OP": 6}
+
     def unop(self, meta, ch):
         return A.Un(str(ch[0]).upper(), ch[1], meta_line(meta))
 

@@ -157,6 +157,8 @@ class _Builder(Builder):
         ]
         return A.Unsupported(" ".join(words), meta_line(meta))
 
+    PRECEDENCE = {"OR_OP": 1, "AND_OP": 2, "ADD_OP": 3, "MUL_OP": 4, "DIVMOD": 4}  # AND before OR/XOR
+
     def unop(self, meta, ch):
         return A.Un("NOT", ch[1], meta_line(meta))
 

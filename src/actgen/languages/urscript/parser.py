@@ -61,11 +61,10 @@ class _Builder(Builder):
     def elif_part(self, meta, ch):
         return ("elif", ch[0], tuple(ch[1]))
 
-    def or_(self, meta, ch):
-        return A.Bin("or", ch[0], ch[1], meta_line(meta))
+    PRECEDENCE = {"OR_KW": 1, "AND_KW": 2, "ADD_OP": 3, "MUL_OP": 4}  # "and" before "or", * / % before + -
 
-    def and_(self, meta, ch):
-        return A.Bin("and", ch[0], ch[1], meta_line(meta))
+    def binary(self, op, left, right, line):
+        return A.Bin(str(op), left, right, line)
 
     def not_(self, meta, ch):
         return A.Un("not", ch[0], meta_line(meta))
