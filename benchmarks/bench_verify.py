@@ -107,6 +107,24 @@ def export_with_cli(library: Library, folder: Path) -> Path:
     return out
 
 
+def brute_force_line(auto_time: float, ref_time: float) -> str:
+    """FJ(4,5) against the brute-force explorer: reported only, as that explorer is not the
+    reference of issue 4's goal (>= 1000x faster than pm4py's Woflan, judged by ``pm4py_line``)."""
+    from goals import goal
+
+    return goal("verify FJ(4,5) auto vs the brute-force explorer", f"{auto_time * 1000:.3f} ms",
+                f"{ref_time * 1000:.1f} ms (brute force)", auto_time / ref_time,
+                "reported (goal >= 1000x vs pm4py's Woflan: run with --pm4py)", None)
+
+
+def pm4py_line(auto_time: float, woflan_cpu: float) -> str:
+    """FJ(4,5) against pm4py's Woflan measured in the same run: issue 4's goal, judged."""
+    from goals import goal
+
+    return goal("verify FJ(4,5) auto vs pm4py's Woflan", f"{auto_time * 1000:.3f} ms", f"{woflan_cpu:.1f} s (pm4py Woflan, CPU)",
+                auto_time / woflan_cpu, ">= 1000x faster", woflan_cpu / auto_time >= 1000)
+
+
 def against_pm4py(timeout: float, venv: Path | None) -> list[str]:
     """Time Woflan on FJ(4,5) and FJ(5,5) against ``auto``; the goals missed."""
     from crosscheck_pm4py import (
@@ -116,7 +134,6 @@ def against_pm4py(timeout: float, venv: Path | None) -> list[str]:
         pm4py_python,
         woflan,
     )
-    from goals import goal
 
     failures = []
     print("\n== FJ(N,5): the reduced search against pm4py's Woflan, same run (goal on FJ(4,5): >= 1000x) ==")
@@ -146,8 +163,7 @@ def against_pm4py(timeout: float, venv: Path | None) -> list[str]:
         if not result["sound"]:
             failures.append(f"FJ({lanes},5): Woflan says unsound ({result['reason']}), actgen sound")
         if lanes == 4:
-            goal("verify FJ(4,5) auto vs pm4py's Woflan", f"{mine * 1000:.3f} ms", f"{result['cpu']:.1f} s (pm4py Woflan, CPU)",
-                 mine / result["cpu"], ">= 1000x faster", ratio >= 1000)
+            pm4py_line(mine, result["cpu"])
             if ratio < 1000:
                 failures.append(f"FJ(4,5) ratio {ratio:.0f}x < 1000x against pm4py")
     return failures
@@ -187,8 +203,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--pm4py-timeout", type=float, default=600.0, metavar="S", help="seconds Woflan may take per net (default 600)")
     parser.add_argument("--pm4py-venv", type=Path, metavar="DIR", help="pm4py's environment (default .venv-pm4py/, created if missing)")
     args = parser.parse_args(argv)
-    from goals import goal
-
     failures = []
     # Issue 4's goal is ">= 1000x faster than pm4py's Woflan"; only --pm4py measures that reference.
     # The brute-force explorer is a same-run reference, not the goal's, so its ratio is reported only.
@@ -203,8 +217,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"auto:        {verify(library, 'auto')[0].verdict}, {auto_time * 1000:.3f} ms (mean of {repeat})  -> {ratio:,.0f}x faster")
     # At 1,300 markings the brute force takes ~80 ms, while auto's fixed cost (the net, the guard
     # analysis, the reduction, the report: ~0.4 ms) is most of its time; the ratio grows with N.
-    goal("verify FJ(4,5) auto vs the brute-force explorer", f"{auto_time * 1000:.3f} ms", f"{ref_time * 1000:.1f} ms (brute force)",
-         auto_time / ref_time, "reported (goal >= 1000x vs pm4py's Woflan: run with --pm4py)", None)
+    brute_force_line(auto_time, ref_time)
     if not args.pm4py:
         print("             pm4py's Woflan took 194 s on FJ(4,5) on this machine class (not measured here; --pm4py measures it)")
     library = fork_join(6, 5)
