@@ -6,6 +6,8 @@ not ``str``), and refuse the same broken text with the same message and line."""
 from __future__ import annotations
 
 import dataclasses
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -90,3 +92,27 @@ def test_the_check_refuses_broken_text_as_the_interpreter_does(path):
         else:
             same(expected, fast(broken, str(path)), damage)
     assert refused >= 1  # at least one damage is a syntax error in every program
+
+
+def test_without_lark_cython_the_check_uses_lark_and_builds_the_same_tree():
+    """Where lark-cython has no wheel, the check falls back to lark's own loop (same tables)."""
+    code = (
+        "import sys; sys.modules['lark_cython'] = None\n"
+        "from pathlib import Path\n"
+        "from actgen.languages.krl import LANGUAGE, parser\n"
+        "from actgen.robotcode.parsing import parse, _inline_parser\n"
+        f"text = Path({str(ROOT / 'generated/krl/actgen_selector.src')!r}).read_text()\n"
+        "fast = parser.parse_units_fast(text, 'x.src')\n"
+        "assert fast == parser._Builder('x.src').transform(parse(LANGUAGE, text, 'x.src', positions=False))\n"
+        "print(type(_inline_parser(LANGUAGE, parser._Builder)[0].parser.parser).__module__)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().startswith("lark.")
+
+
+def test_the_check_uses_the_compiled_parser_where_it_is_installed():
+    from actgen.robotcode.parsing import _inline_parser
+
+    for language, module in ((KRL, krl), (RAPID, rapid), (URSCRIPT, urscript)):
+        assert type(_inline_parser(language, module._Builder)[0].parser.parser).__module__ == "lark_cython.lark_cython"

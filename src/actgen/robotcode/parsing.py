@@ -88,9 +88,12 @@ def _inline_parser(language: LanguageDescription, builder: type[Builder]) -> tup
     global _TOKENS
     key = (language.grammar_file, builder)
     if key not in _INLINE:
-        import lark_cython  # the compiled parser only where generated code is checked
+        try:
+            import lark_cython  # the compiled parser only where generated code is checked
 
-        _TOKENS = (Token, lark_cython.Token)
+            _TOKENS = (Token, lark_cython.Token)
+        except ImportError:
+            pass  # lark's own parser then (wire.language._lark): its tokens are lark's
         inline = _Inline(builder("<generated>"))
         _INLINE[key] = (language.grammar(False, inline), inline)
     return _INLINE[key]

@@ -109,9 +109,11 @@ def _lark(path: Path, positions: bool, callbacks: Any = None) -> Any:
 
     plugins = {}
     if callbacks is not None:
-        import lark_cython
-
-        plugins = lark_cython.plugins
+        try:
+            import lark_cython
+        except ImportError:  # a platform without its wheel: lark's own loop, the same results
+            lark_cython = None
+        plugins = lark_cython.plugins if lark_cython is not None else {}
     return Lark(
         path.read_text(encoding="utf-8"),
         parser="lalr",
