@@ -68,9 +68,29 @@ def _too_deep(plain: bytes) -> tuple[int, str] | None:
 
 
 def _out_of_range(plain: bytes) -> tuple[int, str] | None:
-    """The first number OCCT would read as Inf, NaN or an absurd coordinate."""
-    for match in _SUSPECT.finditer(plain):
-        token = match.group()
-        if not abs(float(token)) <= MAX_MAGNITUDE:
-            return match.start(), f"number {token[:40].decode('ascii')} is out of range (|x| <= {MAX_MAGNITUDE:g} mm)"
+    """The first number OCCT would read as Inf, NaN or an absurd coordinate. A match holds only
+    number characters, so the runs of them are found in numpy and only those that could hold one
+    are searched (an exponent and four characters, or 13 digits); the first bad number's offset,
+    for the message, is looked up again in the whole text only when there is one."""
+    runs = np.frombuffer(plain.translate(_NUMBER_CHARS), dtype=np.uint8)
+    inside = (runs != 32).astype(np.int8)
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], inside, [0]))))
+    starts, ends = edges[0::2], edges[1::2]
+    exponents = np.concatenate(([0], np.cumsum((runs == ord("e")) | (runs == ord("E")))))
+    digits = np.concatenate(([0], np.cumsum((runs >= ord("0")) & (runs <= ord("9")))))
+    maybe = ((ends - starts >= 4) & (exponents[ends] > exponents[starts])) | (digits[ends] - digits[starts] >= 13)
+    for start, end in zip(starts[maybe].tolist(), ends[maybe].tolist()):
+        if any(not _in_range(m) for m in _SUSPECT.finditer(plain, start, end)):
+            return next((m.start(), _message(m)) for m in _SUSPECT.finditer(plain) if not _in_range(m))
     return None
+
+
+_NUMBER_CHARS = bytes(c if chr(c) in "0123456789.eE+-" else 32 for c in range(256))
+
+
+def _in_range(match: re.Match) -> bool:
+    return abs(float(match.group())) <= MAX_MAGNITUDE
+
+
+def _message(match: re.Match) -> str:
+    return f"number {match.group()[:40].decode('ascii')} is out of range (|x| <= {MAX_MAGNITUDE:g} mm)"
