@@ -56,6 +56,8 @@ def build_parser(command: str | None) -> argparse.ArgumentParser:
     add_global_options(parser, default=False)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
+        if command is not None and name != command:  # a known command: only its parser (start-up time)
+            continue
         command_parser = sub.add_parser(name, help=help_text, description=help_text)
         if name == command:
             importlib.import_module(module_name).add_arguments(command_parser)

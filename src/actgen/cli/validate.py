@@ -13,6 +13,7 @@ import argparse
 from collections import Counter
 from pathlib import Path
 
+from actgen.cli import verdicts
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.errors import Diagnostic, Severity, has_errors
 from actgen.gcpause import paused_gc
@@ -34,16 +35,33 @@ def run(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     library = Library.load(args.paths)
-    if library.ok:  # guards that leave values uncovered (warnings; verify gives the details)
-        from actgen.verify.exhaustive import guard_warnings
-
-        library.diagnostics.extend(guard_warnings(library))
-    diagnostics = [*library.diagnostics, *deployment_checks(library, args.cell)]
+    diagnostics = [*library.diagnostics, *checks(library, args.cell)]
     if args.json:
         print_json(report(library, diagnostics))
     else:
         print_summary(library, diagnostics)
     return 2 if has_errors(diagnostics) else 0
+
+
+def checks(library: Library, cell: Path | None) -> list[Diagnostic]:
+    """What the stages after loading would find; for a library that loaded (and no cell), kept in
+    the user cache under a key of the models' bytes and the checking code (``verdicts``)."""
+    key = verdicts.key(library) if library.ok and cell is None else None
+    found = verdicts.read(key) if key else None
+    if found is None:
+        found = guard_warnings(library) + deployment_checks(library, cell)
+        if key:
+            verdicts.write(key, found)
+    return found
+
+
+def guard_warnings(library: Library) -> list[Diagnostic]:
+    """Guards that leave values uncovered (warnings; verify gives the details)."""
+    if not library.ok:
+        return []
+    from actgen.verify.exhaustive import guard_warnings as uncovered
+
+    return uncovered(library)
 
 
 def deployment_checks(library: Library, cell: Path | None) -> list[Diagnostic]:

@@ -12,8 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
-import networkx as nx
-
 from actgen import graphs
 from actgen.errors import Diagnostic, ModelError
 from actgen.model.elements import EXECUTABLE_KINDS, FINAL_KINDS, Activity, Edge, EdgeKind, NodeKind
@@ -75,20 +73,17 @@ class _Structurer:
     @cached_property
     def back_edges(self) -> set[Edge]:
         """Edges closing a cycle in one depth-first search from the initial nodes, in model order
-        (networkx's labelled DFS from a root joined to every initial node; a non-tree edge into a
+        (a labelled DFS from a root joined to every initial node; a non-tree edge into a
         node still on the search path is a back edge)."""
         pairs = [(e.source, e.target) for edges in self.succ.values() for e in edges]
         back = graphs.back_edges(self.succ, self.initials, pairs)
         return {e for edges in self.succ.values() for e in edges if (e.source, e.target) in back}
 
     @cached_property
-    def forward_graph(self) -> nx.DiGraph:
-        graph = nx.DiGraph()
-        graph.add_nodes_from(self.succ)
-        graph.add_edges_from(
-            (e.source, e.target) for edges in self.succ.values() for e in edges if e not in self.back_edges
-        )
-        return graph
+    def forward_graph(self) -> dict[str, list[str]]:
+        """Successors on the edges that are not back edges (the loops cut), in edge order."""
+        pairs = ((e.source, e.target) for edges in self.succ.values() for e in edges if e not in self.back_edges)
+        return graphs.adjacency(self.succ, pairs)
 
     @cached_property
     def initials(self) -> list[str]:
@@ -109,10 +104,7 @@ class _Structurer:
 
     def reach_order(self, start: str, stop: str | None) -> list[str]:
         """The nodes ``start`` reaches on forward edges, breadth first, not going past ``stop``."""
-        graph = self.forward_graph
-        if stop is not None:
-            graph = nx.subgraph_view(graph, filter_edge=lambda u, _v: u != stop)
-        return [start, *(target for _source, target in nx.bfs_edges(graph, start))]
+        return graphs.reach_order(self.forward_graph, start, lambda node: node != stop)  # type: ignore[return-value]
 
     def meeting(self, starts: list[str], stop: str | None) -> str | None:
         """The nearest node that every branch reaches (None: the branches never meet again)."""

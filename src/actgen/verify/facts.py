@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from actgen import graphs
 from actgen.verify.net import Leaf, Net
 
 
@@ -70,13 +71,10 @@ def lane_pairs(net: Net) -> list[LanePair]:
 def cycling(moves: list[tuple[int, int, int]]) -> set[int]:
     """Of the moves (source, target, transition) between trapped states, the transitions on a
     cycle: what the run repeats forever (not the moves that lead into the trap)."""
-    import networkx as nx
-
-    graph = nx.DiGraph()
-    graph.add_edges_from((source, target) for source, target, _t in moves)
-    on_cycle: set[int] = set()
-    for component in nx.strongly_connected_components(graph):
-        if len(component) > 1 or any(graph.has_edge(s, s) for s in component):
-            on_cycle |= component
+    succ: dict[int, list[int]] = {}
+    for source, target, _t in moves:
+        succ.setdefault(source, []).append(target)
+        succ.setdefault(target, [])
+    on_cycle = graphs.on_cycles(succ)
     found = {t for source, target, t in moves if source in on_cycle and target in on_cycle}
     return found or {t for _s, _t, t in moves}

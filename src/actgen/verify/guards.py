@@ -22,8 +22,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from itertools import product
 
-import networkx as nx
-
+from actgen import graphs
 from actgen.library import Library
 from actgen.model.elements import Activity, Edge, Node
 from actgen.model.expr import ExpressionError, Literal, free_names, parse
@@ -286,18 +285,13 @@ def _local_branches(d: Decision) -> tuple[list[Edge], bool]:
 
 def _cyclic_nodes(net: Net, avoiding: set[str] = frozenset()) -> set[str]:  # type: ignore[assignment]
     """Nodes with a transition on a cycle (of transitions not belonging to ``avoiding`` nodes)."""
-    graph = nx.DiGraph()
     consumers = net.consumers()
-    for t, tr in enumerate(net.transitions):
-        if tr.node in avoiding:
-            continue
-        graph.add_node(t)
-        graph.add_edges_from((t, u) for p in tr.post for u in consumers[p] if net.transitions[u].node not in avoiding)
-    cyclic: set[str] = set()
-    for component in nx.strongly_connected_components(graph):
-        if len(component) > 1 or any(graph.has_edge(t, t) for t in component):
-            cyclic |= {net.transitions[t].node or "" for t in component}
-    return cyclic
+    succ = {
+        t: [u for p in tr.post for u in consumers[p] if net.transitions[u].node not in avoiding]
+        for t, tr in enumerate(net.transitions)
+        if tr.node not in avoiding
+    }
+    return {net.transitions[t].node or "" for t in graphs.on_cycles(succ)}
 
 
 def _worlds(decisions: list[Decision], variables: dict[str, Var]) -> list[World] | None:

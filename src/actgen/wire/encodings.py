@@ -11,11 +11,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from actgen.errors import InputError
-from actgen.geometry import Pose
-from actgen.geometry.rotation import GeometryError
+
+if TYPE_CHECKING:  # numpy (under every Pose) only when a pose is converted, not to describe an encoding
+    from actgen.geometry import Pose
 
 Vector = list[float]
 ANGLE_TOL = 1e-6
@@ -34,6 +35,8 @@ class PoseEncoding:
     rotation_ok: Callable[[Sequence[float]], bool]  # the rotation part is in range (NaN fails)
 
     def to_values(self, pose: Any) -> Vector:
+        from actgen.geometry import GeometryError, Pose
+
         try:
             values = self.encode(Pose.coerce(pose))
         except GeometryError as exc:
@@ -62,10 +65,19 @@ def _rapid_encode(pose: Pose) -> list[float]:
     return [*rapid.trans, *rapid.rot]
 
 
-KRL_FRAME = PoseEncoding("krl", 6, 1000.0, lambda p: list(p.to_krl()), Pose.from_krl, _krl_rotation)
-UR_POSE = PoseEncoding("urscript", 6, 1.0, lambda p: list(p.to_urscript()), Pose.from_urscript, _rotvec_rotation)
+def _decoder(method: str, shape: Callable[[Sequence[float]], Any] = list) -> Callable[[Sequence[float]], Pose]:
+    def decode(values: Sequence[float]) -> Pose:
+        from actgen.geometry import Pose
+
+        return getattr(Pose, method)(shape(values))
+
+    return decode
+
+
+KRL_FRAME = PoseEncoding("krl", 6, 1000.0, lambda p: list(p.to_krl()), _decoder("from_krl"), _krl_rotation)
+UR_POSE = PoseEncoding("urscript", 6, 1.0, lambda p: list(p.to_urscript()), _decoder("from_urscript"), _rotvec_rotation)
 RAPID_POSE = PoseEncoding(
-    "rapid", 7, 1000.0, _rapid_encode, lambda v: Pose.from_rapid([v[:3], v[3:7]]), _quaternion_rotation
+    "rapid", 7, 1000.0, _rapid_encode, _decoder("from_rapid", lambda v: [v[:3], v[3:7]]), _quaternion_rotation
 )
 
 ENCODINGS: dict[str, PoseEncoding] = {e.name: e for e in (KRL_FRAME, UR_POSE, RAPID_POSE)}

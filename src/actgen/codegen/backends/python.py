@@ -26,7 +26,6 @@ from actgen.codegen.backends.base import (
     sanitize_comment,
     tidy,
 )
-from actgen.codegen.parsecheck import GeneratedCodeError
 from actgen.errors import SourceLocation
 from actgen.wire import protocol
 from actgen.wire.language import PY_OPERATORS
@@ -136,6 +135,8 @@ class PythonBackend:
                 try:
                     compile(out[name], name, "exec")
                 except SyntaxError as exc:
+                    from actgen.codegen.parsecheck import GeneratedCodeError  # the interpreter core only when checking
+
                     raise GeneratedCodeError(
                         f"{name}:{exc.lineno}: generated Python does not compile: {exc.msg}"
                     ) from None

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from actgen.catalogue.operations import OPERATIONS
-from actgen.codegen import ir, parsecheck
+from actgen.codegen import ir
 from actgen.codegen.backends.base import (
     TEMPLATE_ROOT,
     CodegenError,
@@ -297,6 +297,8 @@ class RobotBackend:
                 raise located(exc, *self._where()) from None
             filename = name.format(program=self.program_name)
             if check and parsed:
+                from actgen.codegen import parsecheck  # the grammar and interpreter core only when checking
+
                 units = parsecheck.parse(self.description, text, filename)
                 if template == self.selector_file:
                     parsecheck.check_selector(

@@ -1,0 +1,125 @@
+"""``validate``'s checks of a library that loaded, kept in the user cache beside the loaded files.
+
+The checks after loading (uncovered guards, the catalogue's rules, the generator's own checks by
+rendering every target without writing) import the verifier, pydantic, numpy and jinja2 and
+compile every template: nine tenths of ``actgen validate`` of one small file (issue 21). Their
+result depends only on the models' bytes and on the code that checks them, so it is kept under a
+key of exactly those: every model file's path and content, actgen's version and the size and time
+of every file of the package (templates and grammars included), the Python version and the
+folders on ``sys.path`` (an installed, removed or updated library, or a language plug-in, changes
+their time). Any change misses and checks afresh. Never cached: ``--cell`` (a cell names a robot
+description file outside the models) and XMI files (they may read the modules they use). Only a
+process that has not imported the checking code yet uses an entry (a command line, not a program
+that may have registered a language or patched a rule).
+
+Entries are JSON diagnostics in the loader cache's folder (``ACTGEN_CACHE_DIR``, off with
+``--no-cache``); a damaged entry is ignored. ``generate`` never reads them: it always checks.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+from actgen import __version__
+from actgen.errors import Diagnostic
+from actgen.library import Library
+from actgen.loaders import CACHEABLE, cache
+from actgen.loaders.cache_codec import Codec
+
+FORMAT = 1
+# the checking code: a process that has already imported it may have changed it (a registered
+# language, a test's patch), which no file shows; such a process always checks afresh
+CHECKERS = ("actgen.verify", "actgen.catalogue", "actgen.cell", "actgen.wire", "actgen.codegen", "actgen.languages")
+PACKAGE = Path(__file__).resolve().parents[1]  # src/actgen
+_code: str | None = None
+
+
+def code_fingerprint(root: Path = PACKAGE) -> str:
+    """Path, size and time of every file under ``root`` (following the templates link), and the
+    Python and installed libraries the checks run on."""
+    digest = hashlib.blake2b(digest_size=16)
+    digest.update(f"{__version__}\0{FORMAT}\0{sys.version}\0".encode())
+    for folder, subfolders, files in os.walk(root, followlinks=True):
+        subfolders[:] = sorted(d for d in subfolders if d != "__pycache__")
+        for name in sorted(files):
+            path = os.path.join(folder, name)
+            info = os.stat(path)
+            digest.update(f"{os.path.relpath(path, root)}\0{info.st_size}\0{info.st_mtime_ns}\n".encode())
+    for entry in sys.path:
+        try:
+            digest.update(f"{entry}\0{os.stat(entry or '.').st_mtime_ns}\n".encode())
+        except OSError:
+            digest.update(f"{entry}\0-\n".encode())
+    return digest.hexdigest()
+
+
+def key(library: Library) -> str | None:
+    """The entry key of ``library``'s checks; None when the cache is off, a file is not YAML (an XMI
+    file may read the modules it uses) or cannot be read, or the checking code is already here."""
+    global _code
+    if cache.cache_dir() is None or any(name in sys.modules for name in CHECKERS):
+        return None
+    if not all(Path(path).suffix.lower() in CACHEABLE for path in library.files):
+        return None
+    if _code is None:
+        _code = code_fingerprint()
+    digest = hashlib.blake2b(_code.encode(), digest_size=20)
+    try:
+        for path in library.files:
+            data = Path(path).read_bytes()
+            digest.update(f"\0{path}\0{len(data)}\0".encode())
+            digest.update(data)
+    except OSError:
+        return None
+    return digest.hexdigest()
+
+
+def _entry(entry_key: str) -> Path:
+    folder = cache.cache_dir()
+    assert folder is not None  # key() was not None
+    return folder / "validate" / f"{entry_key}.json"
+
+
+def read(entry_key: str) -> list[Diagnostic] | None:
+    """The stored diagnostics, or None (no entry, or one that does not decode exactly)."""
+    try:
+        data = json.loads(_entry(entry_key).read_bytes())
+        if data["key"] != entry_key or data["format"] != FORMAT:
+            raise ValueError("another entry")
+        codec = Codec("")
+        found = [codec.diagnostic(d) for d in data["diagnostics"]]
+    except OSError:
+        cache.STATS["miss"] += 1
+        return None
+    except (ValueError, KeyError, TypeError, AttributeError, IndexError, RecursionError):
+        cache.STATS["corrupt"] += 1
+        return None
+    cache.STATS["hit"] += 1
+    return found
+
+
+def write(entry_key: str, diagnostics: list[Diagnostic]) -> None:
+    """Store ``diagnostics`` whole (a temporary file renamed into place); a failure only costs time."""
+    entry = _entry(entry_key)
+    codec = Codec("")
+    text = json.dumps(
+        {"key": entry_key, "format": FORMAT, "diagnostics": [codec.diagnostic_data(d) for d in diagnostics]}
+    )
+    try:
+        entry.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
+        fd, temp = tempfile.mkstemp(dir=entry.parent, prefix=".", suffix=".tmp")  # private, 0600
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as handle:
+                handle.write(text)
+            os.replace(temp, entry)
+        except BaseException:
+            os.unlink(temp)
+            raise
+        cache.STATS["stored"] += 1
+    except OSError:
+        cache.STATS["unstorable"] += 1

@@ -1,0 +1,143 @@
+"""``actgen validate`` of one small file imports only what it needs (issue 21: < 120 ms wall).
+
+No timing here (that is ``benchmarks/bench_startup.py``): each test runs the command in a fresh
+interpreter and reads which modules it imported, which no machine load can change. The checks
+after loading (verifier, catalogue, generator) import numpy, pydantic and jinja2; a second run of
+the same models takes their result from the user cache (``actgen.cli.verdicts``), so the tests
+also show that the cached result is the checked one, and that an edit checks afresh."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from actgen.cli import verdicts
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ROOT / "activity_models" / "primitives" / "io.yaml"
+HEAVY = ("numpy", "networkx", "jinja2", "pydantic", "lark", "scipy", "pybullet", "OCP", "lxml")
+NEVER = ("networkx", "scipy", "pybullet", "OCP", "lark")  # not even when the checks run
+# the command in a fresh interpreter; prints its exit code and the top-level modules it imported
+PROBE = (
+    "import sys, json\nfrom actgen.cli import main\ncode = main(sys.argv[1:])\n"
+    "print('MODULES ' + json.dumps(sorted({m.split('.')[0] for m in sys.modules})), file=sys.stderr)\n"
+    "sys.exit(code)\n"
+)
+BAD_IO = """activities:
+  - activity: wait_nope
+    layer: primitive
+    lanes: [robot]
+    nodes:
+      - {id: start, kind: initial, lane: robot}
+      - {id: wait, kind: action, lane: robot, op: wait_input, args: {input: nope, value: true, timeout: 1.0}}
+      - {id: done, kind: final, lane: robot}
+    flow: [start, wait, done]
+"""
+
+
+def validate(*args: str, cache: Path | None) -> tuple[int, str, set[str]]:
+    """(exit code, stdout, imported top-level modules) of ``actgen validate ARGS`` in a new process."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ACTGEN_CACHE")}
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
+    env.update({"ACTGEN_CACHE_DIR": str(cache)} if cache else {"ACTGEN_CACHE": "off"})
+    done = subprocess.run(
+        [sys.executable, "-c", PROBE, "validate", *args], capture_output=True, text=True, env=env, cwd=ROOT, timeout=120
+    )
+    marker = [line for line in done.stderr.splitlines() if line.startswith("MODULES ")]
+    assert marker, done.stderr[-2000:]
+    return done.returncode, done.stdout, set(json.loads(marker[-1].removeprefix("MODULES ")))
+
+
+def test_a_second_validate_of_a_small_file_imports_no_heavy_module(tmp_path):
+    code, first, cold = validate(str(SMALL), cache=tmp_path)
+    assert code == 0 and "no problems found" in first
+    assert "jinja2" in cold  # the first run checks: it renders every target without writing
+    assert not cold & set(NEVER), sorted(cold & set(NEVER))
+    code, second, warm = validate(str(SMALL), cache=tmp_path)
+    assert (code, second) == (0, first)
+    assert not warm & set(HEAVY), sorted(warm & set(HEAVY))
+    assert "yaml" in warm  # the probe sees real imports: the loader's own parser is there
+
+
+def test_the_cached_checks_report_what_a_fresh_check_reports(tmp_path):
+    model = tmp_path / "models" / "bad_io.yaml"
+    model.parent.mkdir()
+    model.write_text(BAD_IO)
+    fresh = validate(str(model), "--json", cache=None)
+    assert fresh[0] == 2
+    found = {d["code"] for d in json.loads(fresh[1])["diagnostics"]}
+    assert found, fresh[1]
+    cache = tmp_path / "cache"
+    assert validate(str(model), "--json", cache=cache)[:2] == fresh[:2]  # fills the cache
+    code, out, modules = validate(str(model), "--json", cache=cache)
+    assert (code, out) == fresh[:2]
+    assert not modules & {"pydantic", "jinja2", "numpy"}  # the checks' result came from the cache
+    assert list((cache / "validate").glob("*.json"))
+
+
+def test_an_edited_model_is_checked_afresh(tmp_path):
+    model = tmp_path / "io.yaml"
+    model.write_text(SMALL.read_text())
+    cache = tmp_path / "cache"
+    assert validate(str(model), cache=cache)[0] == 0
+    assert validate(str(model), cache=cache)[0] == 0
+    model.write_text(BAD_IO)
+    code, out, modules = validate(str(model), cache=cache)
+    assert code == 2 and "names no digital input" in out
+    assert "jinja2" in modules  # checked, not taken from the entry of the old text
+
+
+def test_a_damaged_entry_is_ignored(tmp_path):
+    model = tmp_path / "bad_io.yaml"
+    model.write_text(BAD_IO)
+    cache = tmp_path / "cache"
+    expected = validate(str(model), cache=cache)[:2]
+    entries = list((cache / "validate").glob("*.json"))
+    assert entries
+    for entry in entries:
+        entry.write_text('{"key": "x", "format": 1, "diagnostics": []}')
+    assert validate(str(model), cache=cache)[:2] == expected
+    for entry in (cache / "validate").glob("*.json"):
+        entry.write_text("{not json")
+    assert validate(str(model), cache=cache)[:2] == expected
+
+
+def test_the_code_fingerprint_sees_an_edit_behind_a_link(tmp_path):
+    """Templates are a symbolic link inside the package: an edited template must miss."""
+    package, outside = tmp_path / "package", tmp_path / "templates"
+    package.mkdir()
+    outside.mkdir()
+    (package / "module.py").write_text("X = 1\n")
+    (outside / "selector.j2").write_text("{{ a }}\n")
+    (package / "templates").symlink_to(outside)
+    before = verdicts.code_fingerprint(package)
+    assert verdicts.code_fingerprint(package) == before
+    (outside / "selector.j2").write_text("{{ a }} {{ b }}\n")
+    assert verdicts.code_fingerprint(package) != before
+    (package / "extra.py").write_text("")
+    assert verdicts.code_fingerprint(package) != before
+
+
+def test_a_process_that_loaded_the_checks_never_uses_an_entry(monkeypatch, tmp_path):
+    """A program (or a test) that imported the checking code may have registered a language or
+    patched a rule: it checks afresh."""
+    import actgen.codegen  # noqa: F401  (imported: the condition under test)
+    from actgen.library import Library
+
+    monkeypatch.setenv("ACTGEN_CACHE_DIR", str(tmp_path))
+    assert verdicts.key(Library.load([SMALL])) is None
+
+
+def test_an_xmi_file_is_never_cached(monkeypatch, tmp_path):
+    """An XMI model may read the modules it uses, which the key does not name: checked each time."""
+    from actgen.library import Library
+
+    monkeypatch.setenv("ACTGEN_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(verdicts, "CHECKERS", ())  # as in a fresh process: only the files decide
+    assert verdicts.key(Library.load([SMALL])) is not None
+    xmi = Library.load([ROOT / "tests" / "data" / "xmi" / "cameo19-lanes.xmi"])
+    assert xmi.files
+    assert verdicts.key(xmi) is None
