@@ -23,6 +23,7 @@ from pydantic import (
     model_validator,
 )
 
+from actgen.cell_defaults import DEFAULT_LIMITS as _LIMITS
 from actgen.errors import Diagnostic, InputError, ModelError, SourceLocation
 from actgen.linktoken import token_groups
 from actgen.loaders.documents import read_yaml_mapping, validation_diagnostics
@@ -292,14 +293,17 @@ class CameraSpec(_Strict):
 
 class LimitsSpec(_Strict):
     """What the robot side accepts in a command (docs/codegen.md, "Value ranges"); the defaults
-    are a KUKA LBR iiwa 14's, conservative for a collaborative cell. Workspace: robot base frame."""
+    are a KUKA LBR iiwa 14's (``actgen.cell_defaults``, what a command without a cell uses),
+    conservative for a collaborative cell. Workspace: robot base frame."""
 
-    ptp_speed: float = Field(default=1.0, gt=0, le=1, description="largest move_ptp speed (fraction)")
-    tcp_speed: float = Field(default=0.5, gt=0, le=10, description="largest move_lin/follow_path speed, m/s")
-    dwell_s: float = Field(default=60.0, ge=0, le=3600, description="longest dwell, s")
-    timeout_s: float = Field(default=60.0, ge=0, le=3600, description="longest wait_input timeout, s")
-    workspace_min: tuple[float, float, float] = (-1.1, -1.1, -0.02)
-    workspace_max: tuple[float, float, float] = (1.1, 1.1, 1.45)
+    ptp_speed: float = Field(default=_LIMITS.ptp_speed, gt=0, le=1, description="largest move_ptp speed (fraction)")
+    tcp_speed: float = Field(
+        default=_LIMITS.tcp_speed, gt=0, le=10, description="largest move_lin/follow_path speed, m/s"
+    )
+    dwell_s: float = Field(default=_LIMITS.dwell_s, ge=0, le=3600, description="longest dwell, s")
+    timeout_s: float = Field(default=_LIMITS.timeout_s, ge=0, le=3600, description="longest wait_input timeout, s")
+    workspace_min: tuple[float, float, float] = _LIMITS.workspace_min
+    workspace_max: tuple[float, float, float] = _LIMITS.workspace_max
 
     @model_validator(mode="after")
     def _box(self) -> LimitsSpec:

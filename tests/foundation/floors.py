@@ -18,6 +18,7 @@ FLOORS: dict[str, int] = {
     "stdlib": 2,
     "library": 2,
     "cell": 2,
+    "cell_defaults": 2,  # the cell's default limits and tool pose as plain data (no pydantic without a cell)
     "multicell": 2,
     # 3: what works on models without generating code
     # (the catalogue sits here: its constraints read the executor's built-in behaviours)

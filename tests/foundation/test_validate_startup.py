@@ -19,7 +19,7 @@ from actgen.cli import verdicts
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ROOT / "activity_models" / "primitives" / "io.yaml"
 HEAVY = ("numpy", "networkx", "jinja2", "pydantic", "lark", "scipy", "pybullet", "OCP", "lxml")
-NEVER = ("networkx", "scipy", "pybullet", "OCP", "lark")  # not even when the checks run
+NEVER = ("networkx", "pydantic", "scipy", "pybullet", "OCP", "lark")  # not even when the checks run
 # the command in a fresh interpreter; prints its exit code and the top-level modules it imported
 PROBE = (
     "import sys, json\nfrom actgen.cli import main\ncode = main(sys.argv[1:])\n"
@@ -59,7 +59,7 @@ def test_a_second_validate_of_a_small_file_imports_no_heavy_module(tmp_path):
     code, second, warm = validate(str(SMALL), cache=tmp_path)
     assert (code, second) == (0, first)
     assert not warm & set(HEAVY), sorted(warm & set(HEAVY))
-    assert "yaml" in warm  # the probe sees real imports: the loader's own parser is there
+    assert {"actgen", "json"} <= warm  # the probe sees what the command imported
 
 
 def test_the_cached_checks_report_what_a_fresh_check_reports(tmp_path):
@@ -141,3 +141,31 @@ def test_an_xmi_file_is_never_cached(monkeypatch, tmp_path):
     xmi = Library.load([ROOT / "tests" / "data" / "xmi" / "cameo19-lanes.xmi"])
     assert xmi.files
     assert verdicts.key(xmi) is None
+
+
+def test_the_plain_cell_defaults_are_the_cell_models_defaults():
+    """One set of numbers: a command without a cell checks against what a cell file without
+    ``limits`` or ``tool`` would give."""
+    from dataclasses import asdict
+
+    from actgen.cell import IDENTITY, LimitsSpec
+    from actgen.cell_defaults import DEFAULT_LIMITS, IDENTITY_POSE
+
+    assert LimitsSpec().model_dump() == asdict(DEFAULT_LIMITS)
+    assert IDENTITY.model_dump() == asdict(IDENTITY_POSE)
+
+
+def test_an_install_misses_and_a_new_file_in_the_working_folder_does_not(monkeypatch, tmp_path):
+    """A distribution installed into a site folder (a language plug-in, an updated jinja2) changes
+    the folder's time; a file written into the working folder (generated code) must not."""
+    package, site, work = tmp_path / "package", tmp_path / "lib" / "site-packages", tmp_path / "work"
+    for folder in (package, site, work):
+        folder.mkdir(parents=True)
+    monkeypatch.setattr(sys, "path", [str(work), str(site)])
+    before = verdicts.code_fingerprint(package)
+    (work / "out.txt").write_text("generated\n")
+    os.utime(work, ns=(1, 1))
+    assert verdicts.code_fingerprint(package) == before
+    (site / "plugin-1.0.dist-info").mkdir()
+    os.utime(site, ns=(2, 2))
+    assert verdicts.code_fingerprint(package) != before

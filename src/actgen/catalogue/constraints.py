@@ -13,11 +13,11 @@ import math
 import re
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from actgen.catalogue.feeds import Feeds
 from actgen.catalogue.operations import OPERATIONS, Argument, Operation, Placement
-from actgen.cell import LimitsSpec
+from actgen.cell_defaults import DEFAULT_LIMITS, Limits
 from actgen.errors import Diagnostic, Severity, SourceLocation
 from actgen.library import Library
 from actgen.model import expr as mexpr
@@ -25,6 +25,9 @@ from actgen.model.elements import PURE_OPS, Activity, EdgeKind, Node, NodeKind
 from actgen.model.types import ValueType, is_pose_literal, parse_type, value_matches
 from actgen.semantics.builtins import BUILTINS
 from actgen.suggest import did_you_mean
+
+if TYPE_CHECKING:  # a cell's limits; without a cell the plain defaults (no pydantic to validate one model)
+    from actgen.cell import LimitsSpec
 
 ROBOT_LANGUAGES = ("krl", "urscript", "rapid")
 UNSUPPORTED = "unsupported:"
@@ -41,7 +44,7 @@ class Deployment:
     languages: tuple[str, ...] = ROBOT_LANGUAGES  # robot targets the program must exist in
     io_inputs: Mapping[str, int] = field(default_factory=lambda: {"vacuum_ok": 1})
     io_outputs: Mapping[str, int] = field(default_factory=lambda: {"vacuum": 1})
-    limits: LimitsSpec = field(default_factory=LimitsSpec)
+    limits: LimitsSpec | Limits = DEFAULT_LIMITS
 
 
 def identifier(seed: str) -> str:

@@ -81,7 +81,8 @@ def add_global_options(parser: argparse.ArgumentParser, default: object = argpar
         "--no-cache",
         action="store_true",
         default=default,
-        help="load every model file afresh (default: a user cache of loaded files, see ACTGEN_CACHE_DIR)",
+        help="load and check every model file afresh (default: a user cache of loaded files and of validate's checks, "
+        "see ACTGEN_CACHE_DIR)",
     )
 
 

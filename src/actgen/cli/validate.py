@@ -5,6 +5,10 @@ later stages enforce (``actgen.catalogue``): where each device operation may run
 types, units and the ranges the robot side accepts, I/O names, what can cross the robot
 protocol, and what the code generator would refuse; with ``--cell`` against that cell's
 deployment, I/O table and limits (as ``generate --cell`` would), else against the defaults.
+
+Each check imports its own code when it runs (the verifier, the catalogue, the generator and its
+backends, pydantic only for ``--cell``); a second run on unchanged files takes their result from
+the user cache (``verdicts``), so it imports none of them (issue 21: < 120 ms of one small file).
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ from __future__ import annotations
 import argparse
 from collections import Counter
 from pathlib import Path
+from typing import Any
 
 from actgen.cli import verdicts
 from actgen.cli.output import print_diagnostics, print_json
@@ -67,14 +72,19 @@ def guard_warnings(library: Library) -> list[Diagnostic]:
 def deployment_checks(library: Library, cell: Path | None) -> list[Diagnostic]:
     """The catalogue's rules and the generator's refusals; skipped for files that did not load."""
     from actgen.catalogue.constraints import check
-    from actgen.cell import load_cell
     from actgen.codegen.generator import config_from_cell, deployment
     from actgen.languages import preflight
 
-    config = config_from_cell(load_cell(cell) if cell else None)
+    config = config_from_cell(_load_cell(cell) if cell else None)
     if not library.ok:  # only the catalogue's rules, and none in files that failed to load
         return [d for d in check(library, deployment(config)) if _loaded(library, d)]
     return preflight(library, config)
+
+
+def _load_cell(path: Path) -> Any:
+    from actgen.cell import load_cell  # pydantic only when a cell is read
+
+    return load_cell(path)
 
 
 def _loaded(library: Library, diagnostic: Diagnostic) -> bool:

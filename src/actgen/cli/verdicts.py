@@ -5,9 +5,9 @@ rendering every target without writing) import the verifier, pydantic, numpy and
 compile every template: nine tenths of ``actgen validate`` of one small file (issue 21). Their
 result depends only on the models' bytes and on the code that checks them, so it is kept under a
 key of exactly those: every model file's path and content, actgen's version and the size and time
-of every file of the package (templates and grammars included), the Python version and the
-folders on ``sys.path`` (an installed, removed or updated library, or a language plug-in, changes
-their time). Any change misses and checks afresh. Never cached: ``--cell`` (a cell names a robot
+of every file of the package (templates and grammars included), the Python version, the folders
+on ``sys.path`` and the time of its site folders (installing, removing or updating a library or a
+language plug-in changes it). Any change misses and checks afresh. Never cached: ``--cell`` (a cell names a robot
 description file outside the models) and XMI files (they may read the modules they use). Only a
 process that has not imported the checking code yet uses an entry (a command line, not a program
 that may have registered a language or patched a rule).
@@ -50,12 +50,20 @@ def code_fingerprint(root: Path = PACKAGE) -> str:
             path = os.path.join(folder, name)
             info = os.stat(path)
             digest.update(f"{os.path.relpath(path, root)}\0{info.st_size}\0{info.st_mtime_ns}\n".encode())
-    for entry in sys.path:
-        try:
-            digest.update(f"{entry}\0{os.stat(entry or '.').st_mtime_ns}\n".encode())
-        except OSError:
-            digest.update(f"{entry}\0-\n".encode())
+    for entry in sys.path:  # where imports come from; installs (and language plug-ins) land in site folders
+        digest.update(f"{entry}\0{_installed(entry)}\n".encode())
     return digest.hexdigest()
+
+
+def _installed(entry: str) -> int | None:
+    """The time of a site folder (it changes when a distribution is installed or removed there);
+    None for other folders, such as the working directory, whose time every new file changes."""
+    if os.path.basename(entry) not in ("site-packages", "dist-packages"):
+        return None
+    try:
+        return os.stat(entry).st_mtime_ns
+    except OSError:
+        return None
 
 
 def key(library: Library) -> str | None:

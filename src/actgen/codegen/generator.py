@@ -13,11 +13,10 @@ import json
 import re
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from actgen.catalogue.constraints import ROBOT_LANGUAGES, Deployment, runs_on_robot, wire_problem
 from actgen.catalogue.constraints import check as check_constraints
-from actgen.cell import Cell, ControllerKind
 from actgen.codegen.backends.base import GenerateConfig, codegen_error
 from actgen.codegen.lowering import lower
 from actgen.errors import Diagnostic, InputError, ModelError, has_errors
@@ -26,10 +25,13 @@ from actgen.library import Library
 from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, robot_token, token_groups
 from actgen.wire.skilltable import previous_ids, table_json
 
+if TYPE_CHECKING:  # a cell comes in already parsed (pydantic only where one is read)
+    from actgen.cell import Cell
+
 Backends = Mapping[str, Callable[..., Any]]  # target name -> (program, config) -> backend with .render(check)
 TABLE_FILE = "skill_table.json"
 HOST_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9.\-]{0,62}")
-ROBOT_CONTROLLERS = frozenset({ControllerKind.KRL, ControllerKind.URSCRIPT, ControllerKind.RAPID})
+ROBOT_CONTROLLERS = frozenset(ROBOT_LANGUAGES)  # the values of the cell's ControllerKind that are robot languages
 
 
 @dataclass
@@ -43,7 +45,7 @@ def config_from_cell(cell: Cell | None) -> GenerateConfig:
     config = GenerateConfig()
     if cell is None:
         return config
-    robots = [(lane, d) for lane, d in sorted(cell.deployment.items()) if d.controller in ROBOT_CONTROLLERS]
+    robots = [(lane, d) for lane, d in sorted(cell.deployment.items()) if d.controller.value in ROBOT_CONTROLLERS]
     if len(robots) > 1:
         raise InputError(
             f"cell {cell.cell!r} deploys {len(robots)} robot lanes ({', '.join(lane for lane, _ in robots)}); "

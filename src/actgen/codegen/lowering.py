@@ -10,10 +10,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from actgen.catalogue.constraints import runs_on_robot, wire_problem
-from actgen.cell import LimitsSpec
+from actgen.cell_defaults import DEFAULT_LIMITS, Limits
 from actgen.codegen import ir
 from actgen.codegen.ranges import bound_signature
 from actgen.codegen.structure import SBlock, SIf, SLoop, SPar, SStep, structure
@@ -23,6 +23,9 @@ from actgen.model import expr as mexpr
 from actgen.model.elements import PURE_OPS, VALUE_OP, Activity, EdgeKind, Node, NodeKind, is_boundary_ref
 from actgen.model.types import ValueType, parse_type
 from actgen.wire.skilltable import Signature, Slot, SlotKind, assign_ids, library_hash
+
+if TYPE_CHECKING:  # a cell's limits (annotations only)
+    from actgen.cell import LimitsSpec
 
 SLOT_OF_TYPE: dict[ValueType, SlotKind] = {
     ValueType.POSE: SlotKind.POSE,
@@ -380,7 +383,7 @@ def lower(
     library: Library,
     robot_lane: str = "robot",
     previous: Mapping[str, int] | None = None,
-    limits: LimitsSpec | None = None,
+    limits: LimitsSpec | Limits | None = None,
     deployment: Mapping | None = None,
 ) -> ir.Program:
     """The IR of every activity of ``library``; ``previous`` keeps the ids of a checked-in table;
@@ -421,7 +424,7 @@ def lower(
             tuple(sorted(builder.origins.items())),
         )
         defaults = {p.name: p.default for p in activity.parameters if p.has_default}
-        case = replace(case, signature=bound_signature(case, limits or LimitsSpec(), defaults))
+        case = replace(case, signature=bound_signature(case, limits or DEFAULT_LIMITS, defaults))
         program.signatures[index] = case.signature
         program.cases.append(case)
     program.library_hash = library_hash(program.signatures, deployment)

@@ -14,14 +14,16 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from actgen.catalogue.operations import argument_ranges, motion_targets
-from actgen.cell import LimitsSpec
 from actgen.codegen import ir
 from actgen.codegen.backends.base import codegen_error
 from actgen.wire.protocol import VALUE_LIMIT
 from actgen.wire.skilltable import Box, Interval, Signature, SlotKind
+
+if TYPE_CHECKING:  # annotations only: the plain defaults (actgen.cell_defaults) have the same fields
+    from actgen.cell import LimitsSpec
 
 WIRE = Interval(-VALUE_LIMIT, VALUE_LIMIT)
 

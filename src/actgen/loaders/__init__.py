@@ -8,8 +8,13 @@ from actgen.errors import Diagnostic, SourceLocation
 from actgen.loaders.base import Loader, LoadResult
 from actgen.loaders.cache import Checked, cached
 from actgen.loaders.limited import read_limited
-from actgen.loaders.yaml_loader import load_yaml
 from actgen.model.wellformed import check_activity
+
+
+def _load_yaml(path: str, data: bytes) -> LoadResult:
+    from actgen.loaders.yaml_loader import load_yaml  # PyYAML only when a file is parsed, not on a cache hit
+
+    return load_yaml(path, data)
 
 
 def _load_xmi(path: str, data: bytes) -> LoadResult:
@@ -19,8 +24,8 @@ def _load_xmi(path: str, data: bytes) -> LoadResult:
 
 
 LOADERS: dict[str, Loader] = {
-    ".yaml": load_yaml,
-    ".yml": load_yaml,
+    ".yaml": _load_yaml,
+    ".yml": _load_yaml,
     ".uml": _load_xmi,
     ".xmi": _load_xmi,
     ".mdxml": _load_xmi,

@@ -13,16 +13,19 @@ import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import jinja2
 import jinja2.bccache
 
 from actgen.catalogue.constraints import identifier
-from actgen.cell import IDENTITY, LimitsSpec, PoseSpec
+from actgen.cell_defaults import DEFAULT_LIMITS, IDENTITY_POSE, Limits, Pose
 from actgen.codegen import ir
 from actgen.errors import Diagnostic, ModelError, Severity, SourceLocation
 from actgen.wire.language import LanguageDescription
+
+if TYPE_CHECKING:  # a cell's values; without a cell the plain defaults (no pydantic for generate or validate)
+    from actgen.cell import LimitsSpec, PoseSpec
 
 TEMPLATE_ROOT = Path(__file__).resolve().parent.parent.parent / "templates"
 _COMMENT_SAFE = re.compile(r"[^A-Za-z0-9 .,:()/+\-=_%*'?]")
@@ -91,8 +94,8 @@ class GenerateConfig:
     robot_language: str = "krl"
     io_outputs: dict[str, int] = field(default_factory=lambda: {"vacuum": 1})
     io_inputs: dict[str, int] = field(default_factory=lambda: {"vacuum_ok": 1})
-    limits: LimitsSpec = field(default_factory=LimitsSpec)
-    tcp: PoseSpec = IDENTITY  # the mounted tool's centre point in the flange frame (cell ``tool.tcp``)
+    limits: LimitsSpec | Limits = DEFAULT_LIMITS
+    tcp: PoseSpec | Pose = IDENTITY_POSE  # the mounted tool's centre point in the flange frame (cell ``tool.tcp``)
     token: str | None = None  # the robot link's pre-shared token (cell deployment or ACTGEN_ROBOT_TOKEN)
     tool_mass: float = 0.0  # kg (cell ``tool.mass``)
     part_mass: float = 0.0  # kg: the heaviest movable part of the cell, the payload after a pick
