@@ -1,7 +1,7 @@
 # Two robots of two vendors on one table: a Universal Robots UR5e (URScript) on the west end and a
 # KUKA KR 6 R900 sixx (KRL) on the east end, facing each other. They share the assembly fixture
-# (a base plate with six slots in three columns, a zone each) and a handover area
-# above the middle of the table. Both have the
+# (a base plate with six slots in three columns) and hand the bar over above the middle of the
+# table; one zone covers where their arms can meet. Both have the
 # suction cup of the one-robot cells. Poses: metres, quaternions (w, x, y, z), world (cell) frame;
 # each robot's primitives take poses in its own base frame.
 cell: two_robot_cell
@@ -11,6 +11,7 @@ robots:
     lane: ur5e                          # the task lane bound to this robot
     controller: urscript
     port: 54611
+    zone_margin_m: 0.005                # added to every link capsule's radius (tracking error, cables)
     robot:
       urdf: package://airo_models/arms/ur5e/ur5e.urdf
       base: {position: [-0.5, 0.0, 0.0]}
@@ -24,6 +25,7 @@ robots:
     lane: kr6
     controller: krl
     port: 54612
+    zone_margin_m: 0.005
     robot:
       urdf: package://actgen/robots/kr6_r900.urdf
       base: {position: [0.7, 0.0, 0.0], quaternion: [0.0, 0.0, 0.0, 1.0]}   # turned 180 degrees: faces west
@@ -34,23 +36,18 @@ robots:
     io: {outputs: {vacuum: 1}, inputs: {vacuum_ok: 1}}
     limits: {ptp_speed: 1.0, tcp_speed: 0.5, dwell_s: 60, timeout_s: 60, workspace_min: [-0.9, -0.9, -0.02], workspace_max: [0.9, 0.9, 1.3]}
 zones:
-  - name: fixture_west
-    doc: the west column of slots on the base plate and the air above it up to 15 cm, where the robots approach their slots (a place departs up and back, out of the zone)
-    min: [-0.24, 0.13, 0.0]
-    max: [-0.075, 0.37, 0.15]
-  - name: fixture_middle
-    doc: the middle column of slots, which both robots fill
-    min: [-0.075, 0.13, 0.0]
-    max: [0.075, 0.37, 0.15]
-  - name: fixture_east
-    doc: the east column of slots
-    min: [0.075, 0.13, 0.0]
-    max: [0.24, 0.37, 0.15]
+  # Drawn where the arms can meet (docs/multirobot.md, "Zone occupation"): a step occupies a zone
+  # when any link's capsule, along its whole joint path, enters the box; verify's zone_gap check
+  # proves that every place where the two robots' links can come together lies in a zone both enter.
   - name: handover
-    doc: where the UR5e holds a part out for the KR 6 to take; both are inside at once only as the handover pair
-    min: [-0.12, -0.09, 0.17]
-    max: [0.12, -0.01, 0.30]
+    doc: between the two halves of the handover, where the KR 6 holds the bar out and the UR5e takes it; both are inside at once only as the handover pair
+    min: [-0.04, -0.08, 0.22]
+    max: [0.02, -0.01, 0.35]
     together: [[give_part, take_part]]
+  - name: middle_column
+    doc: above the middle column of slots, where the UR5e puts the bar down and the KR 6 brings block 5 on top of it
+    min: [-0.04, 0.28, 0.17]
+    max: [-0.01, 0.34, 0.25]
 table:
   size: [0.8, 1.0, 0.05]
   top: [0.0, 0.0, 0.0]

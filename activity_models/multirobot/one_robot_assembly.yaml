@@ -49,7 +49,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.5
+    - 0.44
     - 0.31
     - 0.11
     quaternion:
@@ -127,7 +127,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.35
+    - 0.29
     - 0.2
     - 0.11
     quaternion:
@@ -205,7 +205,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.5
+    - 0.44
     - 0.31
     - 0.14
     quaternion:
@@ -283,7 +283,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.35
+    - 0.29
     - 0.31
     - 0.11
     quaternion:
@@ -361,7 +361,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.65
+    - 0.59
     - 0.2
     - 0.11
     quaternion:
@@ -439,7 +439,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.65
+    - 0.59
     - 0.31
     - 0.11
     quaternion:

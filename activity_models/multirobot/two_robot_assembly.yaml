@@ -93,84 +93,6 @@ parameters:
     - 1.0
     - 0.0
     - 0.0
-- name: block_5_grip_approach
-  type: Pose
-  unit: m
-  default:
-    position:
-    - 0.53
-    - 0.35
-    - 0.08
-    quaternion:
-    - 0.0
-    - 1.0
-    - 0.0
-    - 0.0
-- name: block_5_grip_grip
-  type: Pose
-  unit: m
-  default:
-    position:
-    - 0.53
-    - 0.35
-    - 0.03
-    quaternion:
-    - 0.0
-    - 1.0
-    - 0.0
-    - 0.0
-- name: block_5_grip_depart
-  type: Pose
-  unit: m
-  default:
-    position:
-    - 0.53
-    - 0.35
-    - 0.08
-    quaternion:
-    - 0.0
-    - 1.0
-    - 0.0
-    - 0.0
-- name: block_5_place_approach
-  type: Pose
-  unit: m
-  default:
-    position:
-    - 0.7
-    - -0.31
-    - 0.14
-    quaternion:
-    - 0.0
-    - 1.0
-    - 0.0
-    - 0.0
-- name: block_5_place_place
-  type: Pose
-  unit: m
-  default:
-    position:
-    - 0.7
-    - -0.31
-    - 0.09
-    quaternion:
-    - 0.0
-    - 1.0
-    - 0.0
-    - 0.0
-- name: block_5_place_depart
-  type: Pose
-  unit: m
-  default:
-    position:
-    - 0.6
-    - -0.31
-    - 0.19
-    quaternion:
-    - 0.0
-    - 1.0
-    - 0.0
-    - 0.0
 - name: block_3_grip_approach
   type: Pose
   unit: m
@@ -215,7 +137,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.55
+    - 0.49
     - -0.2
     - 0.11
     quaternion:
@@ -293,7 +215,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.55
+    - 0.49
     - -0.31
     - 0.11
     quaternion:
@@ -322,6 +244,84 @@ parameters:
     - 0.45
     - -0.31
     - 0.16
+    quaternion:
+    - 0.0
+    - 1.0
+    - 0.0
+    - 0.0
+- name: block_5_grip_approach
+  type: Pose
+  unit: m
+  default:
+    position:
+    - 0.53
+    - 0.35
+    - 0.08
+    quaternion:
+    - 0.0
+    - 1.0
+    - 0.0
+    - 0.0
+- name: block_5_grip_grip
+  type: Pose
+  unit: m
+  default:
+    position:
+    - 0.53
+    - 0.35
+    - 0.03
+    quaternion:
+    - 0.0
+    - 1.0
+    - 0.0
+    - 0.0
+- name: block_5_grip_depart
+  type: Pose
+  unit: m
+  default:
+    position:
+    - 0.53
+    - 0.35
+    - 0.08
+    quaternion:
+    - 0.0
+    - 1.0
+    - 0.0
+    - 0.0
+- name: block_5_place_approach
+  type: Pose
+  unit: m
+  default:
+    position:
+    - 0.64
+    - -0.31
+    - 0.14
+    quaternion:
+    - 0.0
+    - 1.0
+    - 0.0
+    - 0.0
+- name: block_5_place_place
+  type: Pose
+  unit: m
+  default:
+    position:
+    - 0.7
+    - -0.31
+    - 0.09
+    quaternion:
+    - 0.0
+    - 1.0
+    - 0.0
+    - 0.0
+- name: block_5_place_depart
+  type: Pose
+  unit: m
+  default:
+    position:
+    - 0.6
+    - -0.31
+    - 0.19
     quaternion:
     - 0.0
     - 1.0
@@ -380,7 +380,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.44
+    - 0.38
     - 0.31
     - 0.11
     quaternion:
@@ -458,7 +458,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.35
+    - 0.29
     - 0.2
     - 0.11
     quaternion:
@@ -536,7 +536,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.35
+    - 0.29
     - 0.31
     - 0.11
     quaternion:
@@ -597,34 +597,6 @@ nodes:
     approach: $bar_give_approach
     hold: $bar_give_hold
     depart: $bar_give_depart
-- id: pick_block_5
-  kind: call
-  lane: kr6
-  behavior: pick
-  args:
-    approach: $block_5_grip_approach
-    grip: $block_5_grip_grip
-    depart: $block_5_grip_depart
-- id: kr6_request_fixture_middle_1
-  kind: send
-  lane: kr6
-  signal: fixture_middle_request_kr6
-- id: kr6_granted_fixture_middle_1
-  kind: accept
-  lane: kr6
-  signal: fixture_middle_grant_kr6
-- id: place_block_5
-  kind: call
-  lane: kr6
-  behavior: place
-  args:
-    approach: $block_5_place_approach
-    place: $block_5_place_place
-    depart: $block_5_place_depart
-- id: kr6_release_fixture_middle_1
-  kind: send
-  lane: kr6
-  signal: fixture_middle_release_kr6
 - id: pick_block_3
   kind: call
   lane: kr6
@@ -657,6 +629,34 @@ nodes:
     approach: $block_4_place_approach
     place: $block_4_place_place
     depart: $block_4_place_depart
+- id: pick_block_5
+  kind: call
+  lane: kr6
+  behavior: pick
+  args:
+    approach: $block_5_grip_approach
+    grip: $block_5_grip_grip
+    depart: $block_5_grip_depart
+- id: kr6_request_middle_column_1
+  kind: send
+  lane: kr6
+  signal: middle_column_request_kr6
+- id: kr6_granted_middle_column_1
+  kind: accept
+  lane: kr6
+  signal: middle_column_grant_kr6
+- id: place_block_5
+  kind: call
+  lane: kr6
+  behavior: place
+  args:
+    approach: $block_5_place_approach
+    place: $block_5_place_place
+    depart: $block_5_place_depart
+- id: kr6_release_middle_column_1
+  kind: send
+  lane: kr6
+  signal: middle_column_release_kr6
 - id: take_bar
   kind: call
   lane: ur5e
@@ -665,14 +665,14 @@ nodes:
     approach: $bar_take_approach
     grip: $bar_take_grip
     depart: $bar_take_depart
-- id: ur5e_request_fixture_middle_1
+- id: ur5e_request_middle_column_1
   kind: send
   lane: ur5e
-  signal: fixture_middle_request_ur5e
-- id: ur5e_granted_fixture_middle_1
+  signal: middle_column_request_ur5e
+- id: ur5e_granted_middle_column_1
   kind: accept
   lane: ur5e
-  signal: fixture_middle_grant_ur5e
+  signal: middle_column_grant_ur5e
 - id: place_bar
   kind: call
   lane: ur5e
@@ -681,10 +681,10 @@ nodes:
     approach: $bar_place_approach
     place: $bar_place_place
     depart: $bar_place_depart
-- id: ur5e_release_fixture_middle_1
+- id: ur5e_release_middle_column_1
   kind: send
   lane: ur5e
-  signal: fixture_middle_release_ur5e
+  signal: middle_column_release_ur5e
 - id: pick_block_1
   kind: call
   lane: ur5e
@@ -717,30 +717,30 @@ nodes:
     approach: $block_2_place_approach
     place: $block_2_place_place
     depart: $block_2_place_depart
-- id: fixture_middle_hears_ur5e_1
+- id: middle_column_hears_ur5e_1
   kind: accept
   lane: task_controller
-  signal: fixture_middle_request_ur5e
-- id: fixture_middle_grants_ur5e_1
+  signal: middle_column_request_ur5e
+- id: middle_column_grants_ur5e_1
   kind: send
   lane: task_controller
-  signal: fixture_middle_grant_ur5e
-- id: fixture_middle_freed_ur5e_1
+  signal: middle_column_grant_ur5e
+- id: middle_column_freed_ur5e_1
   kind: accept
   lane: task_controller
-  signal: fixture_middle_release_ur5e
-- id: fixture_middle_hears_kr6_1
+  signal: middle_column_release_ur5e
+- id: middle_column_hears_kr6_1
   kind: accept
   lane: task_controller
-  signal: fixture_middle_request_kr6
-- id: fixture_middle_grants_kr6_1
+  signal: middle_column_request_kr6
+- id: middle_column_grants_kr6_1
   kind: send
   lane: task_controller
-  signal: fixture_middle_grant_kr6
-- id: fixture_middle_freed_kr6_1
+  signal: middle_column_grant_kr6
+- id: middle_column_freed_kr6_1
   kind: accept
   lane: task_controller
-  signal: fixture_middle_release_kr6
+  signal: middle_column_release_kr6
 - id: meet
   kind: join
   lane: task_controller
@@ -753,34 +753,34 @@ flow:
 - - split
   - pick_bar
   - give_bar
-  - pick_block_5
-  - kr6_request_fixture_middle_1
-  - kr6_granted_fixture_middle_1
-  - place_block_5
-  - kr6_release_fixture_middle_1
   - pick_block_3
   - place_block_3
   - pick_block_4
   - place_block_4
+  - pick_block_5
+  - kr6_request_middle_column_1
+  - kr6_granted_middle_column_1
+  - place_block_5
+  - kr6_release_middle_column_1
   - meet
 - - split
   - take_bar
-  - ur5e_request_fixture_middle_1
-  - ur5e_granted_fixture_middle_1
+  - ur5e_request_middle_column_1
+  - ur5e_granted_middle_column_1
   - place_bar
-  - ur5e_release_fixture_middle_1
+  - ur5e_release_middle_column_1
   - pick_block_1
   - place_block_1
   - pick_block_2
   - place_block_2
   - meet
 - - split
-  - fixture_middle_hears_ur5e_1
-  - fixture_middle_grants_ur5e_1
-  - fixture_middle_freed_ur5e_1
-  - fixture_middle_hears_kr6_1
-  - fixture_middle_grants_kr6_1
-  - fixture_middle_freed_kr6_1
+  - middle_column_hears_ur5e_1
+  - middle_column_grants_ur5e_1
+  - middle_column_freed_ur5e_1
+  - middle_column_hears_kr6_1
+  - middle_column_grants_kr6_1
+  - middle_column_freed_kr6_1
   - meet
 - - meet
   - done

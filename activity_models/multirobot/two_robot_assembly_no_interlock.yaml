@@ -3,7 +3,8 @@
 # quaternions (w, x, y, z). docs/multirobot.md explains the structure.
 activity: two_robot_assembly_no_interlock
 layer: task
-doc: 'The two-robot task without its zone interlocks: actgen multirobot verify must refuse it.'
+doc: 'The two-robot task without its zone interlocks, the KR 6 bringing block 5 right after the handover: actgen multirobot verify must refuse it (run anyway, the
+  robots touch).'
 parameters:
 - name: bar_grip_approach
   type: Pose
@@ -214,7 +215,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.55
+    - 0.49
     - -0.2
     - 0.11
     quaternion:
@@ -292,7 +293,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.55
+    - 0.49
     - -0.31
     - 0.11
     quaternion:
@@ -379,7 +380,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.44
+    - 0.38
     - 0.31
     - 0.11
     quaternion:
@@ -457,7 +458,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.35
+    - 0.29
     - 0.2
     - 0.11
     quaternion:
@@ -535,7 +536,7 @@ parameters:
   unit: m
   default:
     position:
-    - 0.35
+    - 0.29
     - 0.31
     - 0.11
     quaternion:

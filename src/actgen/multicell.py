@@ -58,6 +58,9 @@ class RobotEntry(_Strict):
     tool: ToolSpec = ToolSpec()
     io: IoSpec = IoSpec()
     limits: LimitsSpec = LimitsSpec()
+    zone_margin_m: float = Field(
+        default=0.01, ge=0, le=0.5, description="added to every link capsule's radius in the zone occupation"
+    )
 
     @model_validator(mode="after")
     def _language(self) -> RobotEntry:

@@ -8,7 +8,7 @@ from multirobot_helpers import MODELS
 from actgen.errors import InputError
 from actgen.library import Library
 from actgen.multirobot.bind import bind_task
-from actgen.multirobot.occupancy import occupations, segment_hits_box
+from actgen.multirobot.occupancy import occupations
 from actgen.multirobot.plan import read_plan
 from actgen.multirobot.shipped import TWO_ROBOT_TASK
 from actgen.verify import verify_activity
@@ -64,22 +64,32 @@ def test_the_plan_opens_the_handover_halves_into_their_steps(library):
     assert {b.lane for b in plan.branches} == {"ur5e", "kr6", "task_controller"}
 
 
-def test_zones_are_derived_from_the_poses_and_the_path_between_them(library, cell):
+def test_zones_are_derived_from_the_links_swept_volume(library, cell):
     found = occupations(library, read_plan(library, TWO_ROBOT_TASK), cell)
-    zones = {path[-1] if len(path) == 1 else "/".join(path): o for path, o in found.items()}
-    assert zones["place_bar"].why == {
-        "fixture_middle": "pose",
-        "fixture_west": "path",
-    }  # it comes in over the west column
-    assert zones["pick_block_4"].why == {"fixture_east": "path"}  # it starts from the east column's slot it just filled
-    assert zones["pick_block_3"].zones == frozenset()  # a place departs up and back, above the zones
-    assert zones["give_bar/present"].zones == {"handover"}
-    assert zones["pick_bar"].zones == frozenset()
+    zones = {"/".join(path): o for path, o in found.items()}
+    assert zones["place_block_5"].why == {"handover": "swept", "middle_column": "swept"}
+    assert zones["place_bar"].zones == {"middle_column"}
+    assert zones["give_bar/present"].zones == {"handover"} and zones["give_bar/present"].rests == {"handover"}
+    assert zones["pick_bar"].zones == frozenset() and zones["place_block_3"].zones == frozenset()
+    # the UR5e's place of the bar: its TCP never enters the middle-column box (the zone the old,
+    # TCP-only derivation would have left free), its links do
+    middle = cell.zone("middle_column")
+    tcp = zones["place_bar"].poses
+    assert not any(middle.contains(p) for p in tcp)
+    assert not any(_segment_hits(a, b, middle.min, middle.max) for a, b in zip(tcp, tcp[1:]))
 
 
-def test_segment_box_intersection():
-    box = ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
-    assert segment_hits_box((-1, 0.5, 0.5), (2, 0.5, 0.5), *box)
-    assert not segment_hits_box((-1, 2, 0.5), (2, 2, 0.5), *box)
-    assert segment_hits_box((-1, -1, -1), (0.1, 0.1, 0.1), *box)
-    assert not segment_hits_box((2, 2, 2), (3, 3, 3), *box)
+def _segment_hits(a, b, low, high) -> bool:
+    """Slab test of the straight TCP path a-b against a box (what occupation used to test)."""
+    t0, t1 = 0.0, 1.0
+    for start, end, lo, hi in zip(a, b, low, high):
+        d = end - start
+        if abs(d) < 1e-15:
+            if not lo <= start <= hi:
+                return False
+            continue
+        u, v = (lo - start) / d, (hi - start) / d
+        t0, t1 = max(t0, min(u, v)), min(t1, max(u, v))
+        if t0 > t1:
+            return False
+    return True

@@ -26,7 +26,7 @@ def test_the_shipped_cell_has_two_robots_of_two_vendors_and_its_zones(cell):
         ("ur5e", "ur5e", "urscript"),
         ("kr6", "kr6", "krl"),
     ]
-    assert {z.name for z in cell.zones} == {"fixture_west", "fixture_middle", "fixture_east", "handover"}
+    assert {z.name for z in cell.zones} == {"handover", "middle_column"}
     assert cell.zone("handover").together == (("give_part", "take_part"),)
     assert is_multi_cell(CELL) and not is_multi_cell(MODELS / "cells" / "kr6_cell.yaml")
 
@@ -46,12 +46,13 @@ def test_one_robots_view_is_an_ordinary_cell_that_code_generation_takes(cell):
         ("    port: 54612", "    port: 54611", "must differ"),
         ("    controller: krl", "    controller: python", "controller must be a robot language"),
         (
-            "    min: [-0.075, 0.13, 0.0]",
-            "    min: [0.075, 0.13, 0.0]",
+            "    min: [-0.04, 0.28, 0.17]",
+            "    min: [0.04, 0.28, 0.17]",
             "min must be below max on every axis (not on x)",
         ),
-        ("    min: [-0.075, 0.13, 0.0]", "    min: [-0.075, .nan, 0.0]", "finite number"),
-        ("  - name: fixture_east", "  - name: fixture_west", "zone name(s) 'fixture_west' appear more than once"),
+        ("    min: [-0.04, 0.28, 0.17]", "    min: [-0.04, .nan, 0.17]", "finite number"),
+        ("  - name: middle_column", "  - name: handover", "zone name(s) 'handover' appear more than once"),
+        ("    zone_margin_m: 0.005  ", "    zone_margin_m: -0.01  ", "greater than or equal to 0"),
         ("    lane: ur5e", "    lane: task_controller", "bound to a robot and listed as PC lanes"),
     ],
 )
@@ -69,8 +70,8 @@ def test_a_one_robot_cell_is_not_read_as_a_multi_robot_cell():
 
 
 def test_zone_boxes_contain_their_points(cell):
-    zone = cell.zone("fixture_middle")
-    assert zone.contains((0.0, 0.31, 0.06)) and not zone.contains((0.0, 0.31, 0.16))
+    zone = cell.zone("middle_column")
+    assert zone.contains((-0.02, 0.31, 0.2)) and not zone.contains((-0.02, 0.31, 0.26))
     assert all(math.isfinite(v) for v in zone.min + zone.max)
 
 

@@ -16,13 +16,13 @@ def test_verify_sound_task_exits_0(capsys):
     assert main(["multirobot", "verify", *COMMON, "--task", "two_robot_assembly"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("two_robot_assembly in two_robot_cell: sound")
-    assert "zone fixture_middle: kr6 1 step(s), ur5e 1 step(s)" in out
+    assert "zone middle_column: kr6 1 step(s), ur5e 1 step(s)" in out
 
 
 def test_verify_without_interlock_exits_1_with_the_finding_and_trace(capsys):
     assert main(["multirobot", "verify", *COMMON, "--task", "two_robot_assembly_no_interlock", "--json"]) == 1
     report = json.loads(capsys.readouterr().out)
-    conflict = next(f for f in report["findings"] if f["kind"] == "zone_conflict")
+    conflict = next(f for f in report["findings"] if f["kind"] == "zone_conflict" and "middle_column" in f["message"])
     assert conflict["trace"] and conflict["line"] and conflict["file"].endswith("no_interlock.yaml")
 
 
@@ -36,7 +36,7 @@ def test_simulate_prints_the_makespan_and_writes_the_gantt(capsys, tmp_path):
 def test_a_bad_cell_exits_2_naming_file_and_line(capsys, tmp_path):
     bad = tmp_path / "cell.yaml"
     bad.write_text(
-        CELL.read_text(encoding="utf-8").replace("    max: [0.24, 0.37, 0.15]", "    max: [0.24, 0.37, -0.15]"),
+        CELL.read_text(encoding="utf-8").replace("    max: [-0.01, 0.34, 0.25]", "    max: [-0.01, 0.34, -0.25]"),
         encoding="utf-8",
     )
     assert (

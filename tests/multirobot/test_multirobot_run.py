@@ -15,7 +15,7 @@ import sys
 import pytest
 from multirobot_helpers import CELL, MODELS, TASKS
 
-SPEEDUP = 1.4  # issue 17 asks 1.5; measured 1.47 in this cell (docs/multirobot.md, "Makespan")
+SPEEDUP = 1.5  # issue 17; measured 1.61 in this cell (docs/multirobot.md, "Makespan")
 
 
 def _run(*extra: str) -> tuple[int, dict]:
@@ -71,7 +71,7 @@ def test_the_two_robot_assembly_places_every_part_with_both_programs_interpreted
 
 def test_the_runs_gantt_chart_shows_both_robots_and_the_zones_on_the_physics_clock(compared, gantt):
     text = gantt.read_text(encoding="utf-8")
-    for row in ("ur5e", "kr6", "zone fixture_middle", "zone handover", "physics clock"):
+    for row in ("ur5e", "kr6", "zone middle_column", "zone handover", "physics clock"):
         assert row in text
 
 

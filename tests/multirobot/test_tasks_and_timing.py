@@ -47,5 +47,5 @@ def test_the_gantt_chart_has_both_robot_lanes_and_the_zone_rows(library, cell, t
     timed = simulate_task(library, TWO_ROBOT_TASK, cell)
     path = zone_gantt(timed, tmp_path / "gantt.svg")
     text = path.read_text(encoding="utf-8")
-    for row in ("ur5e", "kr6", "zone fixture_middle", "zone handover"):
+    for row in ("ur5e", "kr6", "zone middle_column", "zone handover"):
         assert row in text

@@ -7,13 +7,16 @@ from multirobot_helpers import MODELS, TASKS
 
 from actgen.library import Library
 from actgen.multicell import MultiCell
-from actgen.multirobot.shipped import NO_INTERLOCK_TASK, ONE_ROBOT_TASK, TWO_ROBOT_TASK
-from actgen.verify.findings import DEADLOCK, KINDS, ZONE_CONFLICT, ZONE_KINDS
+from actgen.multirobot.build import assembly_task
+from actgen.multirobot.interlock import task_activity
+from actgen.multirobot.shipped import NO_INTERLOCK_TASK, ONE_ROBOT_TASK, TWO_ROBOT_JOBS, TWO_ROBOT_TASK
+from actgen.verify.findings import DEADLOCK, KINDS, ZONE_CONFLICT, ZONE_GAP, ZONE_KINDS
 from actgen.verify.zones import check_zones, verify_task_zones
 
 
 def test_zone_conflict_is_a_registered_finding_kind_of_the_zone_check_only():
     assert ZONE_CONFLICT in ZONE_KINDS and ZONE_CONFLICT not in KINDS  # one activity alone has no zones
+    assert ZONE_GAP in ZONE_KINDS and ZONE_GAP not in KINDS
 
 
 def test_the_two_robot_assembly_is_sound(library, cell):
@@ -25,17 +28,45 @@ def test_the_two_robot_assembly_is_sound(library, cell):
 def test_without_its_interlocks_the_task_has_a_zone_conflict_with_a_trace(library, cell):
     result = verify_task_zones(library, NO_INTERLOCK_TASK, cell)
     assert result.verdict == "unsound"
-    conflict = next(f for f in result.findings if f.kind == ZONE_CONFLICT)
-    assert "fixture_middle" in conflict.message and set(conflict.elements) == {"place_bar", "place_block_5"}
+    conflict = next(f for f in result.findings if f.kind == ZONE_CONFLICT and "middle_column" in f.message)
+    assert set(conflict.elements) == {"place_bar", "place_block_5"}
     assert conflict.file.endswith("two_robot_assembly_no_interlock.yaml") and conflict.line
     # the trace is a run: each robot's steps in its own order, the last step entering the zone
-    assert (
-        conflict.trace[-1].endswith("(place; in fixture_middle, fixture_west)")
-        or "fixture_middle" in conflict.trace[-1]
-    )
+    assert "starts (place; in " in conflict.trace[-1] and "middle_column" in conflict.trace[-1]
     kr6 = [t for t in conflict.trace if t.startswith("kr6:")]
     assert kr6[0] == "kr6: pick_bar starts (pick)" and any("place_block_5 starts" in t for t in kr6)
     assert not any(line.startswith("kr6: place_block_5 ends") for line in conflict.trace)  # still inside at the end
+
+
+def _built(library, cell, interlock: bool) -> Library:
+    task = task_activity(assembly_task(cell, library, TWO_ROBOT_JOBS, "built", interlock=interlock))
+    return Library.from_activities([*library.activities.values(), task])
+
+
+def test_the_shipped_order_needs_the_interlock_its_swept_zones_demand(library, cell):
+    """The KR 6 placing block 5 last (the 1.59x order): without the interlock the swept volumes
+    call for, some interleaving has it bring block 5 while the UR5e puts the bar down."""
+    without = check_zones(_built(library, cell, False), "built", cell)
+    found = {f.message.split(":")[0]: f for f in without.findings if f.kind == ZONE_CONFLICT}
+    assert set(found) == {"zone middle_column", "zone handover"}  # bar going down; the UR5e still at the handover
+    assert set(found["zone middle_column"].elements) == {"place_bar", "place_block_5"}
+    assert found["zone middle_column"].trace[-1] == "ur5e: place_bar starts (place; in middle_column)"
+    assert check_zones(_built(library, cell, True), "built", cell).sound
+
+
+def test_zones_that_miss_where_the_arms_meet_are_a_zone_gap(library, cell):
+    """The fixture columns (boxes up to 15 cm above the plate, where the TCPs go) leave out the air
+    where the KR 6's wrist meets the UR5e's: the zone check alone would pass what collides."""
+    columns = [
+        {"name": f"fixture_{side}", "min": (lo, 0.13, 0.0), "max": (hi, 0.37, 0.15)}
+        for side, lo, hi in (("west", -0.24, -0.075), ("middle", -0.075, 0.075), ("east", 0.075, 0.24))
+    ]
+    old = MultiCell.model_validate(cell.model_dump() | {"zones": columns})
+    result = check_zones(library, NO_INTERLOCK_TASK, old)
+    gaps = [f for f in result.findings if f.kind == ZONE_GAP]
+    assert gaps and any(set(f.elements) == {"place_block_5", "take_bar/grip"} for f in gaps)
+    assert "can touch near [" in gaps[0].message and gaps[0].file and gaps[0].line
+    assert not [f for f in check_zones(library, TWO_ROBOT_TASK, cell).findings if f.kind == ZONE_GAP]
 
 
 def test_one_robot_cannot_conflict_with_itself(library, cell):
@@ -69,15 +100,15 @@ def test_robots_each_waiting_for_the_other_is_a_deadlock(tmp_path, cell):
 
     def reorder(data):
         ur5e = next(chain for chain in data["flow"] if "take_bar" in chain)
-        for name in ("ur5e_granted_fixture_middle_1", "ur5e_request_fixture_middle_1"):
+        for name in ("ur5e_granted_middle_column_1", "ur5e_request_middle_column_1"):
             ur5e.insert(1, ur5e.pop(ur5e.index(name)))
-        arbiter = next(chain for chain in data["flow"] if chain[1].startswith("fixture_middle_"))
+        arbiter = next(chain for chain in data["flow"] if chain[1].startswith("middle_column_"))
         arbiter[1:-1] = arbiter[4:7] + arbiter[1:4]
 
     result = verify_task_zones(_task_with(tmp_path, reorder), TWO_ROBOT_TASK, cell)
     assert result.verdict == "unsound"
     deadlock = next(f for f in result.findings if f.kind == DEADLOCK)
-    assert "ur5e waits at ur5e_granted_fixture_middle_1 for fixture_middle_grant_ur5e" in deadlock.message
+    assert "ur5e waits at ur5e_granted_middle_column_1 for middle_column_grant_ur5e" in deadlock.message
     assert "kr6 waits at give_bar/wait_taken for part_taken" in deadlock.message
     assert deadlock.trace and deadlock.trace[0].startswith(("kr6:", "ur5e:"))
 

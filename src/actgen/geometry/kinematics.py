@@ -30,6 +30,8 @@ from lxml import etree
 from actgen.errors import InputError
 
 _PARSER = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False)
+# vendor URDFs carry extension elements with undeclared prefixes (airo_models' UR5e: drake:...)
+_LENIENT = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, recover=True)
 MAX_URDF_BYTES = 4 * 1024 * 1024
 
 
@@ -115,12 +117,13 @@ def resolve_urdf(text: str) -> Path:
     return Path(pybullet_data.getDataPath()) / path
 
 
-def load_chain(path: Path, flange_link: str) -> Chain:
-    """The revolute chain of a URDF from its root link to ``flange_link`` (fixed joints folded in)."""
+def load_chain(path: Path, flange_link: str, lenient: bool = False) -> Chain:
+    """The revolute chain of a URDF from its root link to ``flange_link`` (fixed joints folded in);
+    ``lenient``: read past undeclared namespace prefixes (extension elements), as pybullet does."""
     if not path.is_file() or path.stat().st_size > MAX_URDF_BYTES:
         raise InputError(f"{path}: no URDF file (or larger than {MAX_URDF_BYTES} bytes)")
     try:
-        root = etree.parse(str(path), _PARSER).getroot()
+        root = etree.parse(str(path), _LENIENT if lenient else _PARSER).getroot()
     except etree.XMLSyntaxError as exc:
         raise InputError(f"{path}:{exc.lineno}: not a URDF this reader takes: {exc.msg}") from None
     by_child = {j.find("child").get("link"): j for j in root.iter("joint") if j.find("child") is not None}
@@ -236,9 +239,9 @@ def _wrist_twin(q: np.ndarray, limits: Sequence[tuple[float, float]]) -> np.ndar
     return twin if all(lo - 1e-9 <= a <= hi + 1e-9 for a, (lo, hi) in zip(twin, limits)) else None
 
 
-def joint_limits(path: Path, chain: Chain) -> list[tuple[float, float]]:
+def joint_limits(path: Path, chain: Chain, lenient: bool = False) -> list[tuple[float, float]]:
     """(lower, upper) of each chain joint, from the URDF's <limit> elements."""
-    root = etree.parse(str(path), _PARSER).getroot()
+    root = etree.parse(str(path), _LENIENT if lenient else _PARSER).getroot()
     found = {j.get("name"): j.find("limit") for j in root.iter("joint")}
     out = []
     for joint in chain.joints:

@@ -32,6 +32,7 @@ HANDOVER_RISE_M = 0.095  # the giver and the taker leave the handover pose this 
 HANDOVER_AWAY_M = 0.12  # ... then this far towards their own side
 RETREAT_BACK_M = 0.1  # a place departs this far back towards the robot's base ...
 RETREAT_UP_M = 0.1  # ... and this far up: above the fixture zones
+APPROACH_BACK_M = 0.06  # a place approaches from this far back towards its robot (not over the other's side)
 TAKER_GAP_M = 0.002  # the taker does not press on a part the giver holds
 CONTROLLER_LANE = "task_controller"
 
@@ -39,11 +40,13 @@ CONTROLLER_LANE = "task_controller"
 @dataclass(frozen=True)
 class Job:
     """``move``: pick ``part`` at its start, place it at its target. ``give``: pick it, hand it
-    over at ``hold`` (the part centre, cell frame). ``take``: take it at the handover, place it."""
+    over at ``hold`` (the part centre, cell frame). ``take``: take it at the handover, place it.
+    A place approaches from the robot's own side, unless ``from_above`` (straight down)."""
 
     kind: str
     part: str
     hold: tuple[float, float, float] = (0.0, -0.05, 0.2)
+    from_above: bool = False
 
 
 def _pose(robot: RobotEntry, world: Sequence[float]) -> dict:
@@ -87,15 +90,16 @@ class _Writer:
             {"id": node, "kind": "call", "lane": lane, "behavior": behavior, "args": dict(args)}
         )
 
-    def pick_place(self, lane: str, part: str, kind: str, offset: float, where: str) -> None:
+    def pick_place(self, lane: str, part: str, kind: str, offset: float, where: str, above: bool = False) -> None:
         """A pick (approach above, grip, depart above) or a place, whose depart retreats up and
         back towards the robot's own side, out of the fixture zones, before the zone is released."""
         robot = self.cell.lanes[lane]
         point = self.point(part, where, offset)
         depart = _up(point) if kind == "grip" else self.retreat(lane, point)
+        approach = _up(point) if kind == "grip" or above else self.retreat(lane, point, APPROACH_BACK_M, LIFT_M)
         names = {
             role: self.parameter(f"{part}_{kind}_{role}", _pose(robot, p))
-            for role, p in (("approach", _up(point)), (kind, point), ("depart", depart))
+            for role, p in (("approach", approach), (kind, point), ("depart", depart))
         }
         args = {
             "approach": names["approach"],
@@ -104,9 +108,12 @@ class _Writer:
         }
         self.call(lane, f"{'pick' if kind == 'grip' else 'place'}_{part}", "pick" if kind == "grip" else "place", args)
 
-    def retreat(self, lane: str, point: Sequence[float]) -> list[float]:
+    def retreat(
+        self, lane: str, point: Sequence[float], back: float = RETREAT_BACK_M, up: float = RETREAT_UP_M
+    ) -> list[float]:
+        """``point`` moved ``back`` towards the robot's own side and ``up``."""
         side = -1.0 if self.cell.lanes[lane].robot.base.position[0] < point[0] else 1.0
-        return [point[0] + side * RETREAT_BACK_M, point[1], point[2] + RETREAT_UP_M]
+        return [point[0] + side * back, point[1], point[2] + up]
 
     def handover(self, lane: str, job: Job, give: bool) -> None:
         robot = self.cell.lanes[lane]
@@ -133,13 +140,13 @@ def _jobs(writer: _Writer, jobs: Mapping[str, Sequence[Job]]) -> None:
         for job in sequence:
             if job.kind == "move":
                 writer.pick_place(lane, job.part, "grip", 0.0, "start")
-                writer.pick_place(lane, job.part, "place", 0.0, "target")
+                writer.pick_place(lane, job.part, "place", 0.0, "target", job.from_above)
             elif job.kind == "give":
                 writer.pick_place(lane, job.part, "grip", writer.grip_offset(job.part, lane), "start")
                 writer.handover(lane, job, give=True)
             elif job.kind == "take":
                 writer.handover(lane, job, give=False)
-                writer.pick_place(lane, job.part, "place", writer.grip_offset(job.part, lane), "target")
+                writer.pick_place(lane, job.part, "place", writer.grip_offset(job.part, lane), "target", job.from_above)
             else:
                 raise InputError(f"unknown job kind {job.kind!r} (move, give, take)")
 

@@ -62,19 +62,18 @@ def nominal_seconds(library: Library, name: str, depth: int = 0) -> float:
 
 def _entries(cell: MultiCell, library: Library, draft: dict, branches: Mapping[str, list[dict]]) -> list[Entry]:
     """The zone entries of each lane: from the first node that occupies the zone to the node
-    after which the robot is out of it again (its last pose outside the box)."""
+    after which the robot is out of it again (no link of its last posture in the box)."""
     activity = task_activity(draft)
     merged = Library.from_activities([*library.activities.values(), activity])
     found = occupations(merged, read_plan(merged, activity.name), cell)
     zones_of: dict[str, set[str]] = {}
-    last_point: dict[str, tuple[float, float, float]] = {}
+    rests_of: dict[str, frozenset[str]] = {}
     for occupation in found.values():  # in each lane's order
         node = occupation.step.path[0]
         zones_of.setdefault(node, set()).update(
             z for z in occupation.zones if not _together(cell, z, occupation.step.group)
         )
-        if occupation.poses:
-            last_point[node] = occupation.poses[-1]
+        rests_of[node] = frozenset(z for z in occupation.rests if not _together(cell, z, occupation.step.group))
     users = {
         z.name: {lane for lane, chain in branches.items() for n in chain if z.name in zones_of.get(n["id"], ())}
         for z in cell.zones
@@ -85,7 +84,7 @@ def _entries(cell: MultiCell, library: Library, draft: dict, branches: Mapping[s
         for index, node in enumerate(chain):
             for zone in sorted(z for z in zones_of.get(node["id"], ()) if len(users[z]) > 1 and z not in open_at):
                 open_at[zone] = (index, clock)
-            still = {z for z in open_at if node["id"] in last_point and cell.zone(z).contains(last_point[node["id"]])}
+            still = {z for z in open_at if z in rests_of.get(node["id"], frozenset(open_at))}
             for zone in sorted(set(open_at) - still):
                 first, start = open_at.pop(zone)
                 entries.append(Entry(zone, lane, first, index, start))

@@ -21,9 +21,14 @@ DEAD_NODE = "dead_node"
 LANE_CONFLICT = "lane_conflict"
 UNMATCHED = "unmatched_signal"
 ZONE_CONFLICT = "zone_conflict"  # two robots in one workspace zone at once (actgen.verify.zones)
+ZONE_GAP = "zone_gap"  # two robots' links can meet where they share no zone (actgen.multirobot.meeting)
 SHRINK_LIMIT = 150  # longer traces are reported as found
 KINDS = (DEADLOCK, NO_BRANCH, LIVELOCK, IMPROPER, UNSAFE, LANE_CONFLICT, UNMATCHED, DEAD_NODE)
-ZONE_KINDS = (ZONE_CONFLICT, DEADLOCK)  # what the zone check of a multi-robot task reports (actgen.verify.zones)
+ZONE_KINDS = (
+    ZONE_CONFLICT,
+    ZONE_GAP,
+    DEADLOCK,
+)  # what the zone check of a multi-robot task reports (actgen.verify.zones)
 
 
 @dataclass

@@ -22,10 +22,11 @@ from typing import Any
 from actgen.library import Library
 from actgen.multicell import MultiCell
 from actgen.multirobot.bind import bind_task
+from actgen.multirobot.meeting import Gap, gaps
 from actgen.multirobot.occupancy import Occupation, occupations
 from actgen.multirobot.plan import Plan, Step, read_plan
 from actgen.verify.check import INCONCLUSIVE, SOUND, UNSOUND, Result, verify_activity
-from actgen.verify.findings import DEADLOCK, ZONE_CONFLICT, Finding
+from actgen.verify.findings import DEADLOCK, ZONE_CONFLICT, ZONE_GAP, Finding
 
 DEFAULT_MAX_STATES = 2_000_000
 
@@ -35,7 +36,7 @@ class _Op:
     kind: str  # call | send | accept
     step: Step
     zones: frozenset[str] = frozenset()
-    signal: int = -1
+    signal: int = -1  # a call standing between calls: -2 before its start, -3 after its end
 
 
 @dataclass
@@ -83,15 +84,22 @@ class _Search:
             for b in plan.branches
         ]
         self.together = {z.name: {frozenset(pair) for pair in z.together} for z in cell.zones}
+        self.standing = [_standing(ops, found) for ops in self.ops]
 
-    def conflict(self, state: tuple[int, ...]) -> tuple[str, int, int] | None:
-        inside = [(i, self.ops[i][p // 2]) for i, p in enumerate(state[: len(self.ops)]) if p % 2 and self.robot[i]]
+    def conflict(self, state: tuple[int, ...]) -> tuple[str, int, int, _Op, _Op] | None:
+        """Two robots in one zone: each inside a call (the zones it sweeps) or standing between
+        calls (the zones its last posture is in, until its next call moves it)."""
+        inside = [
+            (i, self.ops[i][p // 2] if p % 2 else self.standing[i][p // 2])
+            for i, p in enumerate(state[: len(self.ops)])
+            if self.robot[i]
+        ]
         for a in range(len(inside)):
             for b in range(a + 1, len(inside)):
                 (i, x), (j, y) = inside[a], inside[b]
                 for zone in sorted(x.zones & y.zones):
                     if frozenset((x.step.group, y.step.group)) not in self.together.get(zone, set()):
-                        return zone, i, j
+                        return zone, i, j, x, y
         return None
 
     def moves(self, state: tuple[int, ...]) -> list[tuple[tuple[int, ...], str]]:
@@ -122,6 +130,20 @@ class _Search:
 
     def finished(self, state: tuple[int, ...]) -> bool:
         return all(p // 2 >= len(ops) for p, ops in zip(state, self.ops, strict=False))
+
+
+def _standing(ops: list[_Op], found: Mapping[tuple[str, ...], Occupation]) -> list[_Op]:
+    """Per position of a branch (and one past its end), where the robot stands between calls: the
+    zones the last call's end posture is in (before any call: where the first one starts)."""
+    calls = [op for op in ops if op.kind == "call" and op.step.path in found]
+    here = found[calls[0].step.path] if calls else None
+    current = _Op("call", here.step, here.before, -2) if here else _Op("call", Step("call", ("home",), ""))
+    out = []
+    for op in [*ops, None]:
+        out.append(current)
+        if op is not None and op.kind == "call" and op.step.path in found:
+            current = _Op("call", op.step, found[op.step.path].rests, -3)
+    return out
 
 
 def _zones(zones: frozenset[str]) -> str:
@@ -163,12 +185,13 @@ def _location(step: Step) -> dict:
     return {"element": step.label, "file": step.file, "line": step.line}
 
 
-def _conflict_finding(search: _Search, state: tuple[int, ...], hit: tuple[str, int, int], trace: list[str]) -> Finding:
-    zone, i, j = hit
-    first, second = search.ops[i][state[i] // 2].step, search.ops[j][state[j] // 2].step
+def _conflict_finding(search: _Search, state: tuple[int, ...], hit: tuple, trace: list[str]) -> Finding:
+    zone, i, j, x, y = hit
+    first, second = x.step, y.step
+    how = [{-2: ", standing before it", -3: ", standing after it"}.get(op.signal, "") for op in (x, y)]
     message = (
-        f"zone {zone}: {search.lanes[i]} ({first.label}, {first.behavior}) and {search.lanes[j]} "
-        f"({second.label}, {second.behavior}) are inside it at once"
+        f"zone {zone}: {search.lanes[i]} ({first.label}, {first.behavior}{how[0]}) and {search.lanes[j]} "
+        f"({second.label}, {second.behavior}{how[1]}) are inside it at once"
     )
     return Finding(
         ZONE_CONFLICT,
@@ -202,6 +225,26 @@ def _deadlock_finding(search: _Search, state: tuple[int, ...], trace: list[str])
     )
 
 
+def _gap_finding(gap: Gap) -> Finding:
+    """Two phases whose links can meet with no zone between them: the zone check cannot separate them."""
+    first, second = gap.first.occupation.step, gap.second.occupation.step
+    x, y, z = (round(v, 3) for v in gap.point)
+    message = (
+        f"{gap.first.text} and {gap.second.text} can touch near [{x}, {y}, {z}] (cell frame; the grown "
+        f"capsules overlap {gap.depth * 1000:.0f} mm) but share no zone: no interlock keeps them apart "
+        "(draw a zone there, or declare one in zones[].skills)"
+    )
+    return Finding(
+        ZONE_GAP,
+        message,
+        [first.label, second.label],
+        lane=second.lane,
+        file=second.file,
+        line=second.line,
+        locations=[_location(first), _location(second)],
+    )
+
+
 def check_zones(
     library: Library,
     task: str,
@@ -215,6 +258,7 @@ def check_zones(
     found = occupations(library, plan, cell)
     search = _Search(plan, found, cell, set(cell.lanes))
     findings, states, complete = _explore(search, max_states)
+    findings += [_gap_finding(gap) for gap in gaps(found, cell)]
     verdict = UNSOUND if findings else SOUND if complete else INCONCLUSIVE
     rows = [
         {"step": o.step.label, "lane": o.step.lane, "skill": o.step.behavior, "zones": dict(sorted(o.why.items()))}
