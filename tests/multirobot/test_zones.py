@@ -7,7 +7,7 @@ from multirobot_helpers import MODELS, TASKS
 
 from actgen.library import Library
 from actgen.multicell import MultiCell
-from actgen.multirobot.build import assembly_task
+from actgen.multirobot.build import Job, assembly_task
 from actgen.multirobot.interlock import task_activity
 from actgen.multirobot.shipped import NO_INTERLOCK_TASK, ONE_ROBOT_TASK, TWO_ROBOT_JOBS, TWO_ROBOT_TASK
 from actgen.verify.findings import DEADLOCK, KINDS, ZONE_CONFLICT, ZONE_GAP, ZONE_KINDS
@@ -133,3 +133,35 @@ def test_a_declared_zone_occupies_whatever_the_poses(library, cell):
 def test_a_search_cut_short_is_inconclusive_never_sound(library, cell):
     result = check_zones(library, TWO_ROBOT_TASK, cell, max_states=20)
     assert result.verdict == "inconclusive" and "stopped after 20 states" in result.note
+
+
+def test_zones_one_lane_holds_at_once_share_one_interlock():
+    from actgen.multirobot.interlock import Entry, _grouped
+
+    entries = [Entry("a", "ur5e", 0, 3, 0.0), Entry("b", "ur5e", 2, 5, 1.0), Entry("b", "kr6", 7, 8, 9.0)]
+    assert _grouped(entries) == [Entry("a_and_b", "kr6", 7, 8, 9.0), Entry("a_and_b", "ur5e", 0, 5, 0.0)]
+    apart = [Entry("a", "ur5e", 0, 1, 0.0), Entry("b", "ur5e", 2, 3, 1.0)]
+    assert [e.zone for e in _grouped(apart)] == ["a", "b"]
+
+
+def test_interlocks_on_overlapping_zones_do_not_deadlock(library, cell):
+    """Twelve blocks and zones splitting the cell into west, middle and east: each robot sweeps its
+    own side and the middle at once; per-zone arbiters with their own orders let each robot hold one
+    zone and wait for the other's (a deadlock). One interlock for zones held together cannot."""
+    block = next(p for p in cell.parts if p.id == "block_1").model_dump()
+    parts, jobs = [p.model_dump() for p in cell.parts if p.fixed], {}
+    for robot, sign, column in (("ur5e", -1.0, -0.15), ("kr6", 1.0, 0.15)):
+        for k in range(6):
+            start = (sign * (0.12 + 0.1 * (k % 2)), -0.13 - 0.08 * (k // 2), 0.015)
+            target = (column if k % 3 else 0.0, 0.16 + 0.06 * (k % 4), 0.045 + 0.03 * (k // 4))
+            parts.append(block | {"id": f"{robot}_{k}", "start": {"position": start}, "target": {"position": target}})
+        jobs[robot] = tuple(Job("move", f"{robot}_{k}") for k in range(6))
+    zones = [
+        {"name": name, "min": (lo, -1.0, -0.1), "max": (hi, 1.0, 1.5)}
+        for name, lo, hi in (("west", -1.0, -0.05), ("middle", -0.05, 0.05), ("east", 0.05, 1.0))
+    ]
+    split = MultiCell.model_validate(cell.model_dump() | {"parts": parts, "zones": zones})
+    task = task_activity(assembly_task(split, library, jobs, "split"))
+    result = verify_task_zones(Library.from_activities([*library.activities.values(), task]), "split", split)
+    assert not [f for f in result.findings if f.kind == DEADLOCK], [f.message for f in result.findings]
+    assert any("_and_" in (n.signal or "") for n in task.nodes)

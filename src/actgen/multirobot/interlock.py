@@ -6,6 +6,7 @@ gets, in its lane, ``send <zone>_request_<lane>`` and ``accept <zone>_grant_<lan
 ``send <zone>_release_<lane>`` after it; the zone's arbiter branch accepts the request, sends the
 grant and accepts the release of each entry in turn, in the order of the entries' estimated start
 (each lane's nominal skill durations added up), so that the robots rarely wait on each other.
+Zones a lane holds at overlapping times share one interlock (``_grouped``: no hold-and-wait).
 """
 
 from __future__ import annotations
@@ -97,11 +98,39 @@ def _together(cell: MultiCell, zone: str, group: str) -> bool:
     return bool(group) and any(group in pair for pair in cell.zone(zone).together)
 
 
+def _grouped(entries: list[Entry]) -> list[Entry]:
+    """Zones one lane holds at overlapping times become one interlock (named by its zones, joined
+    by ``_and_``): a lane then never holds one interlock while it waits for another, so two lanes
+    cannot each hold what the other waits for (the arbiters' fixed orders could not deadlock)."""
+    parent: dict[str, str] = {e.zone: e.zone for e in entries}
+
+    def root(zone: str) -> str:
+        while parent[zone] != zone:
+            zone = parent[zone]
+        return zone
+
+    for a in entries:
+        for b in entries:
+            if a.lane == b.lane and a.zone != b.zone and a.first <= b.last and b.first <= a.last:
+                parent[root(a.zone)] = root(b.zone)
+    names = {z: "_and_".join(sorted(m for m in parent if root(m) == root(z))) for z in parent}
+    merged: list[Entry] = []
+    for entry in sorted(entries, key=lambda e: (e.lane, names[e.zone], e.first)):
+        last = merged[-1] if merged else None
+        if last and last.lane == entry.lane and last.zone == names[entry.zone] and entry.first <= last.last:
+            merged[-1] = Entry(
+                last.zone, last.lane, last.first, max(last.last, entry.last), min(last.start, entry.start)
+            )
+        else:
+            merged.append(Entry(names[entry.zone], entry.lane, entry.first, entry.last, entry.start))
+    return merged
+
+
 def add_interlocks(
     cell: MultiCell, library: Library, draft: dict, branches: dict[str, list[dict]]
 ) -> dict[str, list[dict]]:
     """Insert the interlock nodes into ``branches`` (in place); return each zone's arbiter chain."""
-    entries = _entries(cell, library, draft, branches)
+    entries = _grouped(_entries(cell, library, draft, branches))
     before: dict[tuple[str, int], list[dict]] = {}
     after: dict[tuple[str, int], list[dict]] = {}
     arbiters: dict[str, list[dict]] = {}

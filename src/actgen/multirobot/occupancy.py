@@ -100,6 +100,12 @@ def _flow_order(activity: Activity) -> list:
     return order + [n for n in activity.nodes if n.id not in seen]
 
 
+def clear_cache() -> None:
+    """Forget every robot body and sweep (the benchmark measures the derivation cold)."""
+    _BODIES.clear()
+    _SWEEPS.clear()
+
+
 def body_of(robot: RobotEntry) -> RobotBody:
     """The robot's capsule body, built once per content (URDF file, flange, base, tool, margin)."""
     path = resolve_urdf(robot.robot.urdf)
