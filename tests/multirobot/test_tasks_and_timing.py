@@ -36,9 +36,12 @@ def test_timed_two_robots_overlap_but_never_inside_one_zone_at_once(library, cel
         shared = [
             (a, b)
             for a, b in _overlaps(two.zones, zone.name)
-            if {a.step.split("/")[0][:4], b.step.split("/")[0][:4]} != {"give", "take"}
+            if {a.step.removeprefix("standing after ")[:4], b.step.removeprefix("standing after ")[:4]}
+            != {"give", "take"}
         ]
         assert shared == [], zone.name
+    standing = [z for z in two.zones if z.step.startswith("standing after ")]
+    assert standing and all(z.end > z.start for z in standing)  # the zone rows show where a robot waits
     lanes_on_path = {p.split("/")[1].split("@")[1].split("#")[0] for p in two.result.critical_path if "@" in p}
     assert lanes_on_path == {"ur5e", "kr6"}  # the critical path crosses from one robot to the other
 

@@ -82,13 +82,20 @@ def _step_events(result: ExecutionResult) -> dict[tuple[str, ...], Event]:
 def zone_intervals(
     found: Mapping[tuple[str, ...], Occupation], spans: Mapping[tuple[str, ...], tuple[float, float]]
 ) -> list[ZoneInterval]:
+    """Each step's swept zones over its span, and the zones a robot stands in from the end of one
+    step to the start of its next (``standing after ...``)."""
     rows = [
         ZoneInterval(zone, o.step.lane, o.step.label, *spans[path])
         for path, o in found.items()
         if path in spans
         for zone in sorted(o.zones)
     ]
-    return sorted(rows, key=lambda z: (z.zone, z.start))
+    timed = [(spans[path], o) for path, o in found.items() if path in spans]
+    for lane in sorted({o.step.lane for _, o in timed}):
+        mine = sorted(((span, o) for span, o in timed if o.step.lane == lane), key=lambda t: t[0][0])
+        for ((_, end), o), ((start, _), _) in zip(mine, mine[1:]):
+            rows += [ZoneInterval(z, lane, f"standing after {o.step.label}", end, start) for z in sorted(o.rests)]
+    return sorted((r for r in rows if r.end > r.start), key=lambda z: (z.zone, z.start))
 
 
 def simulate_task(
