@@ -9,7 +9,7 @@
     </EXTERNAL>
     <INTERNAL>
       <ENVIRONMENT>Program</ENVIRONMENT>
-      <BUFFERING Mode="FIFO" Limit="53"/>
+      <BUFFERING Mode="FIFO" Limit="78"/>
       <ALIVE Set_Flag="3"/>
       <TIMEOUT Connect="2000"/>
       <!-- connection errors go to EKI_STATUS.Msg_No, not to acknowledgement messages on the smartHMI -->

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from codegen_paths import CELL, MODELS
+from codegen_paths import CELL, MODELS, pc_pack
 
 from actgen.cell import LimitsSpec, load_cell
 from actgen.codegen.backends.base import CodegenError, GenerateConfig
@@ -27,7 +27,6 @@ from actgen.sim.controller import VirtualController
 from actgen.wire import protocol as p
 from actgen.wire.skilltable import Box, Interval, Signature, Slot, SlotKind, check_command, load_table, value_errors
 from actgen.wire.support import Context, RobotConfig, RunError
-from actgen.wire.units import pack
 
 LANGUAGES = ["krl", "urscript", "rapid"]
 DOWN = [0.0, 1.0, 0.0, 0.0]
@@ -114,7 +113,7 @@ def test_cell_limits_reach_the_table_the_hash_and_every_language(tmp_path, shipp
         and "(rx_v[k + 2] >= 0.0) AND (rx_v[k + 2] <= 1000.0)" in krl
     )
     assert "pose_ok(0) and num_ok(6, 0.001, 0.25))" in ur and "(rx_v[k + 2] <= 1.0)" in ur
-    assert "PoseOk(1) AND NumOk(8, 0.001, 0.25));" in rapid and "rx_v{ix} >= 0.0 AND rx_v{ix} <= 1000.0" in rapid
+    assert "PoseOk(1) AND NumOk(12, 0.001, 0.25));" in rapid and "rx_v{ix} >= 0.0 AND rx_v{ix} <= 1000.0" in rapid
 
 
 def test_a_parameter_feeding_two_operations_gets_the_intersection(tmp_path):
@@ -212,7 +211,7 @@ def test_check_command_refuses_numbers_outside_their_range(table, language):
 
     def status(signature, params):
         return check_command(
-            p.command(1, signature.id, pack(signature, params, language)),
+            p.command(1, signature.id, pc_pack(signature, params, language)),
             {s.id: s for s in table.values()},
             language,
             0,
@@ -225,7 +224,7 @@ def test_check_command_refuses_numbers_outside_their_range(table, language):
     assert status(dwell, {"seconds": -0.5}) is p.Status.BAD_VALUE
     assert status(dwell, {"seconds": 0.0}) is p.Status.OK
     assert status(dwell, {"seconds": 61.0}) is p.Status.BAD_VALUE
-    errors = value_errors(lin, pack(lin, {"target": TARGET, "speed": -0.1}, language), language)
+    errors = value_errors(lin, pc_pack(lin, {"target": TARGET, "speed": -0.1}, language), language)
     assert errors == ["speed = -0.1 is outside [0.001, 0.5]"]
 
 
@@ -236,12 +235,14 @@ def test_positions_outside_the_workspace_are_refused_in_each_languages_units(tab
     edge = {"position": [1.1, -1.1, -0.02], "quaternion": DOWN}  # on the box's corner: inside
     beyond = {"position": [0.5, 0.0, -0.03], "quaternion": DOWN}
     for target, expected in ((TARGET, p.Status.OK), (edge, p.Status.OK), (beyond, p.Status.BAD_VALUE)):
-        message = p.command(1, lin.id, pack(lin, {"target": target, "speed": 0.1}, language))
+        message = p.command(1, lin.id, pc_pack(lin, {"target": target, "speed": 0.1}, language))
         assert check_command(message, signatures, language, 0) is expected, target
-    path = pack(scan, {"approach": TARGET, "depart": TARGET, "speed": 0.05, "path": [TARGET, TARGET, beyond]}, language)
+    path = pc_pack(
+        scan, {"approach": TARGET, "depart": TARGET, "speed": 0.05, "path": [TARGET, TARGET, beyond]}, language
+    )
     assert check_command(p.command(1, scan.id, path), signatures, language, 0) is p.Status.BAD_VALUE
     assert value_errors(scan, path, language) == [
-        f"path[2]: position {[round(v, 4) for v in pack(lin, {'target': beyond, 'speed': 0.1}, language)[:3]]} is "
+        f"path[2]: position {[round(v, 4) for v in pc_pack(lin, {'target': beyond, 'speed': 0.1}, language)[:3]]} is "
         "outside the workspace"
     ]
 
@@ -292,7 +293,7 @@ def test_the_virtual_controller_replies_bad_value_and_never_runs_the_case(table,
         return pending.pop(0)
 
     def send(seq: int, signature: Signature, params: dict) -> p.Message:
-        connection.sendall(p.encode(p.command(seq, signature.id, pack(signature, params, language)), encoding))
+        connection.sendall(p.encode(p.command(seq, signature.id, pc_pack(signature, params, language)), encoding))
         return receive()
 
     assert receive().type is p.MessageType.HELLO

@@ -83,16 +83,45 @@ TABLE = {5: PICK, 7: SCAN}
 DOWN = {"position": [0.4, 0.0, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
 
 
-@pytest.mark.parametrize("language,size", [("krl", 6), ("urscript", 6), ("rapid", 7)])
+def _conf(pose):  # a stand-in for the PC's arm: a configuration that depends on the pose
+    return (-1 if pose.position[1] < 0 else 0, 0, 1, 2)
+
+
+@pytest.mark.parametrize("language,size", [("krl", 6), ("urscript", 6), ("rapid", 11)])
 def test_pack_and_unpack_round_trip(language, size):
-    values = pack(PICK, {"approach": DOWN, "speed": 0.25, "fast": True}, language)
+    values = pack(PICK, {"approach": DOWN, "speed": 0.25, "fast": True}, language, _conf)
     assert len(values) == size + 2 and values[-1] == 1.0
     back = unpack(PICK.params, values, language)
     assert (
         np.allclose(back["approach"]["position"], DOWN["position"]) and back["fast"] is True and back["speed"] == 0.25
     )
-    path = pack(SCAN, {"speed": 0.1, "path": [DOWN, DOWN, DOWN]}, language)
+    path = pack(SCAN, {"speed": 0.1, "path": [DOWN, DOWN, DOWN]}, language, _conf)
     assert len(path) == 1 + 3 * size and len(unpack(SCAN.params, path, language)["path"]) == 3
+
+
+def test_rapid_poses_carry_the_configuration_the_pc_chose_for_each():
+    beside = {"position": [0.4, -0.2, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
+    values = pack(SCAN, {"speed": 0.1, "path": [DOWN, beside]}, "rapid", _conf)
+    assert values[8:12] == [0.0, 0.0, 1.0, 2.0] and values[19:23] == [-1.0, 0.0, 1.0, 2.0]
+    assert pack(SCAN, {"speed": 0.1, "path": [DOWN]}, "krl") == pack(SCAN, {"speed": 0.1, "path": [DOWN]}, "krl", _conf)
+    with pytest.raises(ValueError, match="carry the arm configuration"):
+        pack(SCAN, {"speed": 0.1, "path": [DOWN]}, "rapid")  # no arm: never a made-up configuration
+
+
+@pytest.mark.parametrize(
+    "conf, status",
+    [
+        ((0, 0, 0, 0), p.Status.OK),
+        ((-1, 3, -5, 7), p.Status.OK),
+        ((0.5, 0, 0, 0), p.Status.BAD_VALUE),  # not an integer
+        ((0, 0, 0, 8), p.Status.BAD_VALUE),  # cfx has three bits
+        ((0, 0, 0, -1), p.Status.BAD_VALUE),
+        ((0, 9, 0, 0), p.Status.BAD_VALUE),  # axis 4 beyond two turns
+    ],
+)
+def test_a_rapid_configuration_must_be_integers_in_range(conf, status):
+    message = p.command(1, 5, [400, 0, 300, 0, 1, 0, 0, *conf, 0.5, 0])
+    assert check_command(message, TABLE, "rapid", 0) is status
 
 
 @pytest.mark.parametrize(
@@ -118,8 +147,10 @@ def test_robot_side_checks_in_protocol_order(message, expected):
 
 
 def test_rapid_quaternion_must_be_unit_and_urscript_rotation_vector_at_most_pi():
-    assert check_command(p.command(1, 5, [400, 0, 300, 0, 1, 0, 0, 0.5, 0]), TABLE, "rapid", 0) is p.Status.OK
-    assert check_command(p.command(1, 5, [400, 0, 300, 0, 1.1, 0, 0, 0.5, 0]), TABLE, "rapid", 0) is p.Status.BAD_VALUE
+    conf = [0, 0, 0, 0]
+    assert check_command(p.command(1, 5, [400, 0, 300, 0, 1, 0, 0, *conf, 0.5, 0]), TABLE, "rapid", 0) is p.Status.OK
+    bad = p.command(1, 5, [400, 0, 300, 0, 1.1, 0, 0, *conf, 0.5, 0])
+    assert check_command(bad, TABLE, "rapid", 0) is p.Status.BAD_VALUE
     assert check_command(p.command(1, 5, [0.4, 0, 0.3, 3.2, 0, 0, 0.5, 0]), TABLE, "urscript", 0) is p.Status.BAD_VALUE
 
 

@@ -8,13 +8,16 @@ import socket
 import time
 from pathlib import Path
 
-from actgen.cell import IoSpec
+from actgen.cell import IoSpec, load_cell
+from actgen.codegen.generator import config_from_cell
 from actgen.languages import load_program
 from actgen.robotcode.device import RobotBridge
 from actgen.robotcode.program import ProgramRun
 from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpResult
+from actgen.wire.units import pack
 
 CORPUS = Path(__file__).resolve().parents[1] / "data" / "robotcode"
+IIWA_CELL = Path(__file__).resolve().parents[2] / "activity_models" / "cells" / "iiwa_cell.yaml"
 
 
 class RecordingCell(DeviceHandler):
@@ -126,3 +129,10 @@ def start_with_pc(source: Path, program: str, target: Path, pc: PcServer) -> tup
     run = ProgramRun(loaded, lang, RobotBridge(cell, IoSpec())).start()
     pc.accept()
     return run, cell
+
+
+def pc_pack(signature, params, language: str, cell: Path = IIWA_CELL) -> list[float]:
+    """Command values as the generated PC side packs them: with the cell's arm choosing each
+    RAPID pose's configuration (the iiwa, not a 6-axis arm, sends [0, 0, 0, 0])."""
+    arm = config_from_cell(load_cell(cell)).arm
+    return pack(signature, params, language, arm.configurator().confdata)

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
-from robotcode_helpers import PcServer, RecordingCell
+from robotcode_helpers import PcServer, RecordingCell, pc_pack
 
 from actgen.cell import IoSpec, load_cell
 from actgen.geometry import Pose
@@ -25,7 +25,6 @@ from actgen.robotcode.program import ProgramRun
 from actgen.runtime.backends.robotprogram import write_program
 from actgen.wire import protocol as p
 from actgen.wire.skilltable import load_table
-from actgen.wire.units import pack
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ROOT / "activity_models"
@@ -88,7 +87,7 @@ def test_hello_then_a_move_in_si_units_then_unknown_skill_without_motion(robot):
     assert int(hello.values[0]) == robot.hash
     move = robot.table["move_ptp"]
     target = {"position": [0.5, -0.1, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
-    reply = robot.command(1, move.id, pack(move, {"target": target, "speed": 0.5}, robot.language))
+    reply = robot.command(1, move.id, pc_pack(move, {"target": target, "speed": 0.5}, robot.language))
     assert (reply.type, reply.seq, reply.code) == (p.MessageType.REPLY, 1, p.Status.OK)
     [motion] = robot.cell.motions()
     assert motion.op == "move_ptp"
@@ -122,15 +121,15 @@ def test_out_of_range_numbers_and_poses_get_bad_value_and_no_motion(robot):
         (scan, {"approach": target, "depart": target, "speed": 0.05, "path": [target, below_table]}),
     ]
     for seq, (signature, params) in enumerate(refused, start=1):
-        reply = robot.command(seq, signature.id, pack(signature, params, robot.language))
+        reply = robot.command(seq, signature.id, pc_pack(signature, params, robot.language))
         assert (reply.seq, reply.code, reply.values) == (seq, p.Status.BAD_VALUE, ()), (signature.name, params)
     assert robot.cell.ops == []
     seq = len(refused) + 1
     assert (
-        robot.command(seq, move.id, pack(move, {"target": target, "speed": speed.hi}, robot.language)).code
+        robot.command(seq, move.id, pc_pack(move, {"target": target, "speed": speed.hi}, robot.language)).code
         == p.Status.OK
     )
-    assert robot.command(seq + 1, dwell.id, pack(dwell, {"seconds": 0.0}, robot.language)).code == p.Status.OK
+    assert robot.command(seq + 1, dwell.id, pc_pack(dwell, {"seconds": 0.0}, robot.language)).code == p.Status.OK
     assert [(r.op, r.args["speed"]) for r in robot.cell.motions()] == [("move_lin", pytest.approx(speed.hi))]
 
 
@@ -138,7 +137,7 @@ def test_pick_through_the_program_reports_the_vacuum_switch(robot):
     robot.receive()
     pick = robot.table["pick"]
     pose = {"position": [0.5, 0.0, 0.1], "quaternion": [0.0, 1.0, 0.0, 0.0]}
-    values = pack(pick, {"approach": pose, "grip": pose, "depart": pose}, robot.language)
+    values = pc_pack(pick, {"approach": pose, "grip": pose, "depart": pose}, robot.language)
     reply = robot.command(1, pick.id, values)
     assert reply.code == p.Status.OK and reply.values == (1.0,)
     assert [r.op for r in robot.cell.ops if r.op != "wait_input"][:4] == [
@@ -202,7 +201,7 @@ def test_a_command_cut_off_by_the_pc_disconnecting_never_runs(robot):
     move = robot.table["move_ptp"]
     target = {"position": [0.5, 0.0, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
     whole = p.encode(
-        p.command(1, move.id, pack(move, {"target": target, "speed": 0.5}, robot.language)), robot.encoding
+        p.command(1, move.id, pc_pack(move, {"target": target, "speed": 0.5}, robot.language)), robot.encoding
     )
     header = p.encode(p.Message(p.MessageType.COMMAND, 1, move.id, ()), robot.encoding)
     first = whole[: len(header) + 10]  # the header announcing 7 values and a piece of the first data frame
@@ -220,7 +219,7 @@ def test_an_unreachable_target_stops_the_program_and_closes_the_connection(robot
     move = robot.table["move_lin"]
     target = {"position": [0.5, 0.0, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
     robot.pc.send(
-        p.encode(p.command(1, move.id, pack(move, {"target": target, "speed": 0.1}, robot.language)), robot.encoding)
+        p.encode(p.command(1, move.id, pc_pack(move, {"target": target, "speed": 0.1}, robot.language)), robot.encoding)
     )
     with pytest.raises(ConnectionError):
         robot.receive(timeout=15.0)  # no reply: the controller stopped with an error and its socket closed
@@ -326,7 +325,7 @@ def test_a_nan_coordinate_is_refused_and_never_moves(robot):
     """NaN compares false with everything: every check is written so that NaN fails it."""
     robot.receive()
     move = robot.table["move_lin"]
-    values = pack(
+    values = pc_pack(
         move,
         {"target": {"position": [0.4321, 0.0, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}, "speed": 0.1},
         robot.language,
@@ -374,7 +373,8 @@ def test_the_program_moves_only_under_the_cells_tool(language, tool, library, tm
         target = {"position": [0.5, 0.0, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
         pc.send(
             p.encode(
-                p.command(1, move.id, pack(move, {"target": target, "speed": 0.1}, language)), p.ENCODING_OF[language]
+                p.command(1, move.id, pc_pack(move, {"target": target, "speed": 0.1}, language)),
+                p.ENCODING_OF[language],
             )
         )
         if tool == "cell's":
@@ -400,12 +400,12 @@ def test_the_payload_is_the_tool_until_a_pick_and_tool_plus_part_until_the_relea
     pick, place = robot.table["pick"], robot.table["place"]
     pose = {"position": [0.5, 0.0, 0.1], "quaternion": [0.0, 1.0, 0.0, 0.0]}
     assert (
-        robot.command(1, pick.id, pack(pick, {"approach": pose, "grip": pose, "depart": pose}, robot.language)).code
+        robot.command(1, pick.id, pc_pack(pick, {"approach": pose, "grip": pose, "depart": pose}, robot.language)).code
         == p.Status.OK
     )
     picked = len(robot.run.bridge.motions)
     values = {s.name: (pose if s.kind.value == "pose" else 0.1) for s in place.params}
-    assert robot.command(2, place.id, pack(place, values, robot.language)).code == p.Status.OK
+    assert robot.command(2, place.id, pc_pack(place, values, robot.language)).code == p.Status.OK
     log = robot.run.bridge.payload_log
     masses = [mass for _, mass in log]
     assert masses[0] == pytest.approx(tool, abs=1e-3)  # before the first motion: the tool alone
@@ -438,7 +438,7 @@ def test_follow_path_blends_every_pose_but_the_last_which_is_a_stop_point(robot)
     follow = robot.table["follow_path"]
     down = [0.0, 1.0, 0.0, 0.0]
     path = [{"position": [0.5, y, 0.2], "quaternion": down} for y in (-0.1, 0.0, 0.1, 0.2)]
-    reply = robot.command(1, follow.id, pack(follow, {"path": path, "speed": 0.1}, robot.language))
+    reply = robot.command(1, follow.id, pc_pack(follow, {"path": path, "speed": 0.1}, robot.language))
     assert reply.code == p.Status.OK
     motions = robot.run.bridge.motions
     assert [round(m.target.position[1], 6) for m in motions] == [-0.1, 0.0, 0.1, 0.2]
@@ -475,7 +475,7 @@ def test_move_ptp_speed_is_a_fraction_of_the_cells_maximum_joint_speed(language,
         table = {s.name: s for s in load_table(json.loads((program.parent.parent / "skill_table.json").read_text()))}
         move = table["move_ptp"]
         target = {"position": [0.5, -0.1, 0.3], "quaternion": [0.0, 1.0, 0.0, 0.0]}
-        assert robot.command(1, move.id, pack(move, {"target": target, "speed": 0.4}, language)).code == p.Status.OK
+        assert robot.command(1, move.id, pc_pack(move, {"target": target, "speed": 0.4}, language)).code == p.Status.OK
         [motion] = cell.motions()
         assert motion.args["speed"] == pytest.approx(0.4, abs=1e-6)
     finally:

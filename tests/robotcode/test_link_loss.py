@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
-from robotcode_helpers import PcServer, RecordingCell
+from robotcode_helpers import PcServer, RecordingCell, pc_pack
 
 from actgen.cell import IoSpec
 from actgen.languages import load_program
@@ -20,7 +20,6 @@ from actgen.robotcode.program import ProgramRun
 from actgen.runtime.backends.robotprogram import write_program
 from actgen.wire import protocol as p
 from actgen.wire.skilltable import load_table
-from actgen.wire.units import pack
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ROOT / "activity_models"
@@ -76,7 +75,7 @@ def test_a_pc_drop_mid_skill_stops_the_motion_and_the_robot_reconnects(library, 
         pose = {"position": [0.5, 0.0, 0.1], "quaternion": [0.0, 1.0, 0.0, 0.0]}
         pc.send(
             p.encode(
-                p.command(1, pick.id, pack(pick, {"approach": pose, "grip": pose, "depart": pose}, language)),
+                p.command(1, pick.id, pc_pack(pick, {"approach": pose, "grip": pose, "depart": pose}, language)),
                 p.ENCODING_OF[language],
             )
         )

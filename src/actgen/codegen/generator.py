@@ -115,11 +115,17 @@ def preflight(
 
 def deployment_facts(config: GenerateConfig) -> dict[str, Any]:
     """The cell facts compiled into a robot program, which the library hash covers: a program
-    for another robot, tool, payload or I/O map is refused at HELLO (host and port are not
+    for another robot (model, flange, work posture), tool, payload or I/O map is refused at HELLO (host and port are not
     among them: they only decide where the robot connects)."""
     return {
         "cell": config.cell,
-        "robot": {"model": config.robot_model, "max_joint_speed": config.max_joint_speed},
+        # the flange and work posture decide each target's configuration (KRL Status, RAPID confdata)
+        "robot": {
+            "model": config.robot_model,
+            "flange": config.robot_flange,
+            "home": list(config.home_joints),
+            "max_joint_speed": config.max_joint_speed,
+        },
         "tool": {"tcp": [list(config.tcp.position), list(config.tcp.quaternion)], "mass": config.tool_mass},
         "payload": {"mass": config.part_mass, "height": config.part_height},
         "io": {"outputs": dict(sorted(config.io_outputs.items())), "inputs": dict(sorted(config.io_inputs.items()))},

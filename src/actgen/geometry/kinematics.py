@@ -166,8 +166,10 @@ def solve(
         pose = frames[-1]
         error = np.concatenate([target[:3, 3] - pose[:3, 3], _rotation_error(target[:3, :3], pose[:3, :3])])
         if np.linalg.norm(error) < tolerance:
-            if limits is not None and any(not lo - 1e-9 <= a <= hi + 1e-9 for a, (lo, hi) in zip(q, limits)):
-                return None
+            if limits is not None:
+                q = _wrapped(q, limits)
+                if any(not lo - 1e-9 <= a <= hi + 1e-9 for a, (lo, hi) in zip(q, limits)):
+                    return None
             return q
         jacobian = np.zeros((6, len(q)))
         for i, frame in enumerate(frames[:-1]):
@@ -224,7 +226,24 @@ def _seeds(
         seed[0] += sense * math.remainder(turn, 2 * math.pi) + extra
         if limits[0][0] <= seed[0] <= limits[0][1]:
             seeds.append(seed)
-    return [*seeds, base]
+    # a work posture near the stretched arm (ABB's calibration posture) is a poor start for a low
+    # target: the same seeds with the elbow bent either way, for when those do not converge
+    bent = [seed + [0.0, sign * ELBOW_BEND, sign * ELBOW_BEND, 0.0, 0.0, 0.0] for sign in (1, -1) for seed in seeds]
+    return [*seeds, base, *(b for b in bent if all(lo <= a <= hi for a, (lo, hi) in zip(b, limits)))]
+
+
+ELBOW_BEND = 0.6  # rad added to axes 2 and 3 in the fallback seeds
+
+
+def _wrapped(q: np.ndarray, limits: Sequence[tuple[float, float]]) -> np.ndarray:
+    """``q`` with each angle moved by whole turns into its limits where that is possible (the
+    solver may end a turn away from the same posture)."""
+    out = q.copy()
+    for i, (lo, hi) in enumerate(limits):
+        if not lo - 1e-9 <= out[i] <= hi + 1e-9:
+            turned = out[i] - 2 * math.pi * math.floor((out[i] - lo) / (2 * math.pi))
+            out[i] = turned if turned <= hi + 1e-9 else out[i]
+    return out
 
 
 def _wrist_twin(q: np.ndarray, limits: Sequence[tuple[float, float]]) -> np.ndarray | None:

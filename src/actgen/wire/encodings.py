@@ -2,8 +2,9 @@
 
 A robot language's description names the encoding its programs read (``wire_encoding``); the
 shipped three are KRL frames (mm, A/B/C degrees), URScript poses (m, rotation vector) and RAPID
-poses (mm, unit quaternion w first). A plug-in language reuses one of them or registers its own
-with ``register``. The conversions themselves are ``actgen.geometry.Pose``'s.
+poses (mm, unit quaternion w first, then the arm configuration ``cf1, cf4, cf6, cfx``, which the
+PC computes per target: ``actgen.geometry.configuration``). A plug-in language reuses one of them
+or registers its own with ``register``. The conversions themselves are ``actgen.geometry.Pose``'s.
 """
 
 from __future__ import annotations
@@ -23,8 +24,31 @@ QUAT_TOL = 1e-3
 
 
 @dataclass(frozen=True)
+class Configuration:
+    """Integers after a pose's own numbers that name the arm configuration the robot must take
+    (RAPID's ``confdata``); ``ranges`` are what any robot side accepts (the generated program
+    narrows the quadrants to its arm's joint limits)."""
+
+    name: str
+    fields: tuple[str, ...]
+    ranges: tuple[tuple[int, int], ...]
+
+    def errors(self, name: str, values: Sequence[float]) -> list[str]:
+        out = []
+        for field, value, (lo, hi) in zip(self.fields, values, self.ranges):
+            if not (lo <= value <= hi and float(value).is_integer()):  # NaN fails the range test
+                out.append(f"{name}: {field} = {value:g} is not an integer in [{lo}, {hi}]")
+        return out
+
+
+# cf1, cf4, cf6: the quadrant floor(angle / 90 deg) of an axis within +-720 deg; cfx: three bits
+ABB_CONFDATA = Configuration("abb_confdata", ("cf1", "cf4", "cf6", "cfx"), ((-8, 7), (-8, 7), (-8, 7), (0, 7)))
+
+
+@dataclass(frozen=True)
 class PoseEncoding:
-    """One pose as ``size`` numbers: positions times ``position_scale`` per metre, then the rotation."""
+    """One pose as ``size`` numbers: positions times ``position_scale`` per metre, then the rotation,
+    then (``configuration``) the arm configuration the PC chose for it."""
 
     name: str
     size: int
@@ -32,6 +56,12 @@ class PoseEncoding:
     encode: Callable[[Pose], Sequence[float]]
     decode: Callable[[Sequence[float]], Pose]
     rotation_ok: Callable[[Sequence[float]], bool]  # the rotation part is in range (NaN fails)
+    configuration: Configuration | None = None
+
+    @property
+    def pose_size(self) -> int:
+        """The numbers of the pose itself (``size`` without the configuration)."""
+        return self.size - (len(self.configuration.fields) if self.configuration else 0)
 
     def to_values(self, pose: Any) -> Vector:
         try:
@@ -41,7 +71,7 @@ class PoseEncoding:
         return [0.0 if abs(v) < 1e-12 else float(v) for v in values]
 
     def from_values(self, values: Sequence[float]) -> dict:
-        return self.decode(list(values)).to_json()
+        return self.decode(list(values)[: self.pose_size]).to_json()
 
 
 def _krl_rotation(values: Sequence[float]) -> bool:
@@ -65,7 +95,7 @@ def _rapid_encode(pose: Pose) -> list[float]:
 KRL_FRAME = PoseEncoding("krl", 6, 1000.0, lambda p: list(p.to_krl()), Pose.from_krl, _krl_rotation)
 UR_POSE = PoseEncoding("urscript", 6, 1.0, lambda p: list(p.to_urscript()), Pose.from_urscript, _rotvec_rotation)
 RAPID_POSE = PoseEncoding(
-    "rapid", 7, 1000.0, _rapid_encode, lambda v: Pose.from_rapid([v[:3], v[3:7]]), _quaternion_rotation
+    "rapid", 11, 1000.0, _rapid_encode, lambda v: Pose.from_rapid([v[:3], v[3:7]]), _quaternion_rotation, ABB_CONFDATA
 )
 
 ENCODINGS: dict[str, PoseEncoding] = {e.name: e for e in (KRL_FRAME, UR_POSE, RAPID_POSE)}

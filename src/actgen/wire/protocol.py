@@ -22,9 +22,10 @@ from lxml import etree
 from actgen.errors import ActgenError
 from actgen.linktoken import NO_TOKEN
 
-PROTOCOL_VERSION = 1
+# 2: RAPID poses carry the arm configuration (11 numbers, was 7); 384 values: 32 such poses fit
+PROTOCOL_VERSION = 2
 VALUES_PER_FRAME = 5
-MAX_VALUES = 256
+MAX_VALUES = 384
 MAX_SEQ = 16_777_215  # 2**24 - 1: exact in a 32-bit REAL/num
 VALUE_LIMIT = 1_000_000.0  # |v| on the wire; keeps a data frame within RAPID's 80 characters
 MAX_PATH_POSES = 32

@@ -267,4 +267,6 @@ def _pose_errors(name: str, slot: Slot, values: Sequence[float], language: str) 
     errors = [] if wire.rotation_ok(values) else [f"{name}: orientation out of range for {language}"]
     if slot.workspace is not None and not slot.workspace.contains(values[:3], wire.position_scale):
         errors.append(f"{name}: position {[round(v, 4) for v in values[:3]]} is outside the workspace")
+    if wire.configuration is not None:
+        errors.extend(wire.configuration.errors(name, values[wire.pose_size :]))
     return errors

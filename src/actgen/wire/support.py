@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from actgen import errors
+from actgen.geometry.configuration import ArmSpec
 from actgen.geometry.frames import FRAME_OPS
 from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, robot_token, token_groups
 from actgen.loaders.limited import read_limited_text
@@ -53,6 +54,7 @@ class RobotConfig:
     port: int
     language: str
     token: str | None = None  # the cell's pre-shared token; ACTGEN_ROBOT_TOKEN overrides it
+    arm: ArmSpec | None = None  # the cell's arm: the configuration sent with each RAPID pose
 
 
 @dataclass(frozen=True)
@@ -248,8 +250,11 @@ class Context:
                 f"{signature.name}: path {path.name!r} has {len(params[path.name])} poses; "
                 f"1 to {p.MAX_PATH_POSES} can be sent"
             )
+        arm = getattr(self.robot_link.config, "arm", None)  # links built by hand may have no arm
         try:
-            values = pack(signature, params, language)
+            values = pack(signature, params, language, arm.configurator().confdata if arm else None)
+        except errors.InputError as exc:  # a target the arm cannot reach (or no arm model): never sent
+            raise RunError(f"{signature.name}: not sent, {exc}") from None
         except (ValueError, TypeError, KeyError) as exc:
             raise RunError(f"{signature.name}: cannot encode parameters for {language}: {exc}") from None
         if language == "krl":
@@ -432,7 +437,7 @@ def main(
         recipe = load_recipe(args.recipe)
         if args.devices:
             devices = load_devices(args.devices)
-        link = RobotLink(RobotConfig(args.host, args.port, args.language), table, library_hash).listen()
+        link = RobotLink(RobotConfig(args.host, args.port, args.language, arm=robot.arm), table, library_hash).listen()
         print(json.dumps({"listening": [args.host, link.port]}), flush=True)
         try:
             link.accept(args.accept_timeout)

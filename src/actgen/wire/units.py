@@ -2,18 +2,20 @@
 
 Runtime poses are ``{"position": [x, y, z], "quaternion": [w, x, y, z]}`` in metres. On the wire
 and in literals: KRL mm + A, B, C degrees (R = Rz(A) Ry(B) Rx(C)); URScript m + rotation vector
-(rad); RAPID mm + unit quaternion q1..q4, w first. The conversions themselves are
+(rad); RAPID mm + unit quaternion q1..q4, w first, then cf1, cf4, cf6, cfx (the configuration
+the PC chose for the pose, ``actgen.geometry.configuration``). The conversions themselves are
 ``actgen.geometry.Pose``'s; this module flattens them into protocol values.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-from actgen.wire.encodings import KRL_FRAME, RAPID_POSE, UR_POSE, encoding
+from actgen.geometry import GeometryError, Pose
+from actgen.wire.encodings import KRL_FRAME, RAPID_POSE, UR_POSE, PoseEncoding, encoding
 from actgen.wire.skilltable import Signature, SlotKind
 
 to_krl, from_krl = KRL_FRAME.to_values, KRL_FRAME.from_values
@@ -53,21 +55,43 @@ _SCALAR: dict[SlotKind, Any] = {
 }
 
 
-def pack(signature: Signature, params: Mapping[str, Any], language: str) -> list[float]:
-    """PC side: the command values for ``params`` (SI poses) in the robot language's units."""
+Configure = Callable[[Pose], Sequence[int]]  # a TCP pose -> the configuration the robot must take
+
+
+def pack(
+    signature: Signature, params: Mapping[str, Any], language: str, configure: Configure | None = None
+) -> list[float]:
+    """PC side: the command values for ``params`` (SI poses) in the robot language's units.
+    ``configure`` gives each pose's arm configuration where the encoding carries one (RAPID);
+    it raises ``GeometryError`` (``Unreachable``) for a pose the arm cannot take."""
     values: list[float] = []
-    to_values = encoding(language).to_values
+    wire = encoding(language)
     for slot in signature.params:
         if slot.name not in params:
             raise ValueError(f"{signature.name}: parameter {slot.name!r} has no value")
         value = params[slot.name]
         if slot.kind is SlotKind.POSE:
-            values.extend(to_values(value))
+            values.extend(_pose_values(wire, value, configure, slot.name))
         elif slot.kind is SlotKind.POSE_LIST:
-            for pose in value:
-                values.extend(to_values(pose))
+            for k, pose in enumerate(value):
+                values.extend(_pose_values(wire, pose, configure, f"{slot.name}[{k}]"))
         else:
             values.append(_SCALAR[slot.kind](value))
+    return values
+
+
+def _pose_values(wire: PoseEncoding, value: Any, configure: Configure | None, name: str) -> list[float]:
+    values = wire.to_values(value)
+    if wire.configuration is not None:
+        if configure is None:
+            raise ValueError(
+                f"{wire.name} poses carry the arm configuration ({', '.join(wire.configuration.fields)}) and this "
+                "PC side has no arm to compute it (generate the task controller with --cell)"
+            )
+        try:
+            values.extend(float(v) for v in configure(Pose.coerce(value)))
+        except GeometryError as exc:
+            raise type(exc)(f"{name}: {exc}") from None
     return values
 
 
@@ -76,7 +100,7 @@ def unpack(slots: Sequence, values: Sequence[float], language: str) -> dict[str,
     result: dict[str, Any] = {}
     offset = 0
     wire = encoding(language)
-    size, from_values = wire.size, wire.from_values
+    size, from_values = wire.size, wire.from_values  # a pose's configuration numbers are not part of it
     for slot in slots:
         if slot.kind is SlotKind.POSE:
             result[slot.name] = from_values(values[offset : offset + size])

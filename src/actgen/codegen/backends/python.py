@@ -37,7 +37,8 @@ DIALECT = Spelling(
     name="Python",
     max_ident=255,
     case_insensitive=False,
-    reserved=frozenset(keyword.kwlist) | {"support", "sys", "main", "ACTIVITIES", "SKILL_TABLE"},
+    reserved=frozenset(keyword.kwlist)
+    | {"support", "sys", "main", "ACTIVITIES", "SKILL_TABLE", "ARM", "ROBOT", "LIBRARY_HASH"},
     comment="#",
     operators=PY_OPERATORS,
     true="True",

@@ -2,6 +2,9 @@
 
 Digital I/O is reached through signal variables ``do_<name>`` / ``di_<name>`` bound with
 ``AliasIO`` to the controller's ``DO_<n>`` / ``DI_<n>`` (numbers from the cell's io table).
+Every robtarget carries the configuration of its pose (``robconf``): the PC's for wire poses,
+the generator's for literals, both from ``actgen.geometry.configuration``; on a 6-axis arm
+``MoveJ`` runs under ``ConfJ \\On`` (docs/codegen.md, "Robot configuration").
 """
 
 from __future__ import annotations
@@ -13,12 +16,19 @@ from typing import Any
 from actgen.codegen import ir
 from actgen.codegen.backends.base import codegen_error, number
 from actgen.codegen.backends.robot import CaseView, RobotBackend
+from actgen.errors import InputError
+from actgen.geometry import Pose
+from actgen.wire.encodings import ABB_CONFDATA
 from actgen.wire.skilltable import SlotKind
 from actgen.wire.units import to_rapid
 
 LINK_PROBE_S = 0.01  # LinkCheck's read timeout after each motion: silence means the PC is there
 FRAME_TOLERANCE_MM, FRAME_TOLERANCE_DEG = 0.1, 0.01  # controller tool/wobj vs the cell: rounding only
 MIN_MASS_KG = 0.001  # RAPID refuses a tool load of 0 kg (load0 holds 0.001 kg)
+# a wire pose's numbers, in order, as robtarget fields (ParPose)
+RAPID_POSE_FIELDS = ("trans.x", "trans.y", "trans.z", "rot.q1", "rot.q2", "rot.q3", "rot.q4") + tuple(
+    f"robconf.{f}" for f in ABB_CONFDATA.fields
+)
 
 
 class RapidBackend(RobotBackend):
@@ -40,7 +50,34 @@ class RapidBackend(RobotBackend):
         x, y, z, *q = to_rapid(value)
         trans = ", ".join(number(v, 4) for v in (x, y, z))
         rot = ", ".join(number(v, 8) for v in q)
-        return f"[[{trans}], [{rot}], [0, 0, 0, 0], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]]"
+        configurator = self.configurator()
+        try:
+            conf = configurator.confdata(Pose.coerce(value)) if configurator else (0, 0, 0, 0)
+        except InputError as exc:  # the robot would stop on it: a model error, found before deployment
+            raise codegen_error(f"pose literal {[float(v) for v in (x, y, z)]} mm: {exc}") from None
+        return f"[[{trans}], [{rot}], [{', '.join(map(str, conf))}], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]]"
+
+    def configurator(self) -> Any:
+        """The cell's arm (None without a cell): the configuration of literal targets and the
+        quadrants the program accepts; a cell whose URDF cannot be read is an error here."""
+        if not hasattr(self, "_configurator"):
+            arm = self.config.arm
+            try:
+                self._configurator = arm.configurator() if arm is not None else None
+            except InputError as exc:
+                raise codegen_error(
+                    f"RAPID targets carry the arm configuration, from the cell's robot: {exc}"
+                ) from None
+        return self._configurator
+
+    def conf_ranges(self) -> list[tuple[int, int]]:
+        """What ``PoseOk`` accepts as cf1, cf4, cf6, cfx: the quadrants the arm's axes 1, 4 and 6
+        can take (their joint limits), cfx 0..7; the wire's general ranges without a 6-axis arm."""
+        configurator = self.configurator()
+        quadrants = configurator.quadrant_ranges() if configurator is not None else None
+        if quadrants is None:
+            return list(ABB_CONFDATA.ranges)
+        return [*quadrants, ABB_CONFDATA.ranges[3]]
 
     def tool_literal(self) -> str:
         """A ``tooldata`` held by the robot: the cell's TCP and the tool's own load (``tool.mass``)."""
@@ -86,6 +123,10 @@ class RapidBackend(RobotBackend):
             self.io_in(ir.Lit(io))
         context["signals"] = sorted(self.signals.items())
         context["link_probe_s"] = LINK_PROBE_S
+        configurator = self.configurator()
+        context["conf_on"] = configurator is not None and configurator.checked
+        context["conf_ranges"] = self.conf_ranges()
+        context["pose_fields"] = RAPID_POSE_FIELDS
         context["tool_name"] = self.frame_name(self.config.tool_name, "tool_name") or "tActgen"
         context["wobj_name"] = self.frame_name(self.config.wobj_name, "wobj_name") or "wobj0"
         tcp = self.config.tcp

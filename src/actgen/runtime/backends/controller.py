@@ -150,7 +150,9 @@ class PcSide(Backend):
 
     def _listen(self, host: str, port: int, language: str, token: str | None) -> support.RobotLink:
         self.link = support.RobotLink(
-            support.RobotConfig(host, port, language, token), self.module.SKILL_TABLE, self.module.LIBRARY_HASH
+            support.RobotConfig(host, port, language, token, arm=self.module.ROBOT.arm),
+            self.module.SKILL_TABLE,
+            self.module.LIBRARY_HASH,
         ).listen()
         self._stack.callback(self.link.close)
         return self.link

@@ -90,6 +90,8 @@ def _serve(args: argparse.Namespace) -> int:
         "language": args.language,
         "ended": ended,
         "motions": len(bridge.motions),
+        # PTP targets the controller checked against their programmed configuration (KRL Status, RAPID ConfJ \On)
+        "configurations_checked": len(getattr(run.runtime, "solutions", [])),
         "messages": list(getattr(run.runtime, "messages", []))[-20:],
     }
     print(json.dumps({"robot_connections": [session]}), flush=True)

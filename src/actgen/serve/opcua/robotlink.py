@@ -90,7 +90,7 @@ class RobotCell(CellBase):
         """A fresh robot link on the same address, accepting in the background."""
         host, port = self.address
         link = support.RobotLink(
-            support.RobotConfig(host, port, self.module.ROBOT.language),
+            support.RobotConfig(host, port, self.module.ROBOT.language, arm=self.module.ROBOT.arm),
             self.module.SKILL_TABLE,
             self.module.LIBRARY_HASH,
         )
