@@ -14,9 +14,11 @@ import pytest
 from robotcode_helpers import PcServer, RecordingCell
 
 from actgen.cell import IoSpec, load_cell
+from actgen.codegen.generator import config_from_cell
 from actgen.geometry import Pose
 from actgen.geometry.kinematics import abb_confdata, arm_of, kuka_status, kuka_turn, pose_matrix, stretched_angle
 from actgen.languages import load_program
+from actgen.languages.krl.backend import work_status
 from actgen.library import Library
 from actgen.robotcode.device import RobotBridge
 from actgen.robotcode.program import ProgramRun
@@ -227,3 +229,51 @@ def test_rapid_confj_on_refuses_a_configuration_the_arm_cannot_take(tmp_path, co
     else:
         assert run.error is not None and run.error.code == "config" and str(robconf) in str(run.error), run.error
         assert cell.motions() == []
+
+
+def _poses(value):
+    """(pose, in the part's frame?) of a recipe parameter: literal poses, ``local`` ones of ``output_of``."""
+    if isinstance(value, list):
+        for inner in value:
+            yield from _poses(inner)
+    elif isinstance(value, dict) and "output_of" in value:
+        yield from ((pose, True) for pose, _ in _poses(value["local"]))
+    elif isinstance(value, dict):
+        yield Pose.coerce(value), False
+
+
+RECIPES = ("assembly.json", "assembly_tasks.json", "scan_tracked.json")
+
+
+def test_the_work_status_is_the_status_of_every_shipped_target_on_the_kr6():
+    """KRL programs one Status, the work posture's, for every PTP (RAPID gets its configuration per
+    target). That is right when the posture the arm takes for each target (the solution nearest the
+    work posture, which the PC would send per target) has that Status: checked for every robot pose
+    of the shipped recipes, those in a localised part's frame at every part's start jittered to the
+    extremes. Turn does change across them (A1 and A6 change sign), so it stays unprogrammed."""
+    configurator = config_from_cell(KR6).arm.configurator()
+    chain = configurator.arm.chain
+    world, local = [], []
+    for name in RECIPES:
+        for skill in json.loads((MODELS / "recipes" / name).read_text())["skills"]:
+            for key, value in skill["parameters"].items():
+                in_part = skill["type"].endswith("_localized") and key != "wait_pose"
+                for pose, relative in _poses(value) if key != "features" else ():
+                    (local if relative or in_part else world).append(pose)
+    jitter, turn_deg = KR6.sim.start_jitter_m, KR6.sim.start_jitter_deg
+    poses = list(world)
+    for part in (movable for movable in KR6.parts if not movable.fixed):
+        x, y, z = part.start.position
+        for dx, dy, angle in ((-jitter, -jitter, -turn_deg), (jitter, jitter, turn_deg), (jitter, -jitter, 0.0)):
+            frame = Pose((x + dx, y + dy, z), Pose.from_euler_deg([0.0, 0.0, angle]).quaternion)
+            poses.extend(frame * pose for pose in local)
+    assert len(world) > 10 and len(local) > 10
+    flange_of_tcp = np.linalg.inv(pose_matrix(KR6.tool.tcp.position, KR6.tool.tcp.quaternion))
+    for pose in poses:  # the programmed Status is reachable: the interpreter (and KSS) take that posture
+        found = configurator.arm.solutions(pose_matrix(pose.position, pose.quaternion) @ flange_of_tcp)
+        assert work_status(config_from_cell(KR6)) in {kuka_status(chain, q) for q in found}, pose
+    nearest = [configurator.posture(pose) for pose in poses]
+    # and it is the posture nearest the work posture, except where the wrist is within a few degrees
+    # of its singularity (A5 near 0: low picks close to the base), where both wrist sides are as near
+    assert all(kuka_status(chain, q) == 2 or abs(math.degrees(q[4])) < 5.0 for q in nearest)
+    assert len({kuka_turn(q) for q in nearest}) > 1

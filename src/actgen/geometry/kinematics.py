@@ -19,6 +19,7 @@ bit i is 1 when axis i+1 is negative. ABB ``cfx`` (RAPID reference, confdata, se
 from __future__ import annotations
 
 import importlib.util
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -184,16 +185,14 @@ def solve(
 def solutions(
     chain: Chain, target: np.ndarray, home: Sequence[float], limits: Sequence[tuple[float, float]]
 ) -> list[np.ndarray]:
-    """The distinct postures reaching ``target``: the one nearest ``home`` (solved from it), the
-    solution with the elbow mirrored about the stretched arm (solved from the mirrored seed), and
-    the wrist-flipped twin of each (A4 and A6 half a turn, A5 mirrored: exact for a spherical
-    wrist, checked by forward kinematics); only those inside the joint limits."""
+    """The distinct postures reaching ``target``: the one nearest ``home`` (solved from it; from
+    the fallback seeds when that fails, preferring a solution whose shoulder is on the same side
+    as home's over one reaching back overhead), the solution with the elbow mirrored about the
+    stretched arm (solved from the mirrored seed), the wrist-flipped twin of each (A4 and A6 half
+    a turn, A5 mirrored: exact for a spherical wrist, checked by forward kinematics), then each
+    of those with axes a whole turn away where the limits allow; only those inside the limits."""
     phi = stretched_angle(chain)
-    first = None
-    for seed in _seeds(chain, target, home, limits):
-        first = solve(chain, target, seed, limits, iterations=300)
-        if first is not None:
-            break
+    first = _first(chain, target, home, limits)
     if first is None:
         return []
     mirrored = first.copy()
@@ -208,7 +207,37 @@ def solutions(
                 continue
             if np.allclose(chain.flange_pose(candidate), target, atol=1e-5):
                 found.append(candidate)
-    return found
+    return found + [turned for q in list(found) for turned in _turns(q, limits)]
+
+
+def _first(
+    chain: Chain, target: np.ndarray, home: Sequence[float], limits: Sequence[tuple[float, float]]
+) -> np.ndarray | None:
+    """The first solution from the seeds whose shoulder (wrist root in front of or behind axis 1)
+    is home's; the first solution at all when none is."""
+    side, fallback = _behind_axis1(chain, home), None
+    for seed in _seeds(chain, target, home, limits):
+        q = solve(chain, target, seed, limits, iterations=300)
+        if q is not None and _behind_axis1(chain, q) == side:
+            return q
+        fallback = q if fallback is None else fallback
+    return fallback
+
+
+def _behind_axis1(chain: Chain, q: Sequence[float]) -> bool:
+    frames = chain.frames(q)
+    return bool((np.linalg.inv(frames[0]) @ np.append(frames[4][:3, 3], 1.0))[0] < 0)
+
+
+def _turns(q: np.ndarray, limits: Sequence[tuple[float, float]]) -> list[np.ndarray]:
+    """``q`` with one or more axes a whole turn away, where the limits allow (A6 of +-350 degrees
+    reaches a pose at +10 and at -350 degrees: two postures, two ABB quadrants, two KUKA Turns)."""
+    options = [
+        [a + k * 2 * math.pi for k in (0, -1, 1) if lo - 1e-9 <= a + k * 2 * math.pi <= hi + 1e-9]
+        for a, (lo, hi) in zip(q, limits)
+    ]
+    variants = [np.array(c) for c in itertools.product(*options)]
+    return [v for v in variants if not np.allclose(v, q)]
 
 
 def _seeds(
@@ -226,13 +255,66 @@ def _seeds(
         seed[0] += sense * math.remainder(turn, 2 * math.pi) + extra
         if limits[0][0] <= seed[0] <= limits[0][1]:
             seeds.append(seed)
-    # a work posture near the stretched arm (ABB's calibration posture) is a poor start for a low
-    # target: the same seeds with the elbow bent either way, for when those do not converge
-    bent = [seed + [0.0, sign * ELBOW_BEND, sign * ELBOW_BEND, 0.0, 0.0, 0.0] for sign in (1, -1) for seed in seeds]
-    return [*seeds, base, *(b for b in bent if all(lo <= a <= hi for a, (lo, hi) in zip(b, limits)))]
+    # a work posture near the stretched arm (ABB's calibration posture) or a target low beside the
+    # base is a poor start: the same seeds with axes 2 and 3 moved, for when those do not converge
+    bent = [seed + [0.0, d2, d3, 0.0, 0.0, 0.0] for d2, d3 in ELBOW_STEPS for seed in seeds]
+    decoupled = [q for q in (_decoupled(chain, target, seed) for seed in seeds[:1]) if q is not None]
+    return [*seeds, base, *decoupled, *(b for b in bent if all(lo <= a <= hi for a, (lo, hi) in zip(b, limits)))]
 
 
-ELBOW_BEND = 0.6  # rad added to axes 2 and 3 in the fallback seeds
+def _decoupled(chain: Chain, target: np.ndarray, seed: np.ndarray) -> np.ndarray | None:
+    """A start at a solution when the wrist is near its singularity (axis 5 near 0, where the full
+    solver crawls): axes 1-3 put the wrist point (where axes 4, 5, 6 meet) in place, a small
+    well-conditioned problem, then axes 4-6 are the wrist rotation's Euler angles (``_wrist``)."""
+    q = np.array(seed, dtype=float)
+    frames = chain.frames(q)
+    want = (target @ np.linalg.inv(frames[-1]) @ np.append(frames[4][:3, 3], 1.0))[:3]
+    for _ in range(100):
+        frames = chain.frames(q)
+        point = frames[4][:3, 3]
+        error = want - point
+        if np.linalg.norm(error) < 1e-7:
+            q[:3] = [s + math.remainder(a - s, 2 * math.pi) for a, s in zip(q[:3], seed[:3])]
+            return _wrist(chain, q, target)
+        axes = [frames[i][:3, :3] @ chain.joints[i].axis for i in range(3)]
+        jacobian = np.column_stack([np.cross(a, point - frames[i][:3, 3]) for i, a in enumerate(axes)])
+        q[:3] += jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + 1e-4 * np.eye(3), error)
+    return None
+
+
+def _wrist(chain: Chain, q: np.ndarray, target: np.ndarray) -> np.ndarray | None:
+    """``q`` with axes 4-6 turning the flange to ``target``: the flange rotation with axes 1-3 and
+    the fixed joint rotations taken out is Rz(q4) Ry(q5) Rz(+-q6) in the basis (axis 5 x axis 4,
+    axis 5, axis 4), so ZYZ Euler angles, axis 5 on the side of ``q``'s (None: not a spherical wrist)."""
+    rot = [j.origin[:3, :3] for j in chain.joints[3:]]
+    w4, w5, w6 = (j.axis for j in chain.joints[3:])
+    before = chain.frames(q)[2][:3, :3] @ rot[0]
+    b, bc = rot[1], rot[1] @ rot[2]
+    u, v = b @ w5, bc @ w6
+    if abs(abs(float(v @ w4)) - 1.0) > 1e-6 or abs(float(u @ w4)) > 1e-6:
+        return None
+    basis = np.column_stack([np.cross(u, w4), u, w4])
+    m = basis.T @ before.T @ target[:3, :3] @ chain.flange[:3, :3].T @ bc.T @ basis
+    beta = math.atan2(math.hypot(m[0, 2], m[1, 2]), m[2, 2])
+    if math.sin(beta) > 1e-9:
+        alpha, gamma = math.atan2(m[1, 2], m[0, 2]), math.atan2(m[2, 1], -m[2, 0])
+    else:  # axes 4 and 6 in line: keep axis 4 where it is, axis 6 takes the rest of the turn
+        alpha = float(q[3])
+        gamma = math.atan2(m[1, 0], m[0, 0]) - alpha
+    if q[4] < 0:
+        alpha, beta, gamma = alpha + math.pi, -beta, gamma + math.pi
+    out = q.copy()
+    sign = 1.0 if v @ w4 > 0 else -1.0
+    for i, angle in ((3, alpha), (4, beta), (5, sign * gamma)):
+        out[i] = q[i] + math.remainder(angle - q[i], 2 * math.pi)
+    return out
+
+
+# rad added to axes 2 and 3 in the fallback seeds, nearest first
+ELBOW_STEPS = sorted(
+    ((d2, d3) for d2 in (-0.6, -0.3, 0.0, 0.3, 0.6) for d3 in (-0.6, -0.3, 0.0, 0.3, 0.6) if d2 or d3),
+    key=lambda step: (abs(step[0]) + abs(step[1]), step),
+)
 
 
 def _wrapped(q: np.ndarray, limits: Sequence[tuple[float, float]]) -> np.ndarray:
