@@ -148,8 +148,10 @@ def controller_frame_errors(lane: LaneDeployment) -> list[str]:
     language = lane.controller.value
     given = [f for f in ("tool_number", "base_number", "tool_name", "wobj_name") if getattr(lane, f) is not None]
     allowed = FRAME_FIELDS.get(language, ())
+    hint = {"urscript": "URScript sets the TCP as data (set_tcp, from the cell's tool.tcp); remove {f}"}.get(language)
     errors = [
         f"{f} is not a {language} setting (a {language} lane takes {', '.join(allowed) or 'none of them'})"
+        + (f": {hint.format(f=f)}" if hint else "")
         for f in given
         if f not in allowed
     ]

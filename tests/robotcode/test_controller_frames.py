@@ -114,6 +114,26 @@ def test_validate_cell_checks_the_deployment_frames(tmp_path, capsys, settings, 
     assert message in err and "cell.yaml" in err and ":10" in err, err  # the file and the deployment line
 
 
+UR5E = MODELS / "cells" / "ur5e_cell.yaml"
+UR_LANE = "  robot: {controller: urscript, host: 127.0.0.1, port: 54601}"
+
+
+@pytest.mark.parametrize("field", ["tool_name: tSuction", "tool_number: 2"])
+def test_validate_refuses_a_named_tcp_for_urscript_with_the_fix(tmp_path, capsys, field):
+    """A UR script cannot select an installation TCP by name: validate says so first, with the line."""
+    text = UR5E.read_text()
+    assert UR_LANE in text
+    cell = tmp_path / "ur_cell.yaml"
+    cell.write_text(text.replace(UR_LANE, UR_LANE[:-1] + ", " + field + "}"))
+    line = text.split("\n").index(UR_LANE) + 1
+    assert cli("validate", MODELS, "--cell", cell) == 2
+    err = capsys.readouterr().err
+    name = field.split(":")[0]
+    assert f"ur_cell.yaml:{line}:" in err and f"{name} is not a urscript setting" in err, err
+    assert f"URScript sets the TCP as data (set_tcp, from the cell's tool.tcp); remove {name}" in err, err
+    assert "Traceback" not in err
+
+
 IRB = MODELS / "cells" / "irb1200_cell.yaml"
 RAPID_LANE = "  robot: {controller: rapid, host: 127.0.0.1, port: 54603}"
 
