@@ -208,3 +208,15 @@ class Reader:
                 raise ConnectionError("the robot closed the connection")
             self.pending.extend(self.decoder.feed(data))
         return self.pending.pop(0)
+
+
+def test_a_cell_whose_urdf_the_reader_cannot_take_gets_no_configuration_on_either_side():
+    """The UR5e's URDF (drake namespace) is not one the kinematics reader takes: the generator warns,
+    the program runs ConfJ \\Off, and the PC, deciding the same way, sends [0, 0, 0, 0]."""
+    from actgen.languages import generate
+
+    config = config_from_cell(load_cell(MODELS / "cells" / "ur5e_cell.yaml"))
+    result = generate(Library.load([str(MODELS)]), ["rapid"], config)
+    assert "ConfJ \\Off;" in result.files["rapid/actgen_selector.mod"]
+    assert any("cannot be read for its kinematics" in w.message for w in result.warnings)
+    assert config.arm.configurator().confdata(Pose.coerce(_pose(0.4, 0.2, 0.2))) == (0, 0, 0, 0)

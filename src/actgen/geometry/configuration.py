@@ -5,9 +5,9 @@ only to the one its robtarget names (``cf1``, ``cf4``, ``cf6`` the quadrants of 
 ``cfx``) or stops before moving. The quadrants of axes 1, 4 and 6 change across a cell's
 workspace, so no fixed configuration fits every target: the PC, which knows the cell's arm (URDF,
 flange, work posture, tool), solves each target and sends the configuration of the solution
-nearest the work posture (``robot.home_joints``) -- the rule the KRL interpreter applies for KSS,
-over the same solutions (``kinematics.solutions``) the RAPID interpreter checks against. A pose
-the arm cannot reach within its joint limits is refused here, before anything is sent.
+nearest the work posture (``robot.home_joints``, where the arm works from), chosen among the same
+solutions (``kinematics.solutions``) the RAPID interpreter checks a robtarget against. A pose the
+arm cannot reach within its joint limits is refused here, before anything is sent.
 """
 
 from __future__ import annotations
@@ -18,12 +18,13 @@ from functools import cache
 
 import numpy as np
 
+from actgen.errors import InputError
 from actgen.geometry.kinematics import Arm, abb_confdata, arm_of, pose_matrix, quadrant
 from actgen.geometry.pose import Pose
 from actgen.geometry.rotation import GeometryError
 
 Confdata = tuple[int, int, int, int]
-CFX_RANGE = (0, 7)  # three bits: wrist behind axis 1, behind the lower arm, axis 5 negative
+MAX_KNOWN = 4096  # poses whose configuration is kept (a recipe repeats its poses)
 
 
 class Unreachable(GeometryError):
@@ -58,17 +59,27 @@ class ArmSpec:
 @cache
 def _configurator(spec: ArmSpec) -> Configurator:
     """One per arm and process: the URDF is read once, solutions are kept per pose."""
-    arm = arm_of(spec.urdf, spec.flange_link, spec.home) if len(spec.home) == 6 else None
-    return Configurator(arm, Pose(spec.tcp_position, spec.tcp_quaternion))
+    tcp, arm = Pose(spec.tcp_position, spec.tcp_quaternion), None
+    if len(spec.home) != 6:
+        return Configurator(None, tcp, "the cell gives no 6-axis work posture (robot.home_joints)")
+    try:
+        arm = arm_of(spec.urdf, spec.flange_link, spec.home)
+    except InputError as exc:  # the same on both sides: the generator and the PC call this
+        found = Configurator(None, tcp, f"the cell's robot.urdf cannot be read for its kinematics: {exc}")
+        found.unreadable = True
+        return found
+    return Configurator(arm, tcp, "" if arm is not None else "the cell's arm is not a 6-axis arm")
 
 
 class Configurator:
     """Configurations of target poses for one arm and tool; ``arm`` None for arms that are not
-    6-axis (confdata is defined for serial 6-axis arms: their targets carry [0, 0, 0, 0] and the
-    robot program does not check it, ``ConfJ \\Off``)."""
+    6-axis or whose URDF this reader cannot take (confdata is defined for serial 6-axis arms:
+    their targets carry [0, 0, 0, 0] and the robot program does not check it, ``ConfJ \\Off``)."""
 
-    def __init__(self, arm: Arm | None, tcp: Pose):
+    def __init__(self, arm: Arm | None, tcp: Pose, unchecked: str = ""):
         self.arm, self.tcp = arm, tcp
+        self.unchecked = unchecked  # why targets carry zeros (arm None)
+        self.unreadable = False  # the URDF could not be read (the generator warns)
         self._flange_of_tcp = np.linalg.inv(pose_matrix(tcp.position, tcp.quaternion))
         self._known: dict[tuple[float, ...], Confdata] = {}
 
@@ -98,6 +109,8 @@ class Configurator:
             return (0, 0, 0, 0)
         key = (*pose.position, *pose.quaternion)
         if key not in self._known:
+            if len(self._known) >= MAX_KNOWN:  # a long run sends many poses: keep the memory bounded
+                self._known.clear()
             self._known[key] = abb_confdata(self.arm.chain, self.posture(pose))
         return self._known[key]
 

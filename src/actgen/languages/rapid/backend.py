@@ -14,7 +14,7 @@ from collections.abc import Callable
 from typing import Any
 
 from actgen.codegen import ir
-from actgen.codegen.backends.base import codegen_error, number
+from actgen.codegen.backends.base import codegen_error, number, warn
 from actgen.codegen.backends.robot import CaseView, RobotBackend
 from actgen.errors import InputError
 from actgen.geometry import Pose
@@ -59,15 +59,18 @@ class RapidBackend(RobotBackend):
 
     def configurator(self) -> Any:
         """The cell's arm (None without a cell): the configuration of literal targets and the
-        quadrants the program accepts; a cell whose URDF cannot be read is an error here."""
+        quadrants the program accepts (a warning when the cell's URDF cannot be read)."""
         if not hasattr(self, "_configurator"):
             arm = self.config.arm
-            try:
-                self._configurator = arm.configurator() if arm is not None else None
-            except InputError as exc:
-                raise codegen_error(
-                    f"RAPID targets carry the arm configuration, from the cell's robot: {exc}"
-                ) from None
+            self._configurator = arm.configurator() if arm is not None else None
+            if self._configurator is not None and self._configurator.unreadable:
+                warn(
+                    self.config,
+                    f"RAPID targets carry no arm configuration for this cell ({self._configurator.unchecked}): "
+                    "MoveJ runs ConfJ \\Off and the PC sends [0, 0, 0, 0]",
+                    f"cell {self.config.cell}",
+                    "robot.urdf",
+                )
         return self._configurator
 
     def conf_ranges(self) -> list[tuple[int, int]]:
