@@ -112,7 +112,7 @@ def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
         pc.raw
         == p.encode(p.hello(pc.library_hash), XML)
         == (
-            f'<Frame><H T="3" S="0" C="1" N="5"></H></Frame>'
+            f'<Frame><H T="3" S="0" C="2" N="5"></H></Frame>'
             f'<Frame><D V1="{pc.library_hash}" V2="0" V3="0" V4="0" V5="0"></D></Frame>'
         ).encode()
     )
