@@ -20,7 +20,7 @@ from actgen.loaders.limited import read_limited
 from actgen.model.elements import PURE_OPS, Activity, EdgeKind, Layer, Node, NodeKind, is_boundary_ref
 from actgen.model.types import ValueType, parse_type, value_matches
 from actgen.model.wellformed import check_activity, check_guard_names
-from actgen.stdlib import standard_activity
+from actgen.stdlib import FUNCTIONS, standard_activity
 from actgen.suggest import did_you_mean
 
 MAX_CALL_DEPTH = 100  # the paper's hierarchy is 3 deep; 3,000 levels overflowed the verifier's recursion
@@ -292,7 +292,8 @@ def check_calls(library: Library, activity: Activity) -> Iterator[Diagnostic]:
             )
             continue
         allowed = ALLOWED_CALLEES[activity.layer]
-        if callee.layer not in allowed:
+        pure = callee.name in FUNCTIONS and callee is standard_activity(callee.name)  # computes, drives nothing
+        if callee.layer not in allowed and not pure:
             yield _diag(
                 "layer-violation",
                 f"a {activity.layer.value} may call {' or '.join(sorted(layer.value for layer in allowed))} "

@@ -59,7 +59,7 @@ def test_the_shipped_tree_compiles_to_a_sound_task(library, tasks):
     result = verify_activity(combined, "assembly_tree")
     assert result.verdict == "sound", [f.message for f in result.findings]
     ids = {n.id for n in activity.nodes}
-    assert {"s1_try1", "s1_try2", "s1_try3", "s6", "s7"} <= ids  # the retry's attempts, the fallback's alternatives
+    assert {"s1", "s4", "s6", "s7"} <= ids  # each retried skill once (in its loop), the fallback's alternatives
     assert sum(n.kind is NodeKind.FORK for n in activity.nodes) == 1
 
 

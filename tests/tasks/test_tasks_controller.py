@@ -7,12 +7,10 @@ import importlib.util
 import json
 
 import pytest
+from tasks_faults import FAULT_SCRIPTS, interpreter_attempts
 from tasks_paths import ROOT, TASKS_RECIPE
 
-from actgen.recipe import check_recipe
-from actgen.runtime import open_backend
 from actgen.runtime.faults import parse_fault
-from actgen.runtime.tree_run import run_tree
 from actgen.wire import support
 from actgen.wire.skilltable import Signature
 from actgen.wire.units import pack, unpack
@@ -77,15 +75,6 @@ class ScriptedContext(support.Context):
         self.cell.begin(order)
 
 
-def interpreter_attempts(library, data, faults):
-    recipe = check_recipe(data, library).raise_for_errors()
-    with open_backend("dry", recipe, library, {"stuck_inputs": {}}) as backend:
-        report = run_tree(recipe, library, backend, faults=[parse_fault(f) for f in faults])
-    return report.status, [
-        (s["order"], s["status"] == "succeeded") for s in report.to_json()["skills"] if s["status"] != "skipped"
-    ]
-
-
 def controller_attempts(data, faults):
     module = generated()
     ctx = ScriptedContext(module.ACTIVITIES, ScriptedCell(module, faults))
@@ -95,17 +84,7 @@ def controller_attempts(data, faults):
     ]
 
 
-@pytest.mark.parametrize(
-    "faults",
-    [
-        [],
-        ["4:grip_miss", "6:localization_failure"],
-        ["4:grip_miss:3"],
-        ["1:device_error"],
-        ["6:localization_failure", "7:localization_failure"],
-        ["2:timeout"],
-    ],
-)
+@pytest.mark.parametrize("faults", FAULT_SCRIPTS)
 def test_interpreter_and_generated_controller_agree_on_a_fault_script(library, faults):
     data = json.loads(TASKS_RECIPE.read_text())
     expected = interpreter_attempts(library, data, faults)

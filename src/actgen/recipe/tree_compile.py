@@ -6,10 +6,13 @@ Each tree node becomes a fragment with one entry and two exits (succeeded, faile
 - a skill: a call node on the task controller's lane and a decision on its outcome (its ``ok``
   or ``found`` output: ``s4.ok`` / ``else``); a skill without either output always succeeds;
 - sequence / fallback: fragments chained on success / on failure, the other exits merged;
-- retry: its attempts one after another (a bounded loop with its counter unrolled: attempt k's
-  failure starts attempt k+1), successes merged;
-- parallel: a fork, each branch ending in a ``value`` action that records whether it succeeded,
-  a join, and a decision on the success policy over those records (all / any / N);
+- retry: one copy of the body in a loop with a counter (``_retry``): the attempt's outcome is
+  recorded, the count (an object token, fUML's decision-merge loop) goes up by one, and a
+  decision leaves on success, goes round while ``count < times`` and leaves failed otherwise;
+  so the activity has the same size for 3 attempts as for 1000;
+- parallel: a fork, each branch ending in a ``value`` action that records whether it succeeded
+  (fresh each time the block runs, also inside a loop), a join, and a decision on the success
+  policy over those records (all / any / N);
 - if: a decision on the condition: an ``output`` condition reads the skill's pin, a world-state
   condition a task parameter ``if_N`` (default: its static value; ``verify`` explores both);
 - for_each: its body once per part; invert swaps the exits.
@@ -65,6 +68,7 @@ class _Builder:
     def __init__(self, library: Library, skills: Mapping[int, Mapping[str, Any]]):
         self.library, self.skills = library, skills
         self.nodes: list[Node] = []
+        self.kinds: dict[str, NodeKind] = {}
         self.edges: list[Edge] = []
         self.parameters: list[Parameter] = []
         self.count = 0
@@ -75,25 +79,21 @@ class _Builder:
         self.count += 1
         return (
             f"{stem}{self.suffix}_{self.count}"
-            if stem.startswith(("merge", "fork", "join", "dec", "if", "rec"))
+            if stem.startswith(("merge", "fork", "join", "dec", "if", "rec", "retry"))
             else f"{stem}{self.suffix}"
         )
 
-    def node(self, node_id: str, kind: NodeKind, **fields: Any) -> str:
-        lane = None if kind is NodeKind.ACTION else LANE  # the outcome records are instant bookkeeping, on no lane
+    def node(self, node_id: str, kind: NodeKind, lane: str | None = LANE, **fields: Any) -> str:
+        """A node on the task controller's lane; actions (the outcome records and the loop's
+        values: instant bookkeeping) and the counter's call are on no lane."""
+        lane = None if kind is NodeKind.ACTION else lane
         self.nodes.append(Node(id=node_id, kind=kind, lane=lane, **fields))
+        self.kinds[node_id] = kind
         return node_id
 
     def flag(self, node_id: str, value: bool) -> str:
         """An instant action whose ``result`` is ``value``: how an outcome is recorded as data."""
-        return self.node(
-            node_id,
-            NodeKind.ACTION,
-            op="value",
-            args={"value": value},
-            duration=0.0,
-            outputs=(Pin(name="result", type="bool"),),
-        )
+        return self.node(node_id, NodeKind.ACTION, **_value_action(value, "bool"))
 
     def connect(self, ports: Ports, target: str) -> None:
         ports = self.merged(ports)  # several ways in: a merge (a call with two control edges in would wait for both)
@@ -164,19 +164,56 @@ class _Builder:
         return entry, go_on, self.merged(ends)
 
     def _retry(self, node: RetryNode) -> tuple[str, Ports, Ports]:
-        entry, successes, failure = None, [], []
-        saved = self.suffix
-        for attempt in range(1, node.times + 1):
-            self.suffix = f"{saved}_try{attempt}" if node.times > 1 else saved
-            child_entry, child_success, child_failure = self.fragment(node.body)
-            if entry is None:
-                entry = child_entry
-            else:
-                self.connect(failure, child_entry)
-            failure = child_failure
-            successes += child_success
-        self.suffix = saved
-        return entry, self.merged(successes), failure
+        """One copy of the body in a loop with a counter (the fUML decision-merge loop): the
+        count starts at 0, each attempt's outcome is recorded, the count goes up by one and a
+        decision on both leaves on success, goes round again while ``count < times``, and leaves
+        failed otherwise. The count travels as an object token, so every exit consumes it."""
+        entry, success, failure = self.fragment(node.body)
+        if not failure or node.times == 1:
+            return entry, success, failure  # nothing to retry: the body cannot fail, or one attempt
+        loop = self.fresh("retry")
+        zero = self.node(f"{loop}_zero", NodeKind.ACTION, **_value_action(0, "int"))
+        counts = self.node(f"{loop}_counts", NodeKind.MERGE)
+        again = self.node(f"{loop}_again", NodeKind.MERGE)
+        self._object(zero, counts)
+        self._edge(zero, again, None)
+        self._edge(again, entry, None)
+        outcome = self.outcome(f"{loop}_outcome", success, failure)
+        count = self.node(f"{loop}_count", NodeKind.CALL, behavior="IntegerPlus", args={"y": 1}, lane=None)
+        self._object(counts, count, pin="x")
+        self._edge(outcome, count, None)
+        decide = self.node(f"{loop}_attempts", NodeKind.DECISION)
+        self._object(count, decide)
+        retry = self.node(f"{loop}_retry", NodeKind.ACTION, **_value_action(None, "int"))
+        done = self.node(f"{loop}_succeeded", NodeKind.ACTION, op="noop", duration=0.0)
+        spent = self.node(f"{loop}_spent", NodeKind.ACTION, op="noop", duration=0.0)
+        self._object(decide, done, pin="x", guard=f"{outcome}.result == true")
+        self._object(decide, retry, pin="value", guard=f"{outcome}.result == false and value < {node.times}")
+        self._object(decide, spent, pin="x", guard="else")
+        self._object(retry, counts)
+        self._edge(retry, again, None)
+        return zero, [(done, None)], [(spent, None)]
+
+    def outcome(self, stem: str, success: Ports, failure: Ports) -> str:
+        """An action whose ``result`` says which way a fragment ended: a ``true`` or ``false``
+        flag (only for the exits the fragment has) merged into one record, fresh at every run of
+        the fragment (a loop around it reads this run's outcome, not an earlier one's)."""
+        record = self.node(stem, NodeKind.ACTION, **_value_action(None, "bool"))
+        values = self.node(f"{stem}_of", NodeKind.MERGE)
+        for ports, value, name in ((success, True, "yes"), (failure, False, "no")):
+            if ports:
+                flag = self.flag(f"{stem}_{name}", value)
+                self.connect(ports, flag)
+                self._object(flag, values)
+        self._object(values, record, pin="value")
+        return record
+
+    def _object(self, source: str, target: str, pin: str | None = None, guard: str | None = None) -> None:
+        """An object flow: from an action's ``result`` (or from a control node passing a value on)."""
+        source_pin = "result" if self.kinds[source] in (NodeKind.ACTION, NodeKind.CALL) else None
+        self.edges.append(
+            Edge(source=source, target=target, source_pin=source_pin, target_pin=pin, guard=guard, kind=EdgeKind.OBJECT)
+        )
 
     def _parallel(self, node: ParallelNode) -> tuple[str, Ports, Ports]:
         fork = self.node(self.fresh("fork"), NodeKind.FORK)
@@ -185,15 +222,8 @@ class _Builder:
         for branch in node.branches:
             entry, success, failure = self.fragment(branch)
             self._edge(fork, entry, None)
-            record = self.fresh("rec")
-            self.flag(record, True)
-            failed = self.flag(f"{record}_no", False)
-            self.connect(success, record)
-            self.connect(failure, failed)
-            end = self.node(f"{record}_end", NodeKind.MERGE)
-            self._edge(record, end, None)
-            self._edge(failed, end, None)
-            self._edge(end, join, None)
+            record = self.outcome(self.fresh("rec"), success, failure)
+            self._edge(record, join, None)
             records.append(record)
         decision = self.node(self.fresh("dec"), NodeKind.DECISION)
         self._edge(join, decision, None)
@@ -258,6 +288,17 @@ _COMPILERS = {
     IfNode: _Builder._if,
     ForEachNode: _Builder._for_each,
 }
+
+
+def _value_action(value: Any, kind: str) -> dict[str, Any]:
+    """The fields of an instant ``value`` action: ``value`` as its literal, or None to pass on the
+    token that arrives on its ``value`` pin."""
+    return {
+        "op": "value",
+        "args": {} if value is None else {"value": value},
+        "duration": 0.0,
+        "outputs": (Pin(name="result", type=kind),),
+    }
 
 
 def _literal(value: Any) -> Any:

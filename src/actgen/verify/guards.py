@@ -288,16 +288,41 @@ def _cyclic_nodes(net: Net, avoiding: set[str] = frozenset()) -> set[str]:  # ty
     """Nodes with a transition on a cycle (of transitions not belonging to ``avoiding`` nodes)."""
     graph = nx.DiGraph()
     consumers = net.consumers()
+    removed = _starved(net, avoiding) if avoiding else set()
     for t, tr in enumerate(net.transitions):
-        if tr.node in avoiding:
+        if tr.node in avoiding or t in removed:
             continue
         graph.add_node(t)
-        graph.add_edges_from((t, u) for p in tr.post for u in consumers[p] if net.transitions[u].node not in avoiding)
+        graph.add_edges_from(
+            (t, u)
+            for p in tr.post
+            for u in consumers[p]
+            if net.transitions[u].node not in avoiding and u not in removed
+        )
     cyclic: set[str] = set()
     for component in nx.strongly_connected_components(graph):
         if len(component) > 1 or any(graph.has_edge(t, t) for t in component):
             cyclic |= {net.transitions[t].node or "" for t in component}
     return cyclic
+
+
+def _starved(net: Net, avoiding: set[str]) -> set[int]:
+    """Transitions that cannot fire again and again without the ``avoiding`` nodes: one of their
+    input places is filled only by those nodes (or by transitions starved in turn), so it fires
+    at most as often as tokens were left there. A loop's counter waiting for the attempt's outcome
+    is on no cycle that avoids the outcome's writer."""
+    producers = net.producers()
+    removed = {t for t, tr in enumerate(net.transitions) if tr.node in avoiding}
+    changed = True
+    while changed:
+        changed = False
+        for t, tr in enumerate(net.transitions):
+            if t in removed:
+                continue
+            if any(all(u in removed for u in producers.get(p, ())) for p in tr.pre):
+                removed.add(t)
+                changed = True
+    return removed - {t for t, tr in enumerate(net.transitions) if tr.node in avoiding}
 
 
 def _worlds(decisions: list[Decision], variables: dict[str, Var]) -> list[World] | None:
