@@ -35,6 +35,7 @@ from actgen.verify.net import Net
 from actgen.verify.oracle import explore_full
 from actgen.verify.packed import DEFAULT_MAX_TOKENS
 from actgen.verify.reduce import reduce_net
+from actgen.verify.retries import unbounded_retries
 from actgen.verify.stubborn import explore_stubborn
 
 SOUND, UNSOUND, INCONCLUSIVE = "sound", "unsound", "inconclusive"
@@ -155,6 +156,7 @@ class Verifier:
         else:
             findings, states, complete, limit = outcome.findings, outcome.states, outcome.complete, outcome.limit
             note = "; ".join(n for n in (limit, outcome.note) if n)
+        findings = [*findings, *unbounded_retries(activity)]  # structural: no search sees a counter
         seconds = time.perf_counter() - began
         if findings:
             verdict = UNSOUND
