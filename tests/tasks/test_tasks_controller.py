@@ -10,8 +10,12 @@ import pytest
 from tasks_faults import FAULT_SCRIPTS, interpreter_attempts
 from tasks_paths import ROOT, TASKS_RECIPE
 
+from actgen.errors import InputError
+from actgen.recipe import check_recipe
 from actgen.runtime.faults import parse_fault
+from actgen.runtime.interpreter import resolve_parameters
 from actgen.wire import support
+from actgen.wire.outputs import OutputReferenceError, resolve_reference
 from actgen.wire.skilltable import Signature
 from actgen.wire.units import pack, unpack
 
@@ -94,3 +98,33 @@ def test_interpreter_and_generated_controller_agree_on_a_fault_script(library, f
             "succeeded",
             [(1, True), (2, True), (3, True), (4, False), (4, True), (5, True), (6, False), (7, True), (8, True)],
         )
+
+
+def test_a_version_1_recipe_fills_output_references_in_the_controller(library):
+    data = json.loads(TASKS_RECIPE.read_text())
+    data.pop("tree")  # the skills in order (the controller runs a version-1 list as it is)
+    data["format"], data["skills"] = "actgen-recipe/1", data["skills"][:5]
+    module = generated()
+    cell = ScriptedCell(module, [])
+    result = support.run_recipe(data, ScriptedContext(module.ACTIVITIES, cell))
+    assert result["status"] == "completed", result
+    assert [s["order"] for s in result["skills"]] == list(range(1, 6))  # skill 4 picked at skill 3's pose
+
+
+def test_an_output_reference_that_cannot_be_filled_has_one_message_on_both_routes(library, tasks):
+    message = "parameter 'approach': skill 3 produced no 'pose'"
+    with pytest.raises(OutputReferenceError, match=f"^{message}$"):
+        resolve_reference(tasks["skills"][3]["parameters"]["approach"], {3: {"found": False}}, "approach")
+    skill = check_recipe(tasks, library).raise_for_errors().skills[3]
+    with pytest.raises(InputError, match=f"^{message}$"):  # the interpreter: the skill fails with it
+        resolve_parameters(skill, {3: {"found": False}})
+    tasks["tree"] = {"sequence": [{"skill": 1}, {"skill": 2}, {"invert": {"skill": 3}}, {"skill": 4}]}
+    module = generated()
+    cell = ScriptedCell(module, ["3:localization_failure"])
+    result = support.run_recipe(tasks, ScriptedContext(module.ACTIVITIES, cell))
+    assert result["status"] == "failed" and result["skills"][-1] == {
+        "order": 4,
+        "type": "pick",
+        "ok": False,
+        "message": message,
+    }

@@ -17,11 +17,12 @@ from enum import Enum
 from typing import Any
 
 from actgen.errors import InputError
-from actgen.geometry import path_in_frame, pose_in_frame
 from actgen.library import Library
 from actgen.recipe.model import Recipe, RecipeSkill
 from actgen.runtime.backends import Backend, SkillOutcome
 from actgen.semantics import DEFAULT_MAX_STEPS, DeviceError
+from actgen.wire.outputs import OutputReferenceError
+from actgen.wire.outputs import resolve_parameters as resolve_references
 
 # Outputs by which a skill says whether it did its job; one that is not true fails the skill.
 SUCCESS_OUTPUTS = ("ok", "found")
@@ -85,23 +86,13 @@ class RunReport:
 
 
 def resolve_parameters(skill: RecipeSkill, produced: Mapping[int, Mapping[str, Any]]) -> dict[str, Any]:
-    """The skill's inputs, with output references replaced by earlier skills' values."""
-    return {name: _resolve(value, produced, name) for name, value in skill.parameters.items()}
-
-
-def _resolve(value: Any, produced: Mapping[int, Mapping[str, Any]], name: str) -> Any:
-    if not (isinstance(value, dict) and "output_of" in value):
-        return value
-    source = value["output_of"]
-    result = produced.get(source["order"], {}).get(source["output"])
-    if result is None:
-        raise InputError(f"parameter {name!r}: skill {source['order']} produced no {source['output']!r}")
-    local = value.get("local")
-    if local is None:
-        return result
-    if isinstance(local, list):
-        return [p.to_json() for p in path_in_frame(result, local)]
-    return pose_in_frame(result, local).to_json()
+    """The skill's inputs, with output references replaced by earlier skills' values
+    (``actgen.wire.outputs``, the generated controller's resolution too); one that cannot be
+    filled is an ``InputError``, which fails the skill."""
+    try:
+        return resolve_references(skill.parameters, produced)
+    except OutputReferenceError as exc:
+        raise InputError(str(exc)) from None
 
 
 def run_skill(

@@ -30,6 +30,7 @@ from actgen.wire import protocol as p
 from actgen.wire.encodings import ENCODINGS
 from actgen.wire.framing import LinkClosed, LinkTimeout, MessageReader
 from actgen.wire.handshake import HandshakeError, accept_robot
+from actgen.wire.outputs import OutputReferenceError, resolve_parameters
 from actgen.wire.skilltable import Signature, value_errors
 from actgen.wire.taskwalk import TreeWalk
 from actgen.wire.units import krl_precision_warnings, pack, unpack
@@ -327,10 +328,15 @@ def run_recipe(recipe: Mapping[str, Any], ctx: Context) -> dict:
             )
     if isinstance(recipe.get("tree"), dict):
         return run_tree(recipe, ctx)
-    results = []
+    results: list[dict] = []
+    produced: dict[Any, Mapping[str, Any]] = {}
     for step in steps:
         ctx.begin_skill(step.get("order"))
-        outputs = ctx.call(step["type"], dict(step.get("parameters") or {}))
+        try:
+            params = resolve_parameters(step.get("parameters") or {}, produced)
+        except OutputReferenceError as exc:
+            raise RunError(f"recipe step {step.get('order')}: {exc}") from None
+        outputs = produced[step.get("order")] = ctx.call(step["type"], params)
         ok = outputs.get("ok", True) is not False
         results.append({"order": step.get("order"), "type": step["type"], "ok": ok})
         if not ok:
@@ -349,9 +355,9 @@ def run_tree(recipe: Mapping[str, Any], ctx: Context) -> dict:
         ctx.begin_skill(step["order"])
         message = ""
         try:
-            params = {name: _resolve(value, produced) for name, value in (step.get("parameters") or {}).items()}
+            params = resolve_parameters(step.get("parameters") or {}, produced)
             outputs = ctx.call(step["type"], params)
-        except RunError as exc:
+        except (RunError, OutputReferenceError) as exc:
             outputs, message = {}, str(exc)
         produced[step["order"]] = outputs
         ok = not message and all(outputs.get(flag, True) is not False for flag in ("ok", "found"))
@@ -375,24 +381,6 @@ def run_tree(recipe: Mapping[str, Any], ctx: Context) -> dict:
     return {"status": "completed" if ok else "failed", "skills": results} | (
         {} if ok or not failed else {"failed_at": failed[-1]}
     )
-
-
-def _resolve(value: Any, produced: Mapping[int, Mapping[str, Any]]) -> Any:
-    """An ``output_of`` parameter: the earlier skill's output, or ``local`` in its frame."""
-    if not (isinstance(value, dict) and "output_of" in value):
-        return value
-    source = value["output_of"]
-    result = produced.get(source["order"], {}).get(source["output"])
-    if result is None:
-        raise RunError(f"skill {source['order']} produced no {source['output']!r}")
-    local = value.get("local")
-    if local is None:
-        return result
-    op = "path_in_frame" if isinstance(local, list) else "pose_in_frame"
-    try:
-        return FRAME_OPS[op]({"frame": result, "local": local})["path" if op == "path_in_frame" else "pose"]
-    except Exception as exc:  # noqa: BLE001 - a malformed frame fails the skill, never the controller
-        raise RunError(f"output_of skill {source['order']}: {exc}") from None
 
 
 def load_devices(spec: str) -> Devices:
