@@ -118,13 +118,49 @@ def test_an_output_reference_that_cannot_be_filled_has_one_message_on_both_route
     skill = check_recipe(tasks, library).raise_for_errors().skills[3]
     with pytest.raises(InputError, match=f"^{message}$"):  # the interpreter: the skill fails with it
         resolve_parameters(skill, {3: {"found": False}})
-    tasks["tree"] = {"sequence": [{"skill": 1}, {"skill": 2}, {"invert": {"skill": 3}}, {"skill": 4}]}
+    tasks["tree"] = {"sequence": [{"skill": 1}, {"skill": 2}, {"skill": 3}, {"skill": 4}]}
+
+    class NoPose(ScriptedCell):  # skill 3's camera says found, and gives no pose
+        def devices(self):
+            def estimate(args):
+                block_2 = args["features"].get("part") == tasks["skills"][2]["part"]
+                return {"found": True} if block_2 else {"found": True, "pose": FOUND}
+
+            return support.StandardDevices(
+                {"capture_point_cloud": lambda args: {"cloud": {}}, "estimate_pose": estimate}
+            )
+
     module = generated()
-    cell = ScriptedCell(module, ["3:localization_failure"])
-    result = support.run_recipe(tasks, ScriptedContext(module.ACTIVITIES, cell))
+    result = support.run_recipe(tasks, ScriptedContext(module.ACTIVITIES, NoPose(module, [])))
     assert result["status"] == "failed" and result["skills"][-1] == {
         "order": 4,
         "type": "pick",
         "ok": False,
         "message": message,
     }
+
+
+WORLD_SCRIPTS = [[], ["1:grip_miss:2"], ["1:grip_miss:2", "4:grip_miss"], ["6:localization_failure"]]
+
+
+@pytest.mark.parametrize("faults", WORLD_SCRIPTS)
+def test_both_runners_follow_world_state_conditions_alike(library, tasks, faults):
+    """``if`` on the world state: place block 1 only when it is held, pick block 2 only when it was
+    localised (a fallback localises it when block 1's pick gives up)."""
+    block_1, block_2 = tasks["skills"][0]["part"], tasks["skills"][2]["part"]
+    tasks["tree"] = {
+        "sequence": [
+            {"fallback": [{"retry": {"times": 2, "do": {"skill": 1}}}, {"skill": 3}]},
+            {"if": {"condition": {"holding": block_1}, "then": {"skill": 2}}},
+            {"if": {"condition": {"localized": block_2}, "then": {"sequence": [{"skill": 4}, {"skill": 5}]}}},
+            {"fallback": [{"skill": 6}, {"skill": 7}]},
+            {"skill": 8},
+        ]
+    }
+    expected = interpreter_attempts(library, tasks, faults)
+    assert controller_attempts(tasks, faults) == expected
+    if faults == ["1:grip_miss:2"]:  # block 1 never held: not placed; block 2 localised: picked and placed
+        assert expected == (
+            "succeeded",
+            [(1, False), (1, False), (3, True), (4, True), (5, True), (6, True), (8, True)],
+        )

@@ -175,6 +175,7 @@ class PyFunction:
     case_id: int | None  # set when the whole activity runs on the robot
     where: SourceLocation
     robot_only: bool = False  # every node in the robot lane (with or without a case)
+    roles: tuple[str, ...] = ()  # a skill's effect on the world state (actgen.recipe.conditions.skill_roles)
 
 
 @dataclass

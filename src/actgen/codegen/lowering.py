@@ -20,7 +20,7 @@ from actgen.codegen.structure import SBlock, SIf, SLoop, SPar, SStep, structure
 from actgen.errors import Diagnostic, ModelError, Severity, SourceLocation
 from actgen.library import Library
 from actgen.model import expr as mexpr
-from actgen.model.elements import PURE_OPS, VALUE_OP, Activity, EdgeKind, Node, NodeKind, is_boundary_ref
+from actgen.model.elements import PURE_OPS, VALUE_OP, Activity, EdgeKind, Layer, Node, NodeKind, is_boundary_ref
 from actgen.model.types import ValueType, parse_type
 from actgen.wire.skilltable import Signature, Slot, SlotKind, assign_ids, library_hash
 
@@ -272,6 +272,15 @@ def _kind_of(value: ir.Expr) -> str:
 # --- Python functions ----------------------------------------------------------------------------
 
 
+def _roles(library: Library, activity: Activity) -> tuple[str, ...]:
+    """A skill's roles for the world state the controller tracks (one derivation, the validator's)."""
+    if activity.layer is not Layer.SKILL:
+        return ()
+    from actgen.recipe.conditions import skill_roles  # same floor; only generation pays the recipe import
+
+    return skill_roles(library, activity.name)
+
+
 class _PyBuilder:
     def __init__(self, library: Library, robot_lane: str, case_ids: Mapping[str, int], structures: _Structures):
         self.library, self.robot_lane, self.case_ids, self.structures = library, robot_lane, case_ids, structures
@@ -279,14 +288,32 @@ class _PyBuilder:
     def function(self, activity: Activity) -> ir.PyFunction:
         params = tuple((p.name, p.default, p.has_default) for p in activity.parameters)
         case_id = self.case_ids.get(activity.name)
+        roles = _roles(self.library, activity)
         if is_robot_activity(activity, self.robot_lane):
             return ir.PyFunction(
-                activity.name, activity.layer.value, activity.doc, params, (), (), case_id, _where(activity), True
+                activity.name,
+                activity.layer.value,
+                activity.doc,
+                params,
+                (),
+                (),
+                case_id,
+                _where(activity),
+                True,
+                roles,
             )
         scope = _Scope(activity, {p.name: ir.Param(p.name) for p in activity.parameters}, {})
         body = self.block(activity, self.structures.of(activity), scope)
         return ir.PyFunction(
-            activity.name, activity.layer.value, activity.doc, params, body, scope.outputs(), None, _where(activity)
+            activity.name,
+            activity.layer.value,
+            activity.doc,
+            params,
+            body,
+            scope.outputs(),
+            None,
+            _where(activity),
+            roles=roles,
         )
 
     def block(self, activity: Activity, block: SBlock, scope: _Scope) -> tuple[ir.Stmt, ...]:

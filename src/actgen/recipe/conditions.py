@@ -1,100 +1,52 @@
-"""Skill pre- and postconditions over a small world state, and the world state itself.
-
-The conditions are derived from each skill's activity, so they cannot drift from what the skill
-does: a skill that runs the gripper's grip operation (``vacuum_on``) needs an empty gripper and
-ends holding its part; one that only releases (``vacuum_off``, ``actgen.recipe.placement``)
-needs its part held and ends with the gripper empty and the part at its target; one that
-estimates a pose (``estimate_pose``) ends with its part localized. A skill that takes an
-earlier skill's output (``output_of``) needs that skill to have succeeded. A failed skill leaves
-the world as it found it (a pick that misses releases the vacuum before it ends).
-
-The facts are tuples: ``("holding", P)``, ``("empty",)``, ``("localized", P)``,
-``("at_target", P)`` and ``("ok", ORDER)``. A ``State`` maps facts to ``True``, ``False`` or
-``None`` (unknown: different paths through the tree disagree); the run-time state is the same
-class, never unknown.
+"""Skill pre- and postconditions derived from each skill's activity, so they cannot drift from
+what the skill does: a skill that runs the gripper's grip operation (``vacuum_on``) has the role
+``grip``; one that only releases (``vacuum_off``, ``actgen.recipe.placement``) ``release``; one
+that estimates a pose (``estimate_pose``) ``localize``. What the roles need and leave, and the
+world state itself, are ``actgen.wire.worldstate`` (the generated controller tracks it too).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping
 from typing import Any
 
 from actgen.library import Library
 from actgen.model.elements import Activity, NodeKind
 from actgen.recipe.placement import RELEASE_OPS
+from actgen.wire.worldstate import (
+    GRIP,
+    LOCALIZE,
+    RELEASE,
+    Fact,
+    SkillConditions,
+    State,
+    conditions_of,
+    describe,
+    evaluate,
+    join_all,
+    output_sources,
+)
 
 GRIP_OPS = frozenset({"vacuum_on"})
 LOCALIZE_OPS = frozenset({"estimate_pose"})
 MAX_CALL_DEPTH = 32
-Fact = tuple
 
-
-def describe(fact: Fact) -> str:
-    """A fact as the docs write it: ``holding(block/block_1|assembly)``."""
-    if fact[0] == "empty":
-        return "gripper empty"
-    if fact[0] == "ok":
-        return f"skill {fact[1]} succeeded"
-    return f"{fact[0]}({fact[1]})"
-
-
-@dataclass
-class State:
-    """The world state: facts that are true, false or unknown (None); absent facts are false,
-    except ``("empty",)``, which starts true (the gripper holds nothing)."""
-
-    facts: dict[Fact, bool | None] = field(default_factory=dict)
-
-    def get(self, fact: Fact) -> bool | None:
-        if fact in self.facts:
-            return self.facts[fact]
-        return fact == ("empty",)
-
-    def copy(self) -> State:
-        return State(dict(self.facts))
-
-    def apply(self, effects: Mapping[Fact, bool]) -> State:
-        result = self.copy()
-        result.facts.update(effects)
-        return result
-
-    def join(self, other: State | None) -> State:
-        """What is known after either of two paths: facts they agree on, the rest unknown (only
-        the facts whose entries differ are looked at: states along a long sequence share most)."""
-        if other is None:
-            return self.copy()
-        result = dict(self.facts)
-        for fact, _value in self.facts.items() ^ other.facts.items():
-            mine, theirs = self.get(fact), other.get(fact)
-            result[fact] = mine if mine == theirs else None
-        return State(result)
-
-    def same(self, other: State) -> bool:
-        return all(self.get(f) == other.get(f) for f, _v in self.facts.items() ^ other.facts.items())
-
-
-def join_all(states: Iterable[State | None]) -> State | None:
-    result: State | None = None
-    for state in states:
-        if state is not None:
-            result = state.copy() if result is None else result.join(state)
-    return result
-
-
-@dataclass(frozen=True)
-class SkillConditions:
-    """What a skill needs (``pre``: facts that must be true) and what it makes true or false."""
-
-    pre: tuple[Fact, ...]
-    post: tuple[tuple[Fact, bool], ...]
-
-    def unmet(self, state: State) -> list[tuple[Fact, bool | None]]:
-        """The preconditions that are not true in ``state``, with their value (False or None)."""
-        return [(fact, state.get(fact)) for fact in self.pre if state.get(fact) is not True]
-
-    def effects(self) -> dict[Fact, bool]:
-        return dict(self.post)
+__all__ = [
+    "GRIP_OPS",
+    "LOCALIZE_OPS",
+    "Fact",
+    "SkillConditions",
+    "State",
+    "describe",
+    "evaluate",
+    "join_all",
+    "lanes_used",
+    "operations",
+    "output_sources",
+    "roles_of",
+    "skill_conditions",
+    "skill_roles",
+]
 
 
 def operations(library: Library, activity: Activity | None, depth: int = 0) -> set[str]:
@@ -123,15 +75,23 @@ def lanes_used(library: Library, activity: Activity | None, depth: int = 0) -> s
     return lanes
 
 
-def output_sources(parameters: Mapping[str, Any]) -> list[int]:
-    """Orders of the skills whose outputs a skill's parameters take."""
-    found = []
-    for value in parameters.values():
-        if isinstance(value, dict) and isinstance(value.get("output_of"), dict):
-            order = value["output_of"].get("order")
-            if isinstance(order, int) and not isinstance(order, bool):
-                found.append(order)
-    return found
+def roles_of(ops: set[str]) -> tuple[str, ...]:
+    """The roles (``actgen.wire.worldstate``) of a skill that runs these device operations."""
+    roles = [LOCALIZE] if ops & LOCALIZE_OPS else []
+    if ops & GRIP_OPS:
+        roles.append(GRIP)
+    elif ops & RELEASE_OPS:
+        roles.append(RELEASE)
+    return tuple(roles)
+
+
+def skill_roles(library: Library, skill_type: str, cache: dict[str, set[str]] | None = None) -> tuple[str, ...]:
+    """The roles of a skill type, from the operations its activity runs; ``cache`` keeps each
+    type's operations across the skills of one recipe."""
+    cache = {} if cache is None else cache
+    if skill_type not in cache:
+        cache[skill_type] = operations(library, library.activities.get(skill_type))
+    return roles_of(cache[skill_type])
 
 
 def skill_conditions(
@@ -142,41 +102,5 @@ def skill_conditions(
     parameters: Mapping[str, Any],
     cache: dict[str, set[str]] | None = None,
 ) -> SkillConditions:
-    """The conditions of one recipe skill (its type's activity, its part, its inputs); ``cache``
-    keeps each skill type's operations across the skills of one recipe."""
-    cache = {} if cache is None else cache
-    if skill_type not in cache:
-        cache[skill_type] = operations(library, library.activities.get(skill_type))
-    ops = cache[skill_type]
-    pre: list[Fact] = [("ok", source) for source in output_sources(parameters)]
-    post: list[tuple[Fact, bool]] = [(("ok", order), True)]
-    if ops & LOCALIZE_OPS:
-        post.append((("localized", part), True))
-    if ops & GRIP_OPS:
-        pre.append(("empty",))
-        post += [(("holding", part), True), (("empty",), False), (("at_target", part), False)]
-    elif ops & RELEASE_OPS:
-        pre.append(("holding", part))
-        post += [(("holding", part), False), (("empty",), True), (("at_target", part), True)]
-    return SkillConditions(tuple(pre), tuple(post))
-
-
-def evaluate(condition: Any, state: State, outputs: Mapping[int, Mapping[str, Any]] | None = None) -> bool | None:
-    """A tree condition (``actgen.recipe.tree.Condition``) in ``state``; None when unknown
-    (statically, without ``outputs``, every ``output`` condition is unknown)."""
-    kind, arg = condition.kind, condition.arg
-    if kind == "not":
-        inner = evaluate(arg, state, outputs)
-        return None if inner is None else not inner
-    if kind == "gripper_empty":
-        return state.get(("empty",))
-    if kind == "succeeded":
-        return state.get(("ok", arg))
-    if kind == "output":
-        if outputs is None:  # statically: a skill's ok / found is true exactly when it succeeded
-            succeeded = state.get(("ok", arg["order"])) if arg["output"] in ("ok", "found") else None
-            if succeeded is None or not isinstance(condition.equals, bool):
-                return None
-            return succeeded == condition.equals
-        return outputs.get(arg["order"], {}).get(arg["output"]) == condition.equals
-    return state.get((kind, arg))
+    """The conditions of one recipe skill (its type's activity, its part, its inputs)."""
+    return conditions_of(skill_roles(library, skill_type, cache), part, order, parameters)

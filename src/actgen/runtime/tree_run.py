@@ -17,14 +17,14 @@ from typing import Any
 
 from actgen.errors import InputError
 from actgen.library import Library
-from actgen.recipe.conditions import LOCALIZE_OPS, State, describe, evaluate, operations, skill_conditions
+from actgen.recipe.conditions import LOCALIZE_OPS, operations, skill_roles
 from actgen.recipe.model import Recipe, RecipeSkill
-from actgen.recipe.tree import Condition
 from actgen.runtime.backends import Backend
 from actgen.runtime.faults import Fault, with_faults
 from actgen.runtime.interpreter import SkillReport, SkillStatus, resolve_parameters, run_skill
 from actgen.semantics import DEFAULT_MAX_STEPS
 from actgen.wire.taskwalk import TreeWalk, linear
+from actgen.wire.worldstate import World
 
 
 def failure_reason(report: SkillReport) -> str:
@@ -105,12 +105,12 @@ class TreeRunner:
     ):
         self.recipe, self.library, self.backend = recipe, library, backend
         self.seed, self.max_steps, self.on_skill, self.interrupt = seed, max_steps, on_skill, interrupt
-        self.state = State()
+        self.ops: dict[str, set[str]] = {}
+        self.world = World(lambda skill_type: skill_roles(library, skill_type, self.ops))
         self.produced: dict[int, dict[str, Any]] = {}
         self.reports: list[SkillReport] = []
         self.attempts: list[int] = []
         self.count: dict[int, int] = {}
-        self.ops: dict[str, set[str]] = {}
 
     def run(self) -> TreeRunReport:
         skills = {s.order: s.model_dump(mode="json") for s in self.recipe.skills}
@@ -141,30 +141,18 @@ class TreeRunner:
         return TreeRunReport(self.reports, ok, self.attempts, seconds)
 
     def _condition(self, raw: Mapping[str, Any]) -> bool:
-        return evaluate(_condition(raw), self.state, self.produced) is True
+        return self.world.holds(raw, self.produced)
 
     def _attempt(self, raw: Mapping[str, Any]) -> bool:
         skill = RecipeSkill.model_validate(raw)
         self.count[skill.order] = self.count.get(skill.order, 0) + 1
-        conditions = skill_conditions(
-            self.library, skill.type, skill.part, skill.order, raw.get("parameters") or {}, self.ops
-        )
-        unmet = conditions.unmet(self.state)
+        unmet = self.world.check(raw)
         if unmet:
-            report = SkillReport(
-                skill.order,
-                skill.type,
-                skill.part,
-                SkillStatus.FAILED,
-                message=f"precondition {describe(unmet[0][0])} does not hold: not started (no motion)",
-            )
+            report = SkillReport(skill.order, skill.type, skill.part, SkillStatus.FAILED, message=unmet)
         else:
             report = self._execute(skill)
         self.produced[skill.order] = report.outputs
-        if report.status is SkillStatus.SUCCEEDED:
-            self.state = self.state.apply(conditions.effects())
-        else:
-            self.state = self.state.apply({("ok", skill.order): False})
+        self.world.ended(raw, report.status is SkillStatus.SUCCEEDED)
         self.reports.append(report)
         self.attempts.append(self.count[skill.order])
         if self.on_skill is not None:
@@ -201,13 +189,6 @@ def tree_seconds(node: Mapping[str, Any], per_order: Mapping[int, float]) -> flo
     if key == "if":
         return sum(tree_seconds(body[k], per_order) for k in ("then", "else") if k in body)
     return tree_seconds(body["do"], per_order)  # retry, for_each: per_order already sums the attempts
-
-
-def _condition(raw: Mapping[str, Any]) -> Condition:
-    if "not" in raw:
-        return Condition("not", _condition(raw["not"]))
-    ((kind, arg),) = ((k, v) for k, v in raw.items() if k != "equals")
-    return Condition(kind, arg, raw.get("equals", True))
 
 
 def run_tree(

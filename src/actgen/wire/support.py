@@ -34,6 +34,7 @@ from actgen.wire.outputs import OutputReferenceError, resolve_parameters
 from actgen.wire.skilltable import Signature, value_errors
 from actgen.wire.taskwalk import TreeWalk
 from actgen.wire.units import krl_precision_warnings, pack, unpack
+from actgen.wire.worldstate import World
 
 SEND_TIMEOUT_S = 10.0
 
@@ -61,6 +62,7 @@ class ActivityInfo:
     function: Callable[[Context, dict], dict]
     layer: str
     parameters: Sequence[Sequence[Any]]  # (name, default, has_default)
+    roles: Sequence[str] = ()  # what the skill does to the world state (actgen.wire.worldstate)
 
 
 def skill_table(entries: Sequence[Mapping[str, Any]]) -> dict[int, Signature]:
@@ -345,38 +347,36 @@ def run_recipe(recipe: Mapping[str, Any], ctx: Context) -> dict:
 
 
 def run_tree(recipe: Mapping[str, Any], ctx: Context) -> dict:
-    """Follow the recipe's task tree (``actgen.wire.taskwalk``, the interpreter's walk): a skill
-    fails when its ``ok`` or ``found`` output is false or when it raises ``RunError`` (a fallback
-    or retry may catch it); output references are filled from earlier skills' outputs."""
+    """Follow the recipe's task tree (``actgen.wire.taskwalk``, the interpreter's walk) with the
+    interpreter's world state (``actgen.wire.worldstate.World``, each skill's roles from the
+    generated table): a precondition that does not hold fails the skill before anything is sent;
+    a skill fails when its ``ok`` or ``found`` output is false or when it raises ``RunError`` (a
+    fallback or retry may catch it); output references are filled from earlier skills' outputs;
+    ``if`` conditions read the outputs and the world state."""
     produced: dict[int, dict] = {}
     results: list[dict] = []
+    world = World(lambda skill_type: ctx.activities[skill_type].roles if skill_type in ctx.activities else ())
 
     def run_skill(step: Mapping[str, Any]) -> bool:
-        ctx.begin_skill(step["order"])
-        message = ""
-        try:
-            params = resolve_parameters(step.get("parameters") or {}, produced)
-            outputs = ctx.call(step["type"], params)
-        except (RunError, OutputReferenceError) as exc:
-            outputs, message = {}, str(exc)
+        message = world.check(step) or ""
+        outputs: dict = {}
+        if not message:
+            ctx.begin_skill(step["order"])
+            try:
+                params = resolve_parameters(step.get("parameters") or {}, produced)
+                outputs = ctx.call(step["type"], params)
+            except (RunError, OutputReferenceError) as exc:
+                message = str(exc)
         produced[step["order"]] = outputs
         ok = not message and all(outputs.get(flag, True) is not False for flag in ("ok", "found"))
+        world.ended(step, ok)
         results.append(
             {"order": step["order"], "type": step["type"], "ok": ok} | ({"message": message} if message else {})
         )
         return ok
 
-    def condition(cond: Mapping[str, Any]) -> bool:
-        if "not" in cond:
-            return not condition(cond["not"])
-        if "output" in cond:
-            return produced.get(cond["output"]["order"], {}).get(cond["output"]["output"]) == cond.get("equals", True)
-        if "succeeded" in cond:
-            return any(r["order"] == cond["succeeded"] and r["ok"] for r in results)
-        raise RunError(f"condition {str(cond)[:80]} reads the world state, which only the task interpreter tracks")
-
     skills = {s["order"]: s for s in recipe["skills"]}
-    ok = TreeWalk(skills, run_skill, condition).run(recipe["tree"])
+    ok = TreeWalk(skills, run_skill, lambda cond: world.holds(cond, produced)).run(recipe["tree"])
     failed = [r["order"] for r in results if not r["ok"]]
     return {"status": "completed" if ok else "failed", "skills": results} | (
         {} if ok or not failed else {"failed_at": failed[-1]}
