@@ -5,7 +5,8 @@ Run: .venv/bin/python benchmarks/bench_tasks.py. "validate" is ``check_recipe`` 
 parameters, the tree, pre/postconditions along it); "verify" compiles the tree to a task
 activity and runs the verifier on it (``actgen recipe compile`` + ``actgen verify``). Times are
 this process's CPU time (``time.process_time``, best of three): on a shared machine wall time
-mostly measures the neighbours.
+mostly measures the neighbours. Each retry compiles to one loop with a counter (docs/tasks.md),
+so the activity grows with the skills, not with the attempts.
 """
 
 from __future__ import annotations
@@ -80,6 +81,8 @@ def best(function, repeat: int = 3):
 
 
 def main() -> None:
+    from goals import goal, seconds  # this folder's module
+
     library = Library.load(MODELS)
     shipped = json.loads((MODELS / "recipes" / "assembly_tasks.json").read_text())
     tree = big_tree(shipped)
@@ -97,6 +100,15 @@ def main() -> None:
         print(f"  tree / linear ratio   {total / reference:5.2f}")
         verdict_goal = "ok" if total < GOAL else "SLOWER THAN GOAL"
         print(f"  tree validate+verify  {total:7.3f} s   ratio to goal {total / GOAL:5.2f}   {verdict_goal}")
+        if guards == "auto":
+            goal(
+                "validate+verify 500-skill tree (50 retries, 20 parallel)",
+                seconds(total),
+                f"{seconds(reference)}: the same skills as a linear recipe",
+                total / reference,
+                "< 1 s CPU",
+                total < GOAL,
+            )
 
 
 if __name__ == "__main__":

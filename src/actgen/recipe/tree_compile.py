@@ -24,7 +24,6 @@ The task ends in ``succeeded`` or ``failed`` with its ``ok`` output set. Output 
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping
 from dataclasses import dataclass
 from itertools import combinations
@@ -117,7 +116,8 @@ class _Builder:
 
     def _skill(self, node: SkillNode) -> tuple[str, Ports, Ports]:
         raw = substitute(self.skills[node.order], self.mapping)
-        args = {name: copy.deepcopy(_literal(value)) for name, value in (raw.get("parameters") or {}).items()}
+        # the values are shared with the skills (read-only: an activity never changes its args)
+        args = {name: _literal(value) for name, value in (raw.get("parameters") or {}).items()}
         call = self.node(
             self.fresh(f"s{node.order}"),
             NodeKind.CALL,

@@ -50,24 +50,39 @@ def sequential_lanes(library: Library) -> frozenset[str]:
     return frozenset(name for name, flag in concurrent.items() if not flag)
 
 
-def action_lanes(library: Library, activity: Activity, _seen: frozenset[str] = frozenset()) -> frozenset[str]:
-    """Lanes the actions of ``activity`` and of everything it calls occupy."""
+def action_lanes(
+    library: Library, activity: Activity, _seen: frozenset[str] = frozenset(), memo: dict | None = None
+) -> frozenset[str]:
+    """Lanes the actions of ``activity`` and of everything it calls occupy (``memo``: by name)."""
+    key = ("lanes", activity.name)
+    if memo is not None and key in memo:
+        return memo[key]
     lanes = {n.lane for n in activity.nodes if n.kind is NodeKind.ACTION and n.lane}
     for node in activity.calls():
         callee = library.callee(node)
         if callee is not None and callee.name not in _seen:
-            lanes |= action_lanes(library, callee, _seen | {activity.name})
-    return frozenset(lanes)
+            lanes |= action_lanes(library, callee, _seen | {activity.name}, memo)
+    result = frozenset(lanes)
+    if memo is not None and not _seen:  # a result cut short by a call cycle is not the whole answer
+        memo[key] = result
+    return result
 
 
-def uses_signals(library: Library, activity: Activity, _seen: frozenset[str] = frozenset()) -> bool:
-    if any(n.kind in (NodeKind.SEND, NodeKind.ACCEPT) for n in activity.nodes):
-        return True
-    return any(
-        uses_signals(library, callee, _seen | {activity.name})
+def uses_signals(
+    library: Library, activity: Activity, _seen: frozenset[str] = frozenset(), memo: dict | None = None
+) -> bool:
+    """``activity`` or something it calls sends or accepts a signal (``memo``: by name)."""
+    key = ("signals", activity.name)
+    if memo is not None and key in memo:
+        return memo[key]
+    result = any(n.kind in (NodeKind.SEND, NodeKind.ACCEPT) for n in activity.nodes) or any(
+        uses_signals(library, callee, _seen | {activity.name}, memo)
         for node in activity.calls()
         if (callee := library.callee(node)) is not None and callee.name not in _seen
     )
+    if memo is not None and not _seen:
+        memo[key] = result
+    return result
 
 
 def constant_guard(edge: Edge) -> bool | None:
@@ -101,15 +116,19 @@ class _Scope:
 
 
 class _Builder:
-    def __init__(self, library: Library, summarise: Summarise, plan: GuardPlan | None = None):
+    def __init__(self, library: Library, summarise: Summarise, plan: GuardPlan | None = None, memo: dict | None = None):
         self.library = library
         self.summarise = summarise
         self.plan = plan
+        self.memo = {} if memo is None else memo  # what callees are, across builds (action_lanes)
         self.net: Net
         self.channels: dict[str, int] = {}
 
     def build(self, activity: Activity) -> Net:
-        self.net = Net(activity=activity.name, sequential_lanes=sequential_lanes(self.library))
+        lanes = self.memo.get("sequential_lanes")
+        if lanes is None:
+            lanes = self.memo["sequential_lanes"] = sequential_lanes(self.library)
+        self.net = Net(activity=activity.name, sequential_lanes=lanes)
         self.net.done = self.net.add_place(Place("done", DONE, f"{activity.name}:done"))
         scope = _Scope("", activity.name)
         if self.plan is not None:
@@ -224,9 +243,8 @@ class _Builder:
             return self.step(site)
         qid, ins, outs, scope = site.qid, site.ins, [place for _, place in site.outs], site.scope
         if self.summarise(callee):
-            lanes = tuple(
-                (lane, None) for lane in sorted(action_lanes(self.library, callee) & self.net.sequential_lanes)
-            )
+            used = action_lanes(self.library, callee, memo=self.memo)
+            lanes = tuple((lane, None) for lane in sorted(used & self.net.sequential_lanes))
             self.transition(Transition(qid, qid, {i: 1 for i in ins}, {o: 1 for o in outs}, lanes=lanes))
             return None
         inner = _Scope(qid + "/", f"{scope.call_path}/{callee.name}")
@@ -268,8 +286,14 @@ RULES: dict[NodeKind, Callable[[_Builder, _Site], None]] = {
 
 
 def build_net(
-    library: Library, activity: Activity, summarise: Summarise | None = None, plan: GuardPlan | None = None
+    library: Library,
+    activity: Activity,
+    summarise: Summarise | None = None,
+    plan: GuardPlan | None = None,
+    memo: dict | None = None,
 ) -> Net:
     """The net of ``activity``; calls are inlined unless ``summarise(callee)`` is true; decisions
-    are free choice unless a guard ``plan`` says which branches can be taken."""
-    return _Builder(library, summarise or (lambda _callee: False), plan).build(activity)
+    are free choice unless a guard ``plan`` says which branches can be taken. ``memo`` keeps what
+    the builds of one verification learn about callees (their lanes), so that a task calling a
+    skill hundreds of times, built once per input region, walks each callee's calls once."""
+    return _Builder(library, summarise or (lambda _callee: False), plan, memo).build(activity)

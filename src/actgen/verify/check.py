@@ -128,14 +128,15 @@ class Verifier:
         self.library, self.method, self.max_states, self.guards = library, method, max_states, guards
         self.max_tokens = max_tokens
         self.results: dict[str, Result] = {}
+        self.memo: dict = {}  # what the net builds learn about the library (build_net)
 
     def summarise(self, callee: Activity) -> bool:
-        if self.method not in SUMMARISING or uses_signals(self.library, callee):
+        if self.method not in SUMMARISING:
             return False
-        return self.verify(callee.name).sound
+        return not uses_signals(self.library, callee, memo=self.memo) and self.verify(callee.name).sound
 
     def net(self, activity: Activity) -> Net:
-        return build_net(self.library, activity, self.summarise)
+        return build_net(self.library, activity, self.summarise, memo=self.memo)
 
     def verify(self, name: str) -> Result:
         if name in self.results:
@@ -170,7 +171,7 @@ class Verifier:
     def data(self, activity: Activity) -> DataOutcome | str | None:
         """The data-aware verification, or why not: None when no guard reads a name (nothing
         changes), a note when a guard cannot be read as a constraint (``auto`` falls back)."""
-        analysis = analyse(self.library, activity, self.summarise)
+        analysis = analyse(self.library, activity, self.summarise, self.memo)
         self._free_net = analysis.free_net
         if not analysis.problems and not analysis.data and self.guards == "auto":
             return None

@@ -41,7 +41,8 @@ def verify_worlds(verifier: Verifier, activity: Activity, analysis: Analysis) ->
     dead_everywhere: dict[tuple, Finding] | None = None
     reachable: set[str] = set()
     for world in analysis.worlds:
-        net = _prune(build_net(verifier.library, activity, verifier.summarise, plan=WorldPlan(analysis, world)))
+        plan = WorldPlan(analysis, world)
+        net = _prune(build_net(verifier.library, activity, verifier.summarise, plan=plan, memo=verifier.memo))
         kernel, facts = METHODS[verifier.method](net, verifier.max_states, verifier.max_tokens)
         outcome.states += facts.states
         if not facts.complete:

@@ -51,6 +51,17 @@ class LanePair:
 
 
 def lane_pairs(net: Net) -> list[LanePair]:
+    """The pairs of transitions sharing a sequential lane: computed once per net (the search and
+    the report both ask), again only if transitions were added since."""
+    cached = net.derived.get("lane_pairs")
+    if cached is not None and cached[0] == len(net.transitions):
+        return cached[1]
+    pairs = _lane_pairs(net)
+    net.derived["lane_pairs"] = (len(net.transitions), pairs)
+    return pairs
+
+
+def _lane_pairs(net: Net) -> list[LanePair]:
     pairs: list[LanePair] = []
     with_lanes = [i for i, t in enumerate(net.transitions) if t.lanes]
     for a_pos, a in enumerate(with_lanes):

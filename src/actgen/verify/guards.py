@@ -22,12 +22,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from itertools import product
 
-import networkx as nx
-
 from actgen.library import Library
 from actgen.model.elements import Activity, Edge, Node
 from actgen.model.expr import ExpressionError, Literal, free_names, parse
 from actgen.verify.build import build_net, decision_branches
+from actgen.verify.cycles import Cycles
 from actgen.verify.net import Net
 from actgen.verify.scopes import Env, callee_env, decision_value, top_env
 from actgen.verify.solver import TRUE, Formula, Var, conj, disj, keys_of, neg, solve
@@ -226,20 +225,20 @@ class Analysis:
         return any(d.reads_names for d in self.recorder.decisions.values())
 
 
-def analyse(library: Library, activity: Activity, summarise) -> Analysis:
+def analyse(library: Library, activity: Activity, summarise, memo: dict | None = None) -> Analysis:
     """Read every guard (the free-choice net is built on the way); ``classify`` does the rest."""
     recorder = Recorder(library)
-    net = build_net(library, activity, summarise, plan=recorder)
+    net = build_net(library, activity, summarise, plan=recorder, memo=memo)
     return Analysis(recorder, net, problems=list(recorder.problems))
 
 
 def classify(analysis: Analysis) -> None:
     """Local and correlated decisions, the local branches, the worlds (or a problem: too many)."""
     decisions = analysis.recorder.decisions
-    net = analysis.free_net
-    cyclic = _cyclic_nodes(net)
+    cycles = Cycles(analysis.free_net)
+    cyclic = cycles.cyclic_nodes()
     for d in decisions.values():
-        _settle(d, cyclic, net, analysis.problems)
+        _settle(d, cyclic, cycles, analysis.problems)
     if analysis.problems:
         return
     readers: dict[str, set[str]] = {}
@@ -262,7 +261,7 @@ def classify(analysis: Analysis) -> None:
         analysis.worlds = worlds
 
 
-def _settle(d: Decision, cyclic: set[str], net: Net, problems: list[str]) -> None:
+def _settle(d: Decision, cyclic: set[str], cycles: Cycles, problems: list[str]) -> None:
     """An output whose writers are on no cycle is written once: from then on it is a constant, so
     it is read like a parameter (a loop testing it never sees it change). An output a loop tests
     without writing it again is beyond this reading: ``problems`` says so (free choice)."""
@@ -271,7 +270,7 @@ def _settle(d: Decision, cyclic: set[str], net: Net, problems: list[str]) -> Non
             continue
         if not any(w in cyclic for w in symbol.writers):
             d.symbols[key] = Symbol(symbol.var, False, symbol.writers)
-        elif d.qid in _cyclic_nodes(net, avoiding=set(symbol.writers)):
+        elif cycles.on_cycle_avoiding(d.qid, symbol.writers):
             problems.append(
                 f"decision {d.qid} reads {key.split('~')[-1]}, which a loop through it does not write again"
             )
@@ -282,47 +281,6 @@ def _local_branches(d: Decision) -> tuple[list[Edge], bool]:
     taken = [e for e, f in d.branches if solve(d.taken(e), variables).possible]
     stuck = not d.has_else and solve(neg(d.cover()), variables).possible
     return taken, stuck
-
-
-def _cyclic_nodes(net: Net, avoiding: set[str] = frozenset()) -> set[str]:  # type: ignore[assignment]
-    """Nodes with a transition on a cycle (of transitions not belonging to ``avoiding`` nodes)."""
-    graph = nx.DiGraph()
-    consumers = net.consumers()
-    removed = _starved(net, avoiding) if avoiding else set()
-    for t, tr in enumerate(net.transitions):
-        if tr.node in avoiding or t in removed:
-            continue
-        graph.add_node(t)
-        graph.add_edges_from(
-            (t, u)
-            for p in tr.post
-            for u in consumers[p]
-            if net.transitions[u].node not in avoiding and u not in removed
-        )
-    cyclic: set[str] = set()
-    for component in nx.strongly_connected_components(graph):
-        if len(component) > 1 or any(graph.has_edge(t, t) for t in component):
-            cyclic |= {net.transitions[t].node or "" for t in component}
-    return cyclic
-
-
-def _starved(net: Net, avoiding: set[str]) -> set[int]:
-    """Transitions that cannot fire again and again without the ``avoiding`` nodes: one of their
-    input places is filled only by those nodes (or by transitions starved in turn), so it fires
-    at most as often as tokens were left there. A loop's counter waiting for the attempt's outcome
-    is on no cycle that avoids the outcome's writer."""
-    producers = net.producers()
-    removed = {t for t, tr in enumerate(net.transitions) if tr.node in avoiding}
-    changed = True
-    while changed:
-        changed = False
-        for t, tr in enumerate(net.transitions):
-            if t in removed:
-                continue
-            if any(all(u in removed for u in producers.get(p, ())) for p in tr.pre):
-                removed.add(t)
-                changed = True
-    return removed - {t for t, tr in enumerate(net.transitions) if tr.node in avoiding}
 
 
 def _worlds(decisions: list[Decision], variables: dict[str, Var]) -> list[World] | None:

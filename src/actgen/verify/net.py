@@ -160,6 +160,7 @@ class Net:
     done: int = -1
     nodes: dict[str, NodeInfo] = field(default_factory=dict)
     sequential_lanes: frozenset[str] = frozenset()
+    derived: dict = field(default_factory=dict, repr=False, compare=False)  # what is computed from the net once
 
     def add_place(self, place: Place) -> int:
         self.places.append(place)
