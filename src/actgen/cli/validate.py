@@ -5,6 +5,10 @@ later stages enforce (``actgen.catalogue``): where each device operation may run
 types, units and the ranges the robot side accepts, I/O names, what can cross the robot
 protocol, and what the code generator would refuse; with ``--cell`` against that cell's
 deployment, I/O table and limits (as ``generate --cell`` would), else against the defaults.
+
+Each check imports its own code when it runs (the verifier, the catalogue, the generator and its
+backends, pydantic only for ``--cell``); a second run on unchanged files takes their result from
+the user cache (``verdicts``), so it imports none of them (issue 21: < 120 ms of one small file).
 """
 
 from __future__ import annotations
@@ -12,7 +16,9 @@ from __future__ import annotations
 import argparse
 from collections import Counter
 from pathlib import Path
+from typing import Any
 
+from actgen.cli import verdicts
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.errors import Diagnostic, Severity, has_errors
 from actgen.gcpause import paused_gc
@@ -34,11 +40,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     library = Library.load(args.paths)
-    if library.ok:  # guards that leave values uncovered (warnings; verify gives the details)
-        from actgen.verify.exhaustive import guard_warnings
-
-        library.diagnostics.extend(guard_warnings(library))
-    diagnostics = [*library.diagnostics, *deployment_checks(library, args.cell)]
+    diagnostics = [*library.diagnostics, *checks(library, args.cell)]
     if args.json:
         print_json(report(library, diagnostics))
     else:
@@ -46,17 +48,43 @@ def _validate(args: argparse.Namespace) -> int:
     return 2 if has_errors(diagnostics) else 0
 
 
+def checks(library: Library, cell: Path | None) -> list[Diagnostic]:
+    """What the stages after loading would find; for a library that loaded (and no cell), kept in
+    the user cache under a key of the models' bytes and the checking code (``verdicts``)."""
+    key = verdicts.key(library) if library.ok and cell is None else None
+    found = verdicts.read(key) if key else None
+    if found is None:
+        found = guard_warnings(library) + deployment_checks(library, cell)
+        if key:
+            verdicts.write(key, found)
+    return found
+
+
+def guard_warnings(library: Library) -> list[Diagnostic]:
+    """Guards that leave values uncovered (warnings; verify gives the details)."""
+    if not library.ok:
+        return []
+    from actgen.verify.exhaustive import guard_warnings as uncovered
+
+    return uncovered(library)
+
+
 def deployment_checks(library: Library, cell: Path | None) -> list[Diagnostic]:
     """The catalogue's rules and the generator's refusals; skipped for files that did not load."""
     from actgen.catalogue.constraints import check
-    from actgen.cell import load_cell
     from actgen.codegen.generator import config_from_cell, deployment
     from actgen.languages import preflight
 
-    config = config_from_cell(load_cell(cell) if cell else None)
+    config = config_from_cell(_load_cell(cell) if cell else None)
     if not library.ok:  # only the catalogue's rules, and none in files that failed to load
         return [d for d in check(library, deployment(config)) if _loaded(library, d)]
     return preflight(library, config)
+
+
+def _load_cell(path: Path) -> Any:
+    from actgen.cell import load_cell  # pydantic only when a cell is read
+
+    return load_cell(path)
 
 
 def _loaded(library: Library, diagnostic: Diagnostic) -> bool:

@@ -11,8 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-import networkx as nx
-
+from actgen import graphs
 from actgen.verify.net import Net
 
 
@@ -21,12 +20,10 @@ class Cycles:
         self.net = net
         self.producers = net.producers()
         consumers = net.consumers()
-        self.graph = nx.DiGraph()
-        self.graph.add_nodes_from(range(len(net.transitions)))
-        self.graph.add_edges_from((t, u) for t, tr in enumerate(net.transitions) for p in tr.post for u in consumers[p])
+        self.succ = {t: [u for p in tr.post for u in consumers[p]] for t, tr in enumerate(net.transitions)}
         self.component: dict[int, frozenset[int]] = {}
-        for component in nx.strongly_connected_components(self.graph):
-            if len(component) > 1 or any(self.graph.has_edge(t, t) for t in component):
+        for component in graphs.strongly_connected(self.succ):
+            if len(component) > 1 or any(t in self.succ[t] for t in component):
                 frozen = frozenset(component)
                 self.component.update((t, frozen) for t in component)
         self.of_node: dict[str, list[int]] = {}
@@ -48,10 +45,10 @@ class Cycles:
             removed = self._starved(component, avoiding)
             if t in removed:
                 continue
-            inner = self.graph.subgraph(component - removed)
-            for part in nx.strongly_connected_components(inner):
-                if t in part and (len(part) > 1 or inner.has_edge(t, t)):
-                    return True
+            kept = component - removed
+            inner = {u: [v for v in self.succ[u] if v in kept] for u in kept}
+            if t in graphs.on_cycles(inner):
+                return True
         return False
 
     def _starved(self, component: frozenset[int], avoiding: set[str]) -> set[int]:

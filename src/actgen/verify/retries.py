@@ -14,8 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-import networkx as nx
-
+from actgen import graphs
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
 from actgen.model.expr import Binary, Expr, ExpressionError, Literal, Name, Unary, free_names, parse
 from actgen.verify.findings import Finding
@@ -28,14 +27,13 @@ COMPARISONS = ("<", "<=", ">", ">=")
 
 def unbounded_retries(activity: Activity) -> list[Finding]:
     """One finding per loop of ``activity`` that retries after a failure without a counter."""
-    graph = nx.DiGraph()
-    graph.add_nodes_from(n.id for n in activity.nodes)
-    graph.add_edges_from(
-        (e.source, e.target) for e in activity.edges if not (is_boundary_ref(e.source) or is_boundary_ref(e.target))
+    succ = graphs.adjacency(
+        (n.id for n in activity.nodes),
+        ((e.source, e.target) for e in activity.edges if not (is_boundary_ref(e.source) or is_boundary_ref(e.target))),
     )
     findings = []
-    for component in nx.strongly_connected_components(graph):
-        if len(component) < 2 and not any(graph.has_edge(n, n) for n in component):
+    for component in graphs.strongly_connected(succ):
+        if len(component) < 2 and not any(n in succ[n] for n in component):
             continue
         retry = next(_retry_decisions(activity, component), None)
         if retry is None or _bounded(activity, component):
