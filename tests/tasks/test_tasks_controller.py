@@ -7,13 +7,15 @@ import importlib.util
 import json
 
 import pytest
+from tasks_faults import FAULT_SCRIPTS, interpreter_attempts
 from tasks_paths import ROOT, TASKS_RECIPE
 
+from actgen.errors import InputError
 from actgen.recipe import check_recipe
-from actgen.runtime import open_backend
 from actgen.runtime.faults import parse_fault
-from actgen.runtime.tree_run import run_tree
+from actgen.runtime.interpreter import resolve_parameters
 from actgen.wire import support
+from actgen.wire.outputs import OutputReferenceError, resolve_reference
 from actgen.wire.skilltable import Signature
 from actgen.wire.units import pack, unpack
 
@@ -77,15 +79,6 @@ class ScriptedContext(support.Context):
         self.cell.begin(order)
 
 
-def interpreter_attempts(library, data, faults):
-    recipe = check_recipe(data, library).raise_for_errors()
-    with open_backend("dry", recipe, library, {"stuck_inputs": {}}) as backend:
-        report = run_tree(recipe, library, backend, faults=[parse_fault(f) for f in faults])
-    return report.status, [
-        (s["order"], s["status"] == "succeeded") for s in report.to_json()["skills"] if s["status"] != "skipped"
-    ]
-
-
 def controller_attempts(data, faults):
     module = generated()
     ctx = ScriptedContext(module.ACTIVITIES, ScriptedCell(module, faults))
@@ -95,17 +88,7 @@ def controller_attempts(data, faults):
     ]
 
 
-@pytest.mark.parametrize(
-    "faults",
-    [
-        [],
-        ["4:grip_miss", "6:localization_failure"],
-        ["4:grip_miss:3"],
-        ["1:device_error"],
-        ["6:localization_failure", "7:localization_failure"],
-        ["2:timeout"],
-    ],
-)
+@pytest.mark.parametrize("faults", FAULT_SCRIPTS)
 def test_interpreter_and_generated_controller_agree_on_a_fault_script(library, faults):
     data = json.loads(TASKS_RECIPE.read_text())
     expected = interpreter_attempts(library, data, faults)
@@ -114,4 +97,70 @@ def test_interpreter_and_generated_controller_agree_on_a_fault_script(library, f
         assert expected == (
             "succeeded",
             [(1, True), (2, True), (3, True), (4, False), (4, True), (5, True), (6, False), (7, True), (8, True)],
+        )
+
+
+def test_a_version_1_recipe_fills_output_references_in_the_controller(library):
+    data = json.loads(TASKS_RECIPE.read_text())
+    data.pop("tree")  # the skills in order (the controller runs a version-1 list as it is)
+    data["format"], data["skills"] = "actgen-recipe/1", data["skills"][:5]
+    module = generated()
+    cell = ScriptedCell(module, [])
+    result = support.run_recipe(data, ScriptedContext(module.ACTIVITIES, cell))
+    assert result["status"] == "completed", result
+    assert [s["order"] for s in result["skills"]] == list(range(1, 6))  # skill 4 picked at skill 3's pose
+
+
+def test_an_output_reference_that_cannot_be_filled_has_one_message_on_both_routes(library, tasks):
+    message = "parameter 'approach': skill 3 produced no 'pose'"
+    with pytest.raises(OutputReferenceError, match=f"^{message}$"):
+        resolve_reference(tasks["skills"][3]["parameters"]["approach"], {3: {"found": False}}, "approach")
+    skill = check_recipe(tasks, library).raise_for_errors().skills[3]
+    with pytest.raises(InputError, match=f"^{message}$"):  # the interpreter: the skill fails with it
+        resolve_parameters(skill, {3: {"found": False}})
+    tasks["tree"] = {"sequence": [{"skill": 1}, {"skill": 2}, {"skill": 3}, {"skill": 4}]}
+
+    class NoPose(ScriptedCell):  # skill 3's camera says found, and gives no pose
+        def devices(self):
+            def estimate(args):
+                block_2 = args["features"].get("part") == tasks["skills"][2]["part"]
+                return {"found": True} if block_2 else {"found": True, "pose": FOUND}
+
+            return support.StandardDevices(
+                {"capture_point_cloud": lambda args: {"cloud": {}}, "estimate_pose": estimate}
+            )
+
+    module = generated()
+    result = support.run_recipe(tasks, ScriptedContext(module.ACTIVITIES, NoPose(module, [])))
+    assert result["status"] == "failed" and result["skills"][-1] == {
+        "order": 4,
+        "type": "pick",
+        "ok": False,
+        "message": message,
+    }
+
+
+WORLD_SCRIPTS = [[], ["1:grip_miss:2"], ["1:grip_miss:2", "4:grip_miss"], ["6:localization_failure"]]
+
+
+@pytest.mark.parametrize("faults", WORLD_SCRIPTS)
+def test_both_runners_follow_world_state_conditions_alike(library, tasks, faults):
+    """``if`` on the world state: place block 1 only when it is held, pick block 2 only when it was
+    localised (a fallback localises it when block 1's pick gives up)."""
+    block_1, block_2 = tasks["skills"][0]["part"], tasks["skills"][2]["part"]
+    tasks["tree"] = {
+        "sequence": [
+            {"fallback": [{"retry": {"times": 2, "do": {"skill": 1}}}, {"skill": 3}]},
+            {"if": {"condition": {"holding": block_1}, "then": {"skill": 2}}},
+            {"if": {"condition": {"localized": block_2}, "then": {"sequence": [{"skill": 4}, {"skill": 5}]}}},
+            {"fallback": [{"skill": 6}, {"skill": 7}]},
+            {"skill": 8},
+        ]
+    }
+    expected = interpreter_attempts(library, tasks, faults)
+    assert controller_attempts(tasks, faults) == expected
+    if faults == ["1:grip_miss:2"]:  # block 1 never held: not placed; block 2 localised: picked and placed
+        assert expected == (
+            "succeeded",
+            [(1, False), (1, False), (3, True), (4, True), (5, True), (6, True), (8, True)],
         )

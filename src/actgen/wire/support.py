@@ -31,9 +31,11 @@ from actgen.wire import protocol as p
 from actgen.wire.encodings import ENCODINGS
 from actgen.wire.framing import LinkClosed, LinkTimeout, MessageReader
 from actgen.wire.handshake import HandshakeError, accept_robot
+from actgen.wire.outputs import OutputReferenceError, resolve_parameters
 from actgen.wire.skilltable import Signature, value_errors
 from actgen.wire.taskwalk import TreeWalk
 from actgen.wire.units import krl_precision_warnings, pack, unpack
+from actgen.wire.worldstate import World
 
 SEND_TIMEOUT_S = 10.0
 
@@ -62,6 +64,7 @@ class ActivityInfo:
     function: Callable[[Context, dict], dict]
     layer: str
     parameters: Sequence[Sequence[Any]]  # (name, default, has_default)
+    roles: Sequence[str] = ()  # what the skill does to the world state (actgen.wire.worldstate)
 
 
 def skill_table(entries: Sequence[Mapping[str, Any]]) -> dict[int, Signature]:
@@ -332,10 +335,15 @@ def run_recipe(recipe: Mapping[str, Any], ctx: Context) -> dict:
             )
     if isinstance(recipe.get("tree"), dict):
         return run_tree(recipe, ctx)
-    results = []
+    results: list[dict] = []
+    produced: dict[Any, Mapping[str, Any]] = {}
     for step in steps:
         ctx.begin_skill(step.get("order"))
-        outputs = ctx.call(step["type"], dict(step.get("parameters") or {}))
+        try:
+            params = resolve_parameters(step.get("parameters") or {}, produced)
+        except OutputReferenceError as exc:
+            raise RunError(f"recipe step {step.get('order')}: {exc}") from None
+        outputs = produced[step.get("order")] = ctx.call(step["type"], params)
         ok = outputs.get("ok", True) is not False
         results.append({"order": step.get("order"), "type": step["type"], "ok": ok})
         if not ok:
@@ -344,60 +352,40 @@ def run_recipe(recipe: Mapping[str, Any], ctx: Context) -> dict:
 
 
 def run_tree(recipe: Mapping[str, Any], ctx: Context) -> dict:
-    """Follow the recipe's task tree (``actgen.wire.taskwalk``, the interpreter's walk): a skill
-    fails when its ``ok`` or ``found`` output is false or when it raises ``RunError`` (a fallback
-    or retry may catch it); output references are filled from earlier skills' outputs."""
+    """Follow the recipe's task tree (``actgen.wire.taskwalk``, the interpreter's walk) with the
+    interpreter's world state (``actgen.wire.worldstate.World``, each skill's roles from the
+    generated table): a precondition that does not hold fails the skill before anything is sent;
+    a skill fails when its ``ok`` or ``found`` output is false or when it raises ``RunError`` (a
+    fallback or retry may catch it); output references are filled from earlier skills' outputs;
+    ``if`` conditions read the outputs and the world state."""
     produced: dict[int, dict] = {}
     results: list[dict] = []
+    world = World(lambda skill_type: ctx.activities[skill_type].roles if skill_type in ctx.activities else ())
 
     def run_skill(step: Mapping[str, Any]) -> bool:
-        ctx.begin_skill(step["order"])
-        message = ""
-        try:
-            params = {name: _resolve(value, produced) for name, value in (step.get("parameters") or {}).items()}
-            outputs = ctx.call(step["type"], params)
-        except RunError as exc:
-            outputs, message = {}, str(exc)
+        message = world.check(step) or ""
+        outputs: dict = {}
+        if not message:
+            ctx.begin_skill(step["order"])
+            try:
+                params = resolve_parameters(step.get("parameters") or {}, produced)
+                outputs = ctx.call(step["type"], params)
+            except (RunError, OutputReferenceError) as exc:
+                message = str(exc)
         produced[step["order"]] = outputs
         ok = not message and all(outputs.get(flag, True) is not False for flag in ("ok", "found"))
+        world.ended(step, ok)
         results.append(
             {"order": step["order"], "type": step["type"], "ok": ok} | ({"message": message} if message else {})
         )
         return ok
 
-    def condition(cond: Mapping[str, Any]) -> bool:
-        if "not" in cond:
-            return not condition(cond["not"])
-        if "output" in cond:
-            return produced.get(cond["output"]["order"], {}).get(cond["output"]["output"]) == cond.get("equals", True)
-        if "succeeded" in cond:
-            return any(r["order"] == cond["succeeded"] and r["ok"] for r in results)
-        raise RunError(f"condition {str(cond)[:80]} reads the world state, which only the task interpreter tracks")
-
     skills = {s["order"]: s for s in recipe["skills"]}
-    ok = TreeWalk(skills, run_skill, condition).run(recipe["tree"])
+    ok = TreeWalk(skills, run_skill, lambda cond: world.holds(cond, produced)).run(recipe["tree"])
     failed = [r["order"] for r in results if not r["ok"]]
     return {"status": "completed" if ok else "failed", "skills": results} | (
         {} if ok or not failed else {"failed_at": failed[-1]}
     )
-
-
-def _resolve(value: Any, produced: Mapping[int, Mapping[str, Any]]) -> Any:
-    """An ``output_of`` parameter: the earlier skill's output, or ``local`` in its frame."""
-    if not (isinstance(value, dict) and "output_of" in value):
-        return value
-    source = value["output_of"]
-    result = produced.get(source["order"], {}).get(source["output"])
-    if result is None:
-        raise RunError(f"skill {source['order']} produced no {source['output']!r}")
-    local = value.get("local")
-    if local is None:
-        return result
-    op = "path_in_frame" if isinstance(local, list) else "pose_in_frame"
-    try:
-        return FRAME_OPS[op]({"frame": result, "local": local})["path" if op == "path_in_frame" else "pose"]
-    except Exception as exc:  # noqa: BLE001 - a malformed frame fails the skill, never the controller
-        raise RunError(f"output_of skill {source['order']}: {exc}") from None
 
 
 def load_devices(spec: str) -> Devices:
