@@ -19,7 +19,7 @@ class Severity(str, Enum):
     NOTE = "note"  # information about a choice actgen made; never a problem to fix
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)  # slots: a model of 100,000 nodes holds one per element
 class SourceLocation:
     """Where an element came from: a file, a line (1-based) and, for XMI, the element id."""
 

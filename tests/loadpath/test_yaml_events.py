@@ -155,6 +155,20 @@ TRICKY = [
     "n:\n- {a: 1}\n- [a, b]\n-  {a: 1}\n - {a: 1}\n",
     "n:\n  - {a: \ue0000}\n",
     "n:\n  - {a: 1}\n---\n  - {a: 2}\n",
+    # the bulk read of runs (yaml_lines): what its wider line pattern must still refuse or type
+    "a: 1\rn:\n  - {id: x}\n  - {id: y}\n",  # a lone CR is a YAML line break: lines as libyaml counts them
+    "a: 1\u2028n:\n  - {id: x}\n",
+    "n:\n  - {a: b,c}\n  - {a: b:c}\n",
+    "n:\n  - {a:  b}\n  - {a: b,  c: d}\n  - {a:b}\n",
+    "n:\n  - [a: b]\n  - [a,b]\n",
+    "n:\n  - {a: b, }\n  - [a, , b]\n  - {, a: b}\n",
+    "n:\n  - {a: -}\n  - [--x, +]\n  - {a: -.inf, b: +.5}\n",
+    "n:\n  - {1a: b}\n  - {a.b: c}\n",
+    "n:\n  - [a, b]\n  - [0.5, yes, No, 0x1f, 2001-12-14]\n  - [null, Null, x]\n",
+    "n:\n  - {a: 1}\n  # a comment\n  - {a: 2}\n  - [x]\n    - {b: 3}\n  - {c: 4}\n\n  - {d: 5}\n",
+    "n:\n  - {a: 1}\r\n  - {a: 2}\r\nm:\r\n  - [x, y]\r\n",
+    "n:\n  - {id: a, kind: action, op: w, lane: l, duration: 0.5}\n  - {id: b, kind: fork, lane: l}\n",
+    "d: |\n  - {a: 1}\n  - {a: 2}\nn:\n  - {a: 3}\n",
 ]
 
 

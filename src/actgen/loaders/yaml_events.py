@@ -10,9 +10,7 @@ alias-bomb defence), merge keys, tags that construct Python objects, nesting dee
 
 from __future__ import annotations
 
-import re
 from functools import lru_cache
-from types import MappingProxyType
 from typing import Any
 
 import yaml
@@ -20,6 +18,7 @@ from yaml.composer import ComposerError
 from yaml.constructor import ConstructorError, SafeConstructor
 
 from actgen.errors import ActgenError, ControlSignal, Diagnostic, SourceLocation
+from actgen.loaders.yaml_lines import MARK, Run, find_runs
 
 try:  # the C parser is 5-10 times faster on big files
     from yaml import CSafeLoader as _Loader
@@ -93,24 +92,27 @@ def _plain_tag(value: str) -> str:
 class _Tree:
     """The state of one pass: a stack of open containers, each with the key waiting for its value."""
 
-    def __init__(self, path: str, items: list[Any] | None = None):
+    def __init__(self, path: str, runs: list[Run] | None = None):
         self.path = path
-        self.items = items  # the one-line items read beforehand, by placeholder number
+        self.runs = runs  # the runs of one-line items read beforehand, by placeholder number
         self.taken = 0
         # frames: [container, pending key (maps), pending key line]
         self.stack: list[list[Any]] = []
         self.root: Any = None
 
-    def take(self, placeholder: str) -> Any:
-        """The item a placeholder stands for; a placeholder met twice or inside a list of a
-        map's keys means the text was not what the fast read assumed."""
-        index = int(placeholder[1:])
-        item = self.items[index]
-        if item is None or not self.stack or self.stack[-1][0].__class__ is not YList:
+    def take(self, placeholder: str) -> Run:
+        """The run a placeholder stands for; a placeholder met twice or anywhere but as an item
+        of a list means the text was not what the bulk read assumed."""
+        try:
+            index = int(placeholder[1:])
+            run = self.runs[index]
+        except (ValueError, IndexError):
+            raise _NotPlain() from None
+        if run is None or not self.stack or self.stack[-1][0].__class__ is not YList:
             raise _NotPlain()
-        self.items[index] = None
+        self.runs[index] = None
         self.taken += 1
-        return item
+        return run
 
     def fail(self, code: str, message: str, mark: Any) -> YamlTreeError:
         return YamlTreeError(
@@ -179,45 +181,44 @@ class _Tree:
 
 
 _NO_KEY = object()
-_OWN_LINE: Any = MappingProxyType({})  # key_lines of a one-line mapping: line_of gives its own line
 
 
 class _NotPlain(ControlSignal):
     """The one-line read does not hold for this text: read it the full way."""
 
 
-# --- one-line items, read without the event stream -------------------------------------------
-# Big models are lists of one-line flow items (``- {id: a1, kind: action, op: w}``, ``- [a, b]``);
-# libyaml spends ten events on each. Such a line, when its keys are names and its values simple
-# plain scalars (no quotes, spaces, colons, commas, brackets, comments, anchors or tags), is read
-# by one regular expression and stands in the text as a placeholder item on the same line; the
-# event pass puts the item in its place. Anything else on the line, and any file where a
-# placeholder is not met exactly once as a plain list item (a block scalar holding such a line),
-# goes the full way through libyaml. tests/loadpath/test_yaml_events.py compares both ways.
-_MARK = "\ue000"  # a private-use character: a file that holds one is read the full way
-_KEY = r"[A-Za-z_][A-Za-z0-9_]*"
-_VALUE = r"(?:[A-Za-z0-9_$]|[-+.][A-Za-z0-9_])[A-Za-z0-9_.$+\-]*"
-_ITEM_LINE = re.compile(
-    rf"^( *)- (?:\{{({_KEY}: {_VALUE}(?:, {_KEY}: {_VALUE})*)\}}|\[({_VALUE}(?:, {_VALUE})*)\]) *$", re.MULTILINE
-)
+class _Typing:
+    """How the bulk read (``yaml_lines``) types what it found, as the event pass would."""
+
+    @staticmethod
+    def is_name(key: str) -> bool:
+        """Whether a key reads as a name; remembered, since keys repeat on every line."""
+        if key in _NAME_KEYS:
+            return True
+        if _plain_tag(key) not in _KEY_TAGS:
+            return False
+        if len(_NAME_KEYS) < 4096:
+            _NAME_KEYS.add(key)
+        return True
+
+    @staticmethod
+    def values(values: set[str]) -> dict[str, Any]:
+        """The values among ``values`` that YAML 1.1 reads as something other than text."""
+        retyped = {}
+        for value in values:
+            if value[0] in _MAYBE_TYPED:
+                typed = _plain_value(value)
+                if typed.__class__ is not str:
+                    retyped[value] = typed
+        return retyped
+
+
 _KEY_TAGS = frozenset({STR_TAG, "tag:yaml.org,2002:bool"})
-_SEPARATORS = re.compile(", |: ")
 _NAME_KEYS: set[str] = set()  # keys seen to read as text (or as a boolean, whose text is kept)
 
 
-def _name_keys(keys: list[str]) -> bool:
-    """Whether every key reads as a name; remembered, since keys repeat on every line."""
-    for key in keys:
-        if key not in _NAME_KEYS:
-            if _plain_tag(key) not in _KEY_TAGS:
-                return False
-            if len(_NAME_KEYS) < 4096:
-                _NAME_KEYS.add(key)
-    return True
-
-
 def _plain_value(value: str) -> Any:
-    tag = _plain_tag(value) if value[0] in _MAYBE_TYPED else STR_TAG
+    tag = _plain_tag(value)
     if tag == STR_TAG:
         return value
     key = (tag, value)
@@ -227,38 +228,6 @@ def _plain_value(value: str) -> Any:
         if found.__class__ in (int, float, bool, type(None)) and len(_SCALARS) < 65536:
             _SCALARS[key] = found
     return found
-
-
-def _one_line_items(text: str) -> tuple[str, list[Any]]:
-    """``text`` with each simple one-line item replaced by a placeholder, and the items."""
-    items: list[Any] = []
-    state = [0, 1]  # offset counted up to, its line
-    same = {}.setdefault  # one string object per distinct key or value (an id is written 3 times)
-
-    def replace(match: re.Match) -> str:
-        start = match.start()
-        state[1] += text.count("\n", state[0], start)
-        state[0] = start
-        line = state[1]
-        body = match.group(2)
-        if body is not None:
-            parts = [same(part, part) for part in _SEPARATORS.split(body)]
-            keys, values = parts[0::2], parts[1::2]
-            if not _NAME_KEYS.issuperset(keys) and not _name_keys(keys):
-                return match.group(0)  # a key that is not a name (``null:``): the full way
-            item: Any = YMap(zip(keys, [v if v[0] not in _MAYBE_TYPED else _plain_value(v) for v in values]))
-            if len(item) != len(keys):
-                return match.group(0)  # a duplicate key: the full way reports it
-            item.key_lines = _OWN_LINE  # every key is on the item's line
-        else:
-            values = [same(value, value) for value in match.group(3).split(", ")]
-            item = YList([v if v[0] not in _MAYBE_TYPED else _plain_value(v) for v in values])
-            item.item_lines = [line] * len(item)
-        item.line = line
-        items.append(item)
-        return f"{match.group(1)}- {_MARK}{len(items) - 1}"
-
-    return _ITEM_LINE.sub(replace, text), items
 
 
 def _content(tree: _Tree, get: Any) -> bool:
@@ -276,9 +245,11 @@ def _content(tree: _Tree, get: Any) -> bool:
                     "yaml-alias", "YAML anchors and aliases are not allowed in model files", event.start_mark
                 )
             value = event.value
-            if value[:1] == _MARK and tree.items is not None and event.implicit[0] and event.tag is None:
-                item = tree.take(value)
-                tree.add(item, event, item.line)
+            if value[:1] == MARK and tree.runs is not None and event.implicit[0] and event.tag is None:
+                items, lines = tree.take(value)
+                container = stack[-1][0]
+                container.extend(items)
+                container.item_lines.extend(lines)
             else:
                 tree.add(tree.scalar(event), event, event.start_mark.line + 1)
         elif kind is map_start or kind is seq_start:
@@ -310,16 +281,16 @@ def _content(tree: _Tree, get: Any) -> bool:
 def parse_tree(path: str, text: str, one_line_items: bool = True) -> Any:
     """The document of ``text`` as YMap/YList/scalars (None for an empty stream); PyYAML's
     ``MarkedYAMLError`` for malformed text, ``YamlTreeError`` for what models never hold."""
-    if one_line_items and _MARK not in text and ("- {" in text or "- [" in text):
-        replaced, items = _one_line_items(text)
-        if items:
-            try:
-                tree = _Tree(path, items)
-                root = _parse(tree, replaced)
-                if tree.taken == len(items):
-                    return root
-            except (_NotPlain, yaml.YAMLError, YamlTreeError):
-                pass  # the full way below says what is wrong, with libyaml's own words
+    found = find_runs(text) if one_line_items else None
+    runs = found[1].decode(YMap, YList, _Typing) if found is not None else None
+    if found is not None and runs is not None:
+        try:
+            tree = _Tree(path, runs)
+            root = _parse(tree, found[0])
+            if tree.taken == len(runs):
+                return root
+        except (_NotPlain, yaml.YAMLError, YamlTreeError):
+            pass  # the full way below says what is wrong, with libyaml's own words
     return _parse(_Tree(path), text)
 
 

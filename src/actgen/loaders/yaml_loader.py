@@ -10,13 +10,13 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable
-from functools import lru_cache
 from typing import Any
 
 from actgen.errors import Diagnostic, SourceLocation
 from actgen.loaders.base import LoadResult
 from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, plain, read_text
 from actgen.model.elements import Activity, Edge, EdgeKind, Lane, Layer, Node, NodeKind, Parameter, Pin
+from actgen.model.records import fast_builder
 from actgen.model.wellformed import MAX_DURATION_S
 
 ACTIVITY_KEYS = ("activity", "layer", "doc", "parameters", "outputs", "lanes", "nodes", "flow", "edges")
@@ -42,6 +42,10 @@ LANE_KEYS = ("name", "concurrent", "doc")
 _NODE_KEY_SET = frozenset(NODE_KEYS)
 _EDGE_KEY_SET = frozenset(EDGE_KEYS)
 _KINDS = {kind.value: kind for kind in NodeKind}  # Enum(value) costs a microsecond a node
+_TEXT_KEYS = ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
+_TEXT_TYPES = frozenset({str, type(None)})
+_PLAIN_ID = re.compile(r"[^$.]+\Z")  # an endpoint with no pin and no $parameter
+_NEW_NODE, _NEW_EDGE, _NEW_LOCATION = Node.build, Edge.build, fast_builder(SourceLocation)
 ID_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*$")
 NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -52,9 +56,13 @@ class _Shape:
     def __init__(self, path: str):
         self.path = path
         self.diagnostics: list[Diagnostic] = []
+        self.locations: dict[int | None, SourceLocation] = {}  # one per line: elements on a line share it
 
     def loc(self, line: int | None) -> SourceLocation:
-        return _location(self.path, line)
+        found = self.locations.get(line)
+        if found is None:
+            found = self.locations[line] = _NEW_LOCATION(self.path, line)
+        return found
 
     def error(self, code: str, message: str, line: int | None, element: str | None = None) -> None:
         self.diagnostics.append(Diagnostic(code, message, self.loc(line), element))
@@ -223,6 +231,27 @@ class _Shape:
                     yield node
 
     def node(self, entry: YMap) -> Node | None:
+        texts = tuple(map(entry.get, _TEXT_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
+        kind_text, node_id, duration = entry.get("kind"), entry.get("id"), entry.get("duration")
+        kind = _KINDS.get(kind_text) if kind_text.__class__ is str else None
+        if (
+            kind is None
+            or node_id.__class__ is not str
+            or not _NODE_KEY_SET.issuperset(entry)
+            or not _TEXT_TYPES.issuperset(map(type, texts))
+            or not ID_PATTERN.match(node_id)
+            or (duration is not None and duration.__class__ is not float)
+            or "args" in entry
+            or "outputs" in entry
+        ):
+            return self.checked_node(entry)  # anything but plain text: every check, with its message
+        name, lane, behavior, op, signal, decision_input, doc = texts
+        return _NEW_NODE(
+            node_id, kind, name or "", lane, behavior, op, {}, duration, signal, (), decision_input, doc or "",
+            self.loc(entry.line),
+        )  # fmt: skip
+
+    def checked_node(self, entry: YMap) -> Node | None:
         node_id = self.string(entry, "id", None, required=True, pattern=ID_PATTERN)
         if not _NODE_KEY_SET.issuperset(entry):
             self.keys(entry, NODE_KEYS, f"node {node_id!r}" if node_id else "node", node_id)
@@ -243,27 +272,11 @@ class _Shape:
         if not isinstance(args, dict):
             self.error("bad-value", f"'args' must be a mapping, got {_kind(args)}", entry.line_of("args"), node_id)
             args = {}
-        duration = entry.get("duration")
-        if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float, str))):
-            self.error(
-                "bad-value",
-                "'duration' must be a number of seconds or an expression",
-                entry.line_of("duration"),
-                node_id,
-            )
-            duration = None
-        elif isinstance(duration, int) and abs(duration) > MAX_DURATION_S:  # float() of 401 digits overflows
-            self.error(
-                "bad-duration",
-                f"duration {str(duration)[:24]}... is not a number of seconds in 0..{MAX_DURATION_S:g}",
-                entry.line_of("duration"),
-                node_id,
-            )
-            duration = None
+        duration = self.duration(entry, node_id)
         if node_id is None or kind is None:
             return None
         text = self.text
-        return Node(
+        return _NEW_NODE(
             node_id,
             kind,
             text(entry, "name", node_id) or "",
@@ -278,6 +291,27 @@ class _Shape:
             text(entry, "doc", node_id) or "",
             self.loc(entry.line),
         )
+
+    def duration(self, entry: YMap, node_id: str | None) -> Any:
+        """``duration``: a number of seconds or an expression (None, reported, otherwise)."""
+        duration = entry.get("duration")
+        if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float, str))):
+            self.error(
+                "bad-value",
+                "'duration' must be a number of seconds or an expression",
+                entry.line_of("duration"),
+                node_id,
+            )
+            return None
+        if isinstance(duration, int) and abs(duration) > MAX_DURATION_S:  # float() of 401 digits overflows
+            self.error(
+                "bad-duration",
+                f"duration {str(duration)[:24]}... is not a number of seconds in 0..{MAX_DURATION_S:g}",
+                entry.line_of("duration"),
+                node_id,
+            )
+            return None
+        return duration
 
     def text(self, data: YMap, key: str, element: str | None) -> str | None:
         """``string`` for an optional key, the common cases (absent, a string) without a call."""
@@ -321,7 +355,7 @@ class _Shape:
                 if not isinstance(source, str) or not isinstance(target, str):
                     self.error("bad-value", "'flow' entries must be node ids", line, element)
                     continue
-                yield Edge(source=source, target=target, loc=self.loc(line))
+                yield _NEW_EDGE(source, target, loc=self.loc(line))
 
     def edges(self, data: YMap, element: str | None) -> Iterable[Edge]:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
@@ -329,6 +363,16 @@ class _Shape:
             items[index] = None  # freed as its edge is built
             entry = self.mapping(item, "an edge", items.line_of(index), element)
             if entry is None:
+                continue
+            source, target = entry.get("from"), entry.get("to")
+            if (
+                len(entry) == 2
+                and source.__class__ is str
+                and target.__class__ is str
+                and _PLAIN_ID.match(source)
+                and _PLAIN_ID.match(target)
+            ):  # the common edge, node to node: what the checks below would find
+                yield _NEW_EDGE(source, target, loc=self.loc(entry.line))
                 continue
             if not _EDGE_KEY_SET.issuperset(entry):
                 self.keys(entry, EDGE_KEYS, "edge", element)
@@ -360,12 +404,6 @@ class _Shape:
                 self.text(entry, "name", element) or "",
                 self.loc(entry.line),
             )
-
-
-@lru_cache(maxsize=65536)
-def _location(path: str, line: int | None) -> SourceLocation:
-    """Locations are immutable and many elements share a line's: one object per line."""
-    return SourceLocation(path, line)
 
 
 def _endpoint(text: str) -> tuple[str, str | None]:

@@ -20,6 +20,7 @@ from functools import cached_property
 from typing import Any, ClassVar
 
 from actgen.errors import SourceLocation
+from actgen.model.records import fast_builder
 
 _NOWHERE = SourceLocation()
 
@@ -85,10 +86,13 @@ class _Frozen:
 
 
 def _record(cls: type) -> type:
-    """A frozen dataclass with ``model_fields``; ``slots`` unless it caches tables."""
+    """A frozen dataclass with ``model_fields``; ``slots`` (and a fast ``build``) unless it caches
+    tables."""
     slots = not any(isinstance(v, cached_property) for v in vars(cls).values())
     made = dataclass(frozen=True, slots=slots)(cls)
     made.model_fields = {f.name: f for f in dataclasses.fields(made)}
+    if slots:
+        made.build = fast_builder(made)
     return made
 
 

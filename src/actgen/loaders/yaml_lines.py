@@ -1,0 +1,165 @@
+"""The one-line items of a big model read in bulk, before libyaml sees the text.
+
+Big models are long runs of one-line flow items (``- {id: a1, kind: action, op: w}``, ``- [a, b]``);
+libyaml spends ten events and a Python call on each. Here every run of such lines (one after
+another at the same indentation) is found by one regular expression, and all bodies are rewritten
+as JSON text and decoded by the C decoder at once. That is exact because the bodies admit only
+names and plain scalars: no quotes, brackets, comments, anchors or tags, spaces, commas and colons
+only as the separators ``", "`` and ``": "`` (counted), no empty key or value; keys are names and
+values that may be numbers, booleans, nulls or dates are typed as YAML 1.1 types them.
+
+The run's first line becomes a placeholder item and its other lines blank, so every line number
+libyaml reports stays what it was; the event pass (``yaml_events``) puts the run's items in place
+of the placeholder. Anything the bulk read cannot vouch for returns None and the file goes the
+full way; so does a file where a placeholder is not met exactly once as an item of a block list
+(the lines sat in a block scalar). tests/loadpath/test_yaml_events.py compares both ways.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from typing import Any, Protocol
+
+MARK = "\ue000"  # a private-use character: a file that holds one is read the full way
+_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_VALUE = re.compile(r"(?:[A-Za-z0-9_$]|[-+.][A-Za-z0-9_])[A-Za-z0-9_.$+\-]*")
+_BODY = r"[A-Za-z0-9_.$+\-,: ]+"
+# a run: lines that are all one-line mappings (or all one-line lists) at the same indentation
+RUN = re.compile(
+    rf"^( *)- \{{{_BODY}\}} *(?:\n\1- \{{{_BODY}\}} *)*$|^( *)- \[{_BODY}\] *(?:\n\2- \[{_BODY}\] *)*$", re.M
+)
+_MAP_BODY = re.compile(r"- \{([^}]*)\}")
+_LIST_BODY = re.compile(r"- \[([^\]]*)\]")
+# in the joined bodies: values that may read as something other than text, and values whose
+# first character needs a second look ("-x" is text, "-" or "--" are not what the pattern admits)
+# (map bodies joined: a value follows ": "; list values joined by '","': one starts the text)
+_MAP_TYPED, _MAP_SIGNED = re.compile(r': ([-0-9+.nNtTfFyYoO][^,"]*)'), re.compile(r': ([-+.][^,"]*)')
+_LIST_TYPED = re.compile(r'(?:^|",")([-0-9+.nNtTfFyYoO][^,"]*)')
+_LIST_SIGNED = re.compile(r'(?:^|",")([-+.][^,"]*)')
+# YAML line breaks other than "\n" (CRLF is made "\n" first): line counts would differ from libyaml's
+_OTHER_BREAKS = re.compile("[\r\x85\u2028\u2029]")
+
+Run = tuple[list[Any], list[int]]  # the items of one run and the line of each
+
+
+class Typing(Protocol):
+    """How the event pass types plain scalars (``yaml_events``), so both ways agree."""
+
+    def is_name(self, key: str) -> bool: ...
+
+    def values(self, values: set[str]) -> dict[str, Any]: ...
+
+
+class Runs:
+    """What the bulk read found: each run's bodies and lines, decoded on ``decode``."""
+
+    def __init__(self) -> None:
+        self.maps: list[str] = []  # bodies of mapping items, in text order
+        self.lists: list[str] = []
+        self.shape: list[tuple[bool, int, int, int]] = []  # (is a map, first body, how many, first line)
+
+    def decode(self, ymap: type, ylist: type, typed: Typing) -> list[Run] | None:
+        """The runs as (items, lines), or None when something needs the full way."""
+        try:
+            maps = self._maps(ymap, typed)
+            lists = self._lists(ylist, typed)
+        except ValueError:  # not the JSON the rewrite makes: the text was not simple after all
+            return None
+        if maps is None or lists is None:
+            return None
+        runs: list[Run] = []
+        for is_map, first, count, line in self.shape:
+            items = (maps if is_map else lists)[first : first + count]
+            lines = list(range(line, line + count))
+            for item, number in zip(items, lines):
+                item.line = number
+            if not is_map:
+                for item in items:
+                    item.item_lines = [item.line] * len(item)
+            runs.append((items, lines))
+        return runs
+
+    def _maps(self, ymap: type, typed: Typing) -> list[Any] | None:
+        if not self.maps:
+            return []
+        joined = '"},{"'.join(self.maps)
+        pairs, commas = joined.count(": "), joined.count(", ")
+        if joined.count(" ") != pairs + commas or joined.count(":") != pairs:
+            return None
+        if joined.count(",") != commas + len(self.maps) - 1:
+            return None
+        text = '[{"' + joined.replace(", ", '","').replace(": ", '":"') + '"}]'
+        if '""' in text:
+            return None  # an empty key or value
+        items = json.loads(text, object_pairs_hook=ymap)
+        if sum(map(len, items)) != pairs:
+            return None  # a key twice in one item: the full way names it
+        if not all(_KEY.fullmatch(key) and typed.is_name(key) for key in set().union(*items)):
+            return None
+        if not _admitted(_MAP_SIGNED.findall(joined)):
+            return None
+        retyped = typed.values(set(_MAP_TYPED.findall(joined)))
+        if retyped:
+            unchanged = retyped.keys().isdisjoint
+            for item in items:
+                if not unchanged(item.values()):
+                    for key, value in item.items():
+                        if value in retyped:
+                            item[key] = retyped[value]
+        return items
+
+    def _lists(self, ylist: type, typed: Typing) -> list[Any] | None:
+        if not self.lists:
+            return []
+        joined = '"],["'.join(self.lists)
+        commas = joined.count(", ")
+        if ":" in joined or joined.count(" ") != commas or joined.count(",") != commas + len(self.lists) - 1:
+            return None
+        text = '[["' + joined.replace(", ", '","') + '"]]'
+        if '""' in text:
+            return None
+        items = json.loads(text)
+        values = '","'.join(self.lists).replace(", ", '","')
+        if not _admitted(_LIST_SIGNED.findall(values)):
+            return None
+        retyped = typed.values(set(_LIST_TYPED.findall(values)))
+        if retyped:
+            return [ylist([retyped.get(v, v) for v in item]) for item in items]
+        return [ylist(item) for item in items]
+
+
+def _admitted(signed: list[str]) -> bool:
+    """Whether every value that starts with a sign or a dot is one the line pattern admits."""
+    return all(_VALUE.fullmatch(value) for value in set(signed))
+
+
+def find_runs(text: str) -> tuple[str, Runs] | None:
+    """``text`` with each run of one-line items made one placeholder line (and blank lines), and
+    the runs; None when the text holds no such line or cannot be read this way."""
+    if MARK in text or ("- {" not in text and "- [" not in text):
+        return None
+    if "\r" in text:
+        text = text.replace("\r\n", "\n")  # YAML reads CRLF as one line break, as "\n"
+    if _OTHER_BREAKS.search(text):
+        return None
+    runs = Runs()
+    pieces: list[str] = []
+    count = text.count
+    position, line = 0, 1
+    for match in RUN.finditer(text):
+        start, end = match.span()
+        line += count("\n", position, start)
+        is_map = match.group(1) is not None
+        found = (_MAP_BODY if is_map else _LIST_BODY).findall(text, start, end)
+        bodies = runs.maps if is_map else runs.lists
+        runs.shape.append((is_map, len(bodies), len(found), line))
+        bodies.extend(found)
+        pieces.append(text[position:start])
+        pieces.append(f"{match.group(1 if is_map else 2)}- {MARK}{len(runs.shape) - 1}" + "\n" * (len(found) - 1))
+        line += len(found) - 1
+        position = end
+    if not runs.shape:
+        return None
+    pieces.append(text[position:])
+    return "".join(pieces), runs
