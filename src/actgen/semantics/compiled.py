@@ -8,7 +8,9 @@ Guards and durations are parsed here, once; a model that cannot be compiled is a
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 from actgen.errors import Diagnostic, ModelError
@@ -17,6 +19,7 @@ from actgen.model.expr import Compiled, Expr, ExpressionError, Literal, compile_
 from actgen.semantics.builtins import BUILTINS, Builtin
 
 NO_NODE = -1  # an edge end that is the activity's own parameter ($name) or output
+_NO_ARGS: Mapping[str, Any] = MappingProxyType({})  # the arguments of most nodes: one shared, read-only
 
 # Nodes that fire on a token from any one incoming edge; the others wait for all their inputs.
 ANY_INPUT_KINDS = frozenset({NodeKind.MERGE, NodeKind.DECISION, NodeKind.FORK, NodeKind.FINAL, NodeKind.FLOW_FINAL})
@@ -34,8 +37,12 @@ class CEdge:
     weight: int
     param: str | None  # $name source: the activity parameter it carries
     output: str | None  # $name target: the activity output it fills
-    text: str
+    edge: Edge  # the model's edge (its text is only needed in messages)
     test: Compiled | None = None  # the guard as a closure over the environment (compile_expr)
+
+    @property
+    def text(self) -> str:
+        return self.edge.describe()
 
 
 @dataclass(slots=True)
@@ -58,8 +65,8 @@ class CNode:
     builtin: Builtin | None
     behavior: str | None
     signal: str | None
-    literal_args: dict[str, Any]
-    param_args: dict[str, str]
+    literal_args: Mapping[str, Any]
+    param_args: Mapping[str, str]
     duration: float | Expr
     pins: tuple[str, ...]
     groups: tuple[InputGroup, ...]
@@ -119,31 +126,43 @@ def _duration(activity: Activity, node: Any) -> float | Expr:
 
 def _edges(activity: Activity, index_of: dict[str, int]) -> list[CEdge]:
     edges = []
+    append = edges.append
     for number, edge in enumerate(activity.edges):
-        source = NO_NODE if edge.source.startswith("$") else index_of.get(edge.source)
-        target = NO_NODE if edge.target.startswith("$") else index_of.get(edge.target)
+        source, target = index_of.get(edge.source), index_of.get(edge.target)
+        if (
+            source is not None
+            and target is not None
+            and edge.guard is None
+            and edge.source_pin is None
+            and edge.source[0] != "$"
+            and edge.target[0] != "$"
+        ):
+            append(CEdge(number, source, target, None, edge.target_pin, None, False, edge.weight, None, None, edge))
+            continue  # the common flow, node to node, unguarded
+        source = NO_NODE if edge.source.startswith("$") else source
+        target = NO_NODE if edge.target.startswith("$") else target
         if source is None or target is None:
             missing = edge.source if source is None else edge.target
             raise _error(
                 activity, "unknown-node", f"edge {edge.describe()} names unknown node {missing!r}", edge.loc, missing
             )
-        edges.append(
+        guard = _guard(activity, edge)
+        append(
             CEdge(
                 index=number,
                 source=source,
                 target=target,
                 source_pin=edge.source_pin,
                 target_pin=edge.target_pin,
-                guard=_guard(activity, edge),
+                guard=guard,
                 is_else=edge.guard is not None and edge.guard.strip() == ELSE_GUARD,
                 weight=edge.weight,
                 param=edge.source[1:] if source == NO_NODE else None,
                 output=edge.target[1:] if target == NO_NODE else None,
-                text=edge.describe(),
+                edge=edge,
+                test=compile_expr(guard) if guard is not None else None,
             )
         )
-        guard = edges[-1].guard
-        edges[-1].test = compile_expr(guard) if guard is not None else None
     return edges
 
 
@@ -203,36 +222,43 @@ def compile_activity(activity: Activity) -> CompiledActivity:
     for number, node in enumerate(activity.nodes):
         decision_edge, decision_name = (None, None)
         node_incoming = incoming[number]
-        if node.kind is NodeKind.DECISION:
+        kind = node.kind
+        if kind is NodeKind.DECISION:
             decision_edge, decision_name = _decision_input(activity, node, node_incoming)
             node_incoming = [e for e in node_incoming if e.index != decision_edge]
         lane = lanes.get(node.lane) if node.lane else None
-        args = dict(node.args)
-        param_args = {k: v[1:] for k, v in args.items() if isinstance(v, str) and v.startswith("$")}
-        literal_args = {k: v for k, v in args.items() if k not in param_args}
-        pins = tuple(p.name for p in node.outputs)
+        if node.args:
+            args = node.args
+            param_args = {k: v[1:] for k, v in args.items() if isinstance(v, str) and v.startswith("$")}
+            literal_args = {k: v for k, v in args.items() if k not in param_args}
+        else:
+            literal_args = param_args = _NO_ARGS
+        if len(node_incoming) == 1 and node_incoming[0].target_pin is None:
+            groups: tuple[InputGroup, ...] = (InputGroup(None, (node_incoming[0].index,), node_incoming[0].weight),)
+        else:
+            groups = _groups(node_incoming)
         nodes.append(
             CNode(
-                index=number,
-                id=node.id,
-                kind=node.kind,
-                lane=node.lane,
-                sequential=not (lane.concurrent if lane else False),
-                op=node.op,
-                builtin=BUILTINS.get(node.op) if node.kind is NodeKind.ACTION and node.op else None,
-                behavior=node.behavior,
-                signal=node.signal,
-                literal_args=literal_args,
-                param_args=param_args,
-                duration=_duration(activity, node),
-                pins=pins,
-                groups=_groups(node_incoming),
-                outgoing=tuple(outgoing[number]),
-                decision_input=decision_edge,
-                decision_name=decision_name,
-                label=node.label,
-                any_input=node.kind in ANY_INPUT_KINDS,
-                is_accept=node.kind is NodeKind.ACCEPT,
+                number,
+                node.id,
+                kind,
+                node.lane,
+                not (lane.concurrent if lane else False),
+                node.op,
+                BUILTINS.get(node.op) if kind is NodeKind.ACTION and node.op else None,
+                node.behavior,
+                node.signal,
+                literal_args,
+                param_args,
+                _duration(activity, node),
+                tuple(p.name for p in node.outputs) if node.outputs else (),
+                groups,
+                tuple(outgoing[number]),
+                decision_edge,
+                decision_name,
+                node.name or node.id,
+                kind in ANY_INPUT_KINDS,
+                kind is NodeKind.ACCEPT,
             )
         )
     for cnode in nodes:

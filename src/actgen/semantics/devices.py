@@ -11,10 +11,12 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 from actgen.errors import ActgenError
 from actgen.model.elements import Node
+from actgen.model.records import fast_builder
 
 
 class DeviceError(ActgenError):
@@ -54,11 +56,17 @@ class DeviceHandler(ABC):
         """Perform ``request``; raise ``DeviceError`` to fail the run."""
 
 
+# one request and one result per device operation: built without the frozen dataclass's
+# per-field ``object.__setattr__`` (``actgen.model.records``)
+new_request, new_result = fast_builder(OpRequest), fast_builder(OpResult)
+_NO_OUTPUTS: Mapping[str, Any] = MappingProxyType({})
+
+
 class DefaultDevices(DeviceHandler):
     """Takes each node's nominal duration and produces no outputs: a pure timing model."""
 
     def run(self, request: OpRequest) -> OpResult:
-        return OpResult(request.nominal_duration)
+        return new_result(request.nominal_duration, _NO_OUTPUTS)
 
 
 class NominalDevices(DefaultDevices):

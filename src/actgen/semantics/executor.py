@@ -23,7 +23,7 @@ from actgen.model.elements import NodeKind
 from actgen.semantics.builtins import BuiltinError
 from actgen.semantics.compiled import CNode, CompiledActivity, compiled
 from actgen.semantics.console import CONSOLE_OPS, Console
-from actgen.semantics.devices import DefaultDevices, DeviceError, DeviceHandler, OpRequest
+from actgen.semantics.devices import DefaultDevices, DeviceError, DeviceHandler, new_request
 from actgen.semantics.firing import FIRE, block_token, guard_holds
 from actgen.semantics.inputs import bind_inputs
 from actgen.semantics.report import build_result, leftovers
@@ -33,6 +33,7 @@ from actgen.semantics.trace import Event, EventKind, ExecutionResult, Status, St
 
 DEFAULT_MAX_STEPS = 1_000_000
 _ACTION = EventKind.ACTION  # enum member lookups are slow in the hot path
+_INF = float("inf")
 
 
 def _pick_first(queue: deque, rng: random.Random) -> Any:
@@ -382,16 +383,20 @@ class Run:
             duration = nominal
         else:
             model_node = execution.compiled.activity.nodes[node.index]
-            request = OpRequest(node.op or "", running.args, node.lane, path, model_node, nominal, self.now)
+            request = new_request(node.op or "", running.args, node.lane, path, model_node, nominal, self.now)
             try:
                 result = self.devices.run(request)
             except DeviceError as exc:
                 raise RunFailure(f"{path}: device operation {node.op!r} failed: {exc}") from None
-            duration = check_duration(result.duration, path, f"the duration {type(self.devices).__name__} returned")
+            duration = result.duration
+            if duration.__class__ is not float or not 0.0 <= duration < _INF:  # NaN fails the test too
+                duration = check_duration(duration, path, f"the duration {type(self.devices).__name__} returned")
             outputs = result.outputs or {}
         after = running.cause
         if node.lane is not None and node.sequential:
-            after = self.latest((after, self.lanes[node.lane].last_event))
+            last = self.lanes[node.lane].last_event
+            if last is not None and (after is None or self.events[last].end > self.events[after].end):
+                after = last  # Run.latest of the two, inlined: the cause whose event ended last
         label = execution.action_label or node.label
         self.events.append(
             Event(self.now, self.now + duration, node.lane, node.id, path, execution.compiled.activity.name,

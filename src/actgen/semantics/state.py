@@ -159,6 +159,8 @@ class Execution:
         token = queue.popleft()
         while not token.alive:
             token = queue.popleft()
+        if not queue:  # an empty deque is 600 bytes: one per edge of a 100,000-node chain was most of a run
+            self.queues[edge] = None
         token.alive = False
         self.live[edge] -= 1
         if token.edges is not None:

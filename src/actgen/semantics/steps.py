@@ -184,6 +184,8 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
         if token.alive and token.edges is None:  # Execution.take, its common case inlined
             token.alive = False
             live[into] -= 1
+            if not queues[into]:
+                queues[into] = None
         else:
             queues[into].appendleft(token)
             token = execution.take(into)
