@@ -7,8 +7,9 @@ library run the same list. Cross-activity checks (calls, arguments, layers) live
 
 from __future__ import annotations
 
-from collections import deque
+from collections import Counter, defaultdict
 from collections.abc import Callable, Iterable, Iterator
+from operator import attrgetter
 
 from actgen.errors import Diagnostic, Severity
 from actgen.model.elements import FINAL_KINDS, Activity, Edge, Node, NodeKind, is_boundary_ref
@@ -27,7 +28,7 @@ def _diag(code: str, message: str, loc, element: str | None, severity: Severity 
 
 def check_duplicate_ids(activity: Activity) -> Iterator[Diagnostic]:
     seen: dict[str, int | None] = {}
-    for node in activity.nodes:
+    for node in activity.nodes if len(activity.node_map) < len(activity.nodes) else ():
         if node.id in seen:
             first = seen[node.id]
             where = f" (first defined at line {first})" if first else ""
@@ -80,6 +81,9 @@ def check_defaults(activity: Activity) -> Iterator[Diagnostic]:
 def check_edges(activity: Activity) -> Iterator[Diagnostic]:
     nodes = activity.node_map
     for edge in activity.edges:
+        source, target = edge.source, edge.target
+        if source in nodes and target in nodes and edge.source_pin is None and source[0] != "$" and target[0] != "$":
+            continue  # node to node, no pin: nothing below can be wrong
         for end, pin, role in ((edge.source, edge.source_pin, "source"), (edge.target, edge.target_pin, "target")):
             if is_boundary_ref(end):
                 yield from _check_boundary(activity, edge, end[1:], role)
@@ -130,20 +134,27 @@ def check_lanes(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_node_fields(activity: Activity) -> Iterator[Diagnostic]:
+    action, call, signalled = NodeKind.ACTION, NodeKind.CALL, (NodeKind.SEND, NodeKind.ACCEPT)
     for node in activity.nodes:
-        if node.kind is NodeKind.CALL and not node.behavior:
-            yield _diag(
-                "missing-behavior", "a call node needs 'behavior' naming the activity it calls", node.loc, node.id
-            )
-        if node.kind is NodeKind.ACTION and not node.op:
-            yield _diag(
-                "missing-op", "an action node needs 'op' naming a device operation (or 'noop')", node.loc, node.id
-            )
-        if node.kind in (NodeKind.SEND, NodeKind.ACCEPT) and not node.signal:
-            yield _diag("missing-signal", f"a {node.kind.value} node needs 'signal'", node.loc, node.id)
-        if isinstance(node.duration, (int, float)) and not 0 <= node.duration <= MAX_DURATION_S:  # NaN fails too
-            problem = "is negative" if node.duration < 0 else f"is not a number of seconds in 0..{MAX_DURATION_S:g}"
-            yield _diag("bad-duration", f"duration {node.duration} {problem}", node.loc, node.id)
+        kind = node.kind
+        if kind is action:
+            if not node.op:
+                yield _diag(
+                    "missing-op", "an action node needs 'op' naming a device operation (or 'noop')", node.loc, node.id
+                )
+        elif kind is call:
+            if not node.behavior:
+                yield _diag(
+                    "missing-behavior", "a call node needs 'behavior' naming the activity it calls", node.loc, node.id
+                )
+        elif kind in signalled and not node.signal:
+            yield _diag("missing-signal", f"a {kind.value} node needs 'signal'", node.loc, node.id)
+        duration = node.duration
+        if duration is not None and isinstance(duration, (int, float)) and not 0 <= duration <= MAX_DURATION_S:
+            problem = "is negative" if duration < 0 else f"is not a number of seconds in 0..{MAX_DURATION_S:g}"
+            yield _diag("bad-duration", f"duration {duration} {problem}", node.loc, node.id)  # NaN too
+        if not node.args:
+            continue
         for name, value in node.args.items():
             if isinstance(value, str) and value.startswith("$") and value[1:] not in activity.parameter_map:
                 known = ", ".join(activity.parameter_map) or "none"
@@ -185,21 +196,15 @@ def _signal_links(activity: Activity) -> tuple[dict[str, list[str]], dict[str, l
 
 
 def _reach(
-    start: Iterable[str],
-    edges: dict[str, list[Edge]],
-    forward: bool,
-    links: dict[str, list[str]],
-    known: dict[str, Node],
+    start: Iterable[str], following: dict[str, list[str]], links: dict[str, list[str]], known: dict[str, Node]
 ) -> set[str]:
-    """Nodes reached from ``start`` along edges (forward: to their targets, else to their
-    sources) and signal links, straight from the activity's edge tables (no graph copy)."""
+    """Nodes reached from ``start`` along ``following`` (node id -> the ids one edge away) and
+    signal links; ends that are no node of ``known`` ($parameters, unknown ids) are not followed."""
     seen = set(start)
-    queue = deque(seen)
-    pop, push, add = queue.popleft, queue.append, seen.add
-    while queue:
-        node = pop()
-        for edge in edges.get(node, ()):
-            nxt = edge.target if forward else edge.source
+    queue = list(seen)
+    push, add = queue.append, seen.add
+    for node in queue:  # the list grows as it is walked: breadth first, no deque needed
+        for nxt in following.get(node, ()):
             if nxt not in seen and nxt in known:
                 add(nxt)
                 push(nxt)
@@ -210,46 +215,58 @@ def _reach(
     return seen
 
 
+def _neighbours(activity: Activity) -> tuple[dict[str, list[str]], dict[str, list[str]]]:
+    """Successors and predecessors by id, over every edge (``_reach`` skips ends that are no node)."""
+    successors: defaultdict[str, list[str]] = defaultdict(list)
+    predecessors: defaultdict[str, list[str]] = defaultdict(list)
+    for edge in activity.edges:
+        successors[edge.source].append(edge.target)
+        predecessors[edge.target].append(edge.source)
+    return successors, predecessors
+
+
 def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
     roots = _roots(activity)
     if not roots:
         return
-    known = activity.node_map
     forward, backward = _signal_links(activity)
-    reached = _reach(roots, activity._outgoing, True, forward, known)  # noqa: SLF001 - the activity's own tables
-    for node in activity.nodes:
-        if node.id not in reached:
-            yield _diag(
-                "unreachable", f"{node.kind.value} node cannot be reached from an initial node", node.loc, node.id
-            )
+    successors, predecessors = _neighbours(activity)
+    reached = _reach(roots, successors, forward, activity.node_map)
+    if len(reached) < len(activity.nodes):
+        for node in activity.nodes:
+            if node.id not in reached:
+                yield _diag(
+                    "unreachable", f"{node.kind.value} node cannot be reached from an initial node", node.loc, node.id
+                )
     finals = [n.id for n in activity.nodes if n.kind in FINAL_KINDS]
     if not finals:
         yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
         return
-    can_finish = _reach(finals, activity._incoming, False, backward, known)  # noqa: SLF001
-    for node in activity.nodes:
-        if node.id in reached and node.id not in can_finish:
-            yield _diag(
-                "no-path-to-final", f"no final node can be reached from this {node.kind.value} node", node.loc, node.id
-            )
+    can_finish = _reach(finals, predecessors, backward, activity.node_map)
+    if not reached <= can_finish:
+        for node in activity.nodes:
+            if node.id in reached and node.id not in can_finish:
+                yield _diag(
+                    "no-path-to-final",
+                    f"no final node can be reached from this {node.kind.value} node",
+                    node.loc,
+                    node.id,
+                )
 
 
 def check_arity(activity: Activity) -> Iterator[Diagnostic]:
-    outgoing_of, incoming_of = activity._outgoing.get, activity._incoming.get  # noqa: SLF001 - one lookup a node
+    outgoing_of = Counter(map(attrgetter("source"), activity.edges)).get  # counts, made in C
+    incoming_of = Counter(map(attrgetter("target"), activity.edges)).get
+    fork, join, initial = NodeKind.FORK, NodeKind.JOIN, NodeKind.INITIAL
     for node in activity.nodes:
-        outgoing = outgoing_of(node.id, ())
-        incoming = incoming_of(node.id, ())
-        if node.kind is NodeKind.FORK and len(outgoing) < 2:
-            yield _diag(
-                "fork-arity", f"a fork needs at least two outgoing edges, it has {len(outgoing)}", node.loc, node.id
-            )
-        if node.kind is NodeKind.JOIN and len(incoming) < 2:
-            yield _diag(
-                "join-arity", f"a join needs at least two incoming edges, it has {len(incoming)}", node.loc, node.id
-            )
-        if node.kind is NodeKind.INITIAL and incoming:
+        kind = node.kind
+        if kind is fork and (outgoing := outgoing_of(node.id, 0)) < 2:
+            yield _diag("fork-arity", f"a fork needs at least two outgoing edges, it has {outgoing}", node.loc, node.id)
+        elif kind is join and (incoming := incoming_of(node.id, 0)) < 2:
+            yield _diag("join-arity", f"a join needs at least two incoming edges, it has {incoming}", node.loc, node.id)
+        elif kind is initial and incoming_of(node.id):
             yield _diag("initial-incoming", "an initial node cannot have incoming edges", node.loc, node.id)
-        if node.kind in FINAL_KINDS and outgoing:
+        elif kind in FINAL_KINDS and outgoing_of(node.id):
             yield _diag("final-outgoing", "a final node cannot have outgoing edges", node.loc, node.id)
 
 
