@@ -224,7 +224,7 @@ class _Shape:
         items = self.sequence(data.get("nodes"), "nodes", data.line_of("nodes"), element)
         for index, item in enumerate(items):
             items[index] = None  # the tree is read once: each entry is freed as its node is built
-            entry = self.mapping(item, "a node", items.line_of(index), element)
+            entry = item if item.__class__ is YMap else self.mapping(item, "a node", items.line_of(index), element)
             if entry is not None:
                 node = self.node(entry)
                 if node is not None:
@@ -361,7 +361,7 @@ class _Shape:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
         for index, item in enumerate(items):
             items[index] = None  # freed as its edge is built
-            entry = self.mapping(item, "an edge", items.line_of(index), element)
+            entry = item if item.__class__ is YMap else self.mapping(item, "an edge", items.line_of(index), element)
             if entry is None:
                 continue
             source, target = entry.get("from"), entry.get("to")

@@ -263,4 +263,9 @@ class Activity(_Frozen):
         return table
 
     def calls(self) -> list[Node]:
-        return [n for n in self.nodes if n.kind is NodeKind.CALL]
+        return list(self._calls)
+
+    @cached_property
+    def _calls(self) -> tuple[Node, ...]:  # asked for by every library check: one walk of the nodes
+        call = NodeKind.CALL
+        return tuple(n for n in self.nodes if n.kind is call)

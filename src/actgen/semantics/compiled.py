@@ -257,7 +257,7 @@ def compile_activity(activity: Activity) -> CompiledActivity:
                 decision_edge,
                 decision_name,
                 node.name or node.id,
-                kind in ANY_INPUT_KINDS,
+                kind in ANY_INPUT_KINDS if kind is not NodeKind.ACTION else False,  # (an Enum hashes in Python)
                 kind is NodeKind.ACCEPT,
             )
         )

@@ -114,6 +114,8 @@ class Execution:
 
     def arguments(self, node: CNode, pins: dict[str, Any]) -> dict[str, Any]:
         """A node's inputs: literal ``args``, ``$name`` args read from the parameters, then pins."""
+        if not node.param_args and not pins:
+            return dict(node.literal_args)
         args = dict(node.literal_args)
         params = self.params
         for name, param in node.param_args.items():

@@ -42,8 +42,12 @@ def _general(node: CNode) -> Step:
 
 def _plain_inputs(node: CNode) -> tuple[int, ...] | None:
     """The incoming edges, one per input group, when every group is one edge of weight 1."""
-    if not node.groups or node.decision_input is not None:
+    groups = node.groups
+    if not groups or node.decision_input is not None:
         return None
+    if len(groups) == 1:  # the common case, without a generator
+        group = groups[0]
+        return (group.edges[0],) if len(group.edges) == 1 and group.weight == 1 else None
     if any(len(g.edges) != 1 or g.weight != 1 for g in node.groups):
         return None
     return tuple(g.edges[0] for g in node.groups)
@@ -72,10 +76,36 @@ def _no_outputs(builtin: Builtin) -> dict[str, Any] | None:
     return outputs if outputs == {} else None
 
 
+def _action(compiled: CompiledActivity, node: CNode) -> Step | None:
+    """An action: instant built-ins end as they fire; timed ones with one control edge in start."""
+    return _instant_action(compiled, node) if node.instant else _timed_action(node)
+
+
+def _timed_action(node: CNode) -> Step | None:
+    """A timed action whose one input is one control edge: ``Run.try_fire`` and ``fire_action``
+    for that shape (ready when the edge has a token and the node is not running), then
+    ``Run.start_action``, which takes its lane or waits for it."""
+    inputs = _plain_inputs(node)
+    if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not NodeKind.ACTION:
+        return None
+    into, index = inputs[0], node.index
+
+    def step(run: Run, execution: Execution) -> None:
+        if execution.busy[index] or not execution.live[into]:
+            return
+        run.steps += 1
+        if run.steps > run.max_steps:
+            raise _too_many(run, execution, node)
+        execution.counts[index] += 1
+        run.start_action(execution, node, {}, execution.take(into).cause)
+        if execution.active == 0 and not execution.done:
+            run.maybe_finish(execution)
+
+    return step
+
+
 def _instant_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     """A built-in that ends as it fires (``Run.compute_now``), with plain inputs, unguarded outputs."""
-    if not node.instant:
-        return None  # a timed action: lanes, devices and the heap (the general rule)
     inputs = _plain_inputs(node)
     if inputs is None or not _unguarded(compiled, node):
         return None
@@ -331,7 +361,7 @@ def _join(compiled: CompiledActivity, node: CNode) -> Step | None:
 
 
 SPECIALISED: dict[NodeKind, Builder] = {
-    NodeKind.ACTION: _instant_action,
+    NodeKind.ACTION: _action,
     NodeKind.MERGE: _any_input(_merge),
     NodeKind.DECISION: _any_input(_decision),
     NodeKind.JOIN: _join,
