@@ -22,6 +22,11 @@ from actgen.model.elements import (
     Parameter,
     Pin,
 )
+from actgen.model.records import fast_builder
+
+_NEW_LOCATION = fast_builder(SourceLocation)  # one per line of a big file: the records' fast builders
+_NODE_KINDS = {kind.value: kind for kind in NodeKind}
+_EDGE_KINDS = {kind.value: kind for kind in EdgeKind}
 
 
 class Codec:
@@ -44,7 +49,7 @@ class Codec:
         if found is not None:
             return found
         if data.__class__ is int:
-            found = SourceLocation(self.path, data)
+            found = _NEW_LOCATION(self.path, data)
         else:
             file, line, xmi_id = data
             if (
@@ -101,10 +106,11 @@ class Codec:
         parameters = tuple(self.parameter(p) for p in data["parameters"])
         outputs = tuple(self.parameter(p) for p in data["outputs"])
         lanes = tuple(Lane(name, concurrent, doc, loc(where)) for name, concurrent, doc, where in data["lanes"])
+        node, edge, node_kinds, edge_kinds = Node.build, Edge.build, _NODE_KINDS, _EDGE_KINDS  # KeyError: ignored
         nodes = tuple(
-            Node(
+            node(
                 node_id,
-                NodeKind(kind),
+                node_kinds[kind],
                 name,
                 lane,
                 behavior,
@@ -112,7 +118,9 @@ class Codec:
                 _mapping(args),
                 duration,
                 signal,
-                tuple(Pin(p_name, p_type, _range(p_range), loc(p_loc)) for p_name, p_type, p_range, p_loc in pins),
+                tuple(Pin(p_name, p_type, _range(p_range), loc(p_loc)) for p_name, p_type, p_range, p_loc in pins)
+                if pins
+                else (),
                 decision_input,
                 doc,
                 loc(where),
@@ -122,7 +130,7 @@ class Codec:
             )
         )
         edges = tuple(
-            Edge(source, target, source_pin, target_pin, guard, weight, EdgeKind(kind), name, loc(where))
+            edge(source, target, source_pin, target_pin, guard, weight, edge_kinds[kind], name, loc(where))
             for source, target, source_pin, target_pin, guard, weight, kind, name, where in data["edges"]
         )
         return Activity(
