@@ -128,8 +128,11 @@ def fresh_json_floor(path: Path) -> tuple[float, float, float]:
 
 
 def line(label: str, figure: str, floor: str, ratio: float, goal: str, met: bool | None) -> None:
-    verdict = "" if met is None else ("met" if met else "NOT met")
-    print(f"  {label:<44}{figure:>12}   floor {floor:>10}   x{ratio:7.1f}   goal {goal:<10} {verdict}")
+    """One ``GOAL |`` line (``goals.goal``): the figure, its floor from this run, their ratio."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from goals import goal as goal_line
+
+    goal_line(label, figure, floor, ratio, goal or "-", met)
 
 
 def bench_library(tmp: Path, env: dict) -> None:
