@@ -76,6 +76,11 @@ def print_json(payload: Any, stream: TextIO | None = None, pretty: bool | None =
     stream.write("\n")
 
 
+def _batches(items: Iterator) -> Iterator[list]:
+    while batch := list(islice(items, _BATCH)):
+        yield batch
+
+
 def _streamed(payload: dict, stream: TextIO) -> None:
     encode = json.JSONEncoder(separators=(",", ":"), default=str).encode
     stream.write("{")
@@ -86,8 +91,11 @@ def _streamed(payload: dict, stream: TextIO) -> None:
             continue
         stream.write("[")
         first = True
-        while batch := list(islice(value, _BATCH)):
-            stream.write(("" if first else ",") + encode(batch)[1:-1])
-            first = False
+        encoded = getattr(value, "encoded", None)  # items that come as JSON text (semantics.trace.EventStream)
+        pieces = encoded(_BATCH) if encoded else (encode(batch)[1:-1] for batch in _batches(value))
+        for piece in pieces:
+            if piece:
+                stream.write(("" if first else ",") + piece)
+                first = False
         stream.write("]")
     stream.write("}")

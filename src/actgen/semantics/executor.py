@@ -161,9 +161,10 @@ class Run:
     def produce(self, execution: Execution, node: CNode, outputs: Mapping[str, Any], pins: Iterable[str],
                 cause: int | None) -> None:
         """Record a node's output pins for guards, then offer its tokens on every outgoing edge."""
-        env = execution.env
-        for pin in pins:
-            env[pin] = env[f"{node.id}.{pin}"] = outputs.get(pin)
+        if pins:
+            env = execution.env
+            for pin in pins:
+                env[pin] = env[f"{node.id}.{pin}"] = outputs.get(pin)
         edges = execution.compiled.edges
         filtered = placed = False
         for index in node.outgoing:
@@ -417,7 +418,12 @@ class Run:
         if node.lane is not None:
             self.release_lane(running)
         self.produce(execution, node, running.outputs, node.pins, running.event)
-        if node.groups and execution.ready(node):
+        groups = node.groups
+        if len(groups) == 1 and groups[0].pin is None and not node.any_input:  # Execution.ready, inlined
+            again = execution.live[groups[0].edges[0]] >= groups[0].weight
+        else:
+            again = bool(groups) and execution.ready(node)
+        if again:
             self.enqueue(execution, node.index)
         if execution.active == 0:
             self.maybe_finish(execution)

@@ -7,8 +7,10 @@ the node id: ``assembly/pick_localized#2/pick/move_lin#2/move``.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from enum import Enum
+from json.encoder import encode_basestring_ascii
 from typing import Any
 
 
@@ -108,7 +110,7 @@ class ExecutionResult:
     def to_json(self, lazy_events: bool = False) -> dict[str, Any]:
         """The result as JSON data; ``lazy_events``: the events as an iterator of dicts, made as
         the writer takes them (a 100,000-event trace is never held twice)."""
-        events = (e.to_json() for e in self.events)
+        events = EventStream(self.events)
         return {
             "activity": self.activity,
             "status": self.status.value,
@@ -122,6 +124,54 @@ class ExecutionResult:
             "steps": self.steps,
             "console": list(self.console),
         }
+
+
+class EventStream:
+    """The events of a result as ``Event.to_json`` dicts, made as a writer takes them; or, through
+    ``encoded``, the same items as JSON text made by the standard library's own C string and
+    number encoders, for a writer that takes text (a dict per event, then encoding it, cost four
+    times as much). A stream is read one way, once."""
+
+    def __init__(self, events: list[Event]):
+        self._events = events
+        self._items = (e.to_json() for e in events)
+
+    def __iter__(self) -> EventStream:
+        return self
+
+    def __next__(self) -> dict[str, Any]:
+        return next(self._items)
+
+    def encoded(self, size: int) -> Iterator[str]:
+        """The items as comma-separated JSON text, ``size`` events a piece."""
+        events, text = self._events, _string
+        for start in range(0, len(events), size):
+            yield ",".join(
+                [
+                    f'{{"start":{_number(e.start)},"end":{_number(e.end)},"lane":{text(e.lane)},"node":{text(e.node)},'
+                    f'"path":{text(e.path)},"kind":"{e.kind._value_}"{_CANCELLED if e.cancelled else ""}}}'
+                    for e in events[start : start + size]
+                ]
+            )
+
+
+_CANCELLED = ',"cancelled":true'
+
+
+def _string(value: str | None) -> str:
+    return "null" if value is None else encode_basestring_ascii(value)
+
+
+def _number(value: float) -> str:
+    """As ``json.dumps`` writes a number (it allows NaN and the infinities, as the writer does)."""
+    if value != value:
+        return "NaN"
+    if value in (_INFINITY, -_INFINITY):
+        return "Infinity" if value > 0 else "-Infinity"
+    return repr(value)
+
+
+_INFINITY = float("inf")
 
 
 def critical_chain(events: list[Event]) -> list[int]:
