@@ -174,21 +174,22 @@ def check_initial(activity: Activity) -> Iterator[Diagnostic]:
 
 def _roots(activity: Activity) -> list[str]:
     """Where tokens start: initial nodes, and accept nodes with no incoming edge (fUML)."""
-    return [
-        n.id
-        for n in activity.nodes
-        if n.kind is NodeKind.INITIAL or (n.kind is NodeKind.ACCEPT and not activity.incoming(n.id))
-    ]
+    initial, accept = NodeKind.INITIAL, NodeKind.ACCEPT
+    return [n.id for n in activity.nodes if n.kind is initial or (n.kind is accept and not activity.incoming(n.id))]
 
 
 def _signal_links(activity: Activity) -> tuple[dict[str, list[str]], dict[str, list[str]]]:
     """A send enables the accepts of its signal in other lanes: send -> accepts, accept -> sends."""
     accepts: dict[str, list[str]] = {}
     sends: dict[str, list[str]] = {}
+    accept, send = NodeKind.ACCEPT, NodeKind.SEND
     for node in activity.nodes:
-        if node.kind is NodeKind.ACCEPT and node.signal:
+        kind = node.kind
+        if kind is not accept and kind is not send:
+            continue
+        if kind is accept and node.signal:
             accepts.setdefault(node.signal, []).append(node.id)
-        elif node.kind is NodeKind.SEND and node.signal:
+        elif kind is send and node.signal:
             sends.setdefault(node.signal, []).append(node.id)
     forward = {send: accepts[signal] for signal, ids in sends.items() if signal in accepts for send in ids}
     backward = {accept: sends[signal] for signal, ids in accepts.items() if signal in sends for accept in ids}
@@ -238,7 +239,8 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
                 yield _diag(
                     "unreachable", f"{node.kind.value} node cannot be reached from an initial node", node.loc, node.id
                 )
-    finals = [n.id for n in activity.nodes if n.kind in FINAL_KINDS]
+    final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL  # identity: an Enum hashes in Python
+    finals = [n.id for n in activity.nodes if n.kind is final or n.kind is flow_final]
     if not finals:
         yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
         return
