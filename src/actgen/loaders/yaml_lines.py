@@ -34,9 +34,8 @@ _LIST_BODY = re.compile(r"- \[([^\]]*)\]")
 # in the joined bodies: values that may read as something other than text, and values whose
 # first character needs a second look ("-x" is text, "-" or "--" are not what the pattern admits)
 # (map bodies joined: a value follows ": "; list values joined by '","': one starts the text)
-_MAP_TYPED, _MAP_SIGNED = re.compile(r': ([-0-9+.nNtTfFyYoO][^,"]*)'), re.compile(r': ([-+.][^,"]*)')
+_MAP_TYPED = re.compile(r': ([-0-9+.nNtTfFyYoO][^,"]*)')
 _LIST_TYPED = re.compile(r'(?:^|",")([-0-9+.nNtTfFyYoO][^,"]*)')
-_LIST_SIGNED = re.compile(r'(?:^|",")([-+.][^,"]*)')
 # YAML line breaks other than "\n" (CRLF is made "\n" first): line counts would differ from libyaml's
 _OTHER_BREAKS = re.compile("[\r\x85\u2028\u2029]")
 
@@ -92,15 +91,16 @@ class Runs:
         text = '[{"' + joined.replace(", ", '","').replace(": ", '":"') + '"}]'
         if '""' in text:
             return None  # an empty key or value
+        candidates = set(_MAP_TYPED.findall(joined))  # the values that start with a sign among them
+        if not _admitted(candidates):
+            return None
+        text, retyped = _as_json_values(text, typed.values(candidates))
         items = json.loads(text, object_pairs_hook=ymap)
         if sum(map(len, items)) != pairs:
             return None  # a key twice in one item: the full way names it
         if not all(_KEY.fullmatch(key) and typed.is_name(key) for key in set().union(*items)):
             return None
-        if not _admitted(_MAP_SIGNED.findall(joined)):
-            return None
-        retyped = typed.values(set(_MAP_TYPED.findall(joined)))
-        if retyped:
+        if retyped:  # what JSON cannot write (a date): put in place item by item
             unchanged = retyped.keys().isdisjoint
             for item in items:
                 if not unchanged(item.values()):
@@ -120,18 +120,41 @@ class Runs:
         if '""' in text:
             return None
         items = json.loads(text)
-        values = '","'.join(self.lists).replace(", ", '","')
-        if not _admitted(_LIST_SIGNED.findall(values)):
+        candidates = set(_LIST_TYPED.findall('","'.join(self.lists).replace(", ", '","')))
+        if not _admitted(candidates):
             return None
-        retyped = typed.values(set(_LIST_TYPED.findall(values)))
+        retyped = typed.values(candidates)
         if retyped:
             return [ylist([retyped.get(v, v) for v in item]) for item in items]
         return [ylist(item) for item in items]
 
 
-def _admitted(signed: list[str]) -> bool:
+def _as_json_values(text: str, retyped: dict[str, Any]) -> tuple[str, dict[str, Any]]:
+    """``text`` (the JSON of map bodies) with each retyped value that JSON can write (a number, a
+    boolean, null) written as such, so the decoder makes it; and the values it cannot write. A
+    value is the text between ``":"`` and ``","`` or ``"}``: a key never follows ``":"``."""
+    left = {}
+    for value, typed in retyped.items():
+        literal = _json_literal(typed)
+        if literal is None:
+            left[value] = typed
+            continue
+        text = text.replace(f'":"{value}","', f'":{literal},"').replace(f'":"{value}"}}', f'":{literal}}}')
+    return text, left
+
+
+def _json_literal(value: Any) -> str | None:
+    """The JSON text ``json.loads`` reads back as ``value`` exactly, or None."""
+    if value is None or value.__class__ is bool:
+        return json.dumps(value)
+    if value.__class__ is int or value.__class__ is float:
+        return json.dumps(value)  # repr of a float, Infinity and NaN as the decoder reads them
+    return None
+
+
+def _admitted(values: set[str]) -> bool:
     """Whether every value that starts with a sign or a dot is one the line pattern admits."""
-    return all(_VALUE.fullmatch(value) for value in set(signed))
+    return all(_VALUE.fullmatch(value) for value in values if value[0] in "-+.")
 
 
 def find_runs(text: str) -> tuple[str, Runs] | None:

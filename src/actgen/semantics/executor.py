@@ -161,10 +161,9 @@ class Run:
     def produce(self, execution: Execution, node: CNode, outputs: Mapping[str, Any], pins: Iterable[str],
                 cause: int | None) -> None:
         """Record a node's output pins for guards, then offer its tokens on every outgoing edge."""
-        if pins:
-            env = execution.env
-            for pin in pins:
-                env[pin] = env[f"{node.id}.{pin}"] = outputs.get(pin)
+        env = execution.env
+        for pin in pins:
+            env[pin] = env[f"{node.id}.{pin}"] = outputs.get(pin)
         edges = execution.compiled.edges
         filtered = placed = False
         for index in node.outgoing:
@@ -395,9 +394,7 @@ class Run:
             outputs = result.outputs or {}
         after = running.cause
         if node.lane is not None and node.sequential:
-            last = self.lanes[node.lane].last_event
-            if last is not None and (after is None or self.events[last].end > self.events[after].end):
-                after = last  # Run.latest of the two, inlined: the cause whose event ended last
+            after = self.latest((after, self.lanes[node.lane].last_event))
         label = execution.action_label or node.label
         self.events.append(
             Event(self.now, self.now + duration, node.lane, node.id, path, execution.compiled.activity.name,
@@ -418,12 +415,7 @@ class Run:
         if node.lane is not None:
             self.release_lane(running)
         self.produce(execution, node, running.outputs, node.pins, running.event)
-        groups = node.groups
-        if len(groups) == 1 and groups[0].pin is None and not node.any_input:  # Execution.ready, inlined
-            again = execution.live[groups[0].edges[0]] >= groups[0].weight
-        else:
-            again = bool(groups) and execution.ready(node)
-        if again:
+        if node.groups and execution.ready(node):
             self.enqueue(execution, node.index)
         if execution.active == 0:
             self.maybe_finish(execution)
