@@ -43,7 +43,10 @@ def _debug_line(capsys) -> str:
 def test_a_second_run_takes_every_file_from_the_cache(own_cache, models, capsys):
     files = len(list(models.rglob("*.yaml")))
     assert main(["validate", str(models), "--debug"]) == 0
-    assert _debug_line(capsys) == f"actgen: cache: {files} miss, {files} stored ({own_cache})"
+    # validate's own entry of its checks (cli/verdicts.py) counts too: made unless this process
+    # has already imported the checking code (an earlier test), and then not read in this process
+    checks = len(list((own_cache / "validate").glob("*.json")))
+    assert _debug_line(capsys) == f"actgen: cache: {files + checks} miss, {files + checks} stored ({own_cache})"
     assert main(["validate", str(models), "--debug"]) == 0
     assert _debug_line(capsys) == f"actgen: cache: {files} hit ({own_cache})"
 
