@@ -20,6 +20,7 @@ from functools import cached_property
 from typing import Any, ClassVar
 
 from actgen.errors import SourceLocation
+from actgen.model.records import fast_builder
 
 _NOWHERE = SourceLocation()
 
@@ -85,10 +86,13 @@ class _Frozen:
 
 
 def _record(cls: type) -> type:
-    """A frozen dataclass with ``model_fields``; ``slots`` unless it caches tables."""
+    """A frozen dataclass with ``model_fields``; ``slots`` (and a fast ``build``) unless it caches
+    tables."""
     slots = not any(isinstance(v, cached_property) for v in vars(cls).values())
     made = dataclass(frozen=True, slots=slots)(cls)
     made.model_fields = {f.name: f for f in dataclasses.fields(made)}
+    if slots:
+        made.build = fast_builder(made)
     return made
 
 
@@ -259,4 +263,9 @@ class Activity(_Frozen):
         return table
 
     def calls(self) -> list[Node]:
-        return [n for n in self.nodes if n.kind is NodeKind.CALL]
+        return list(self._calls)
+
+    @cached_property
+    def _calls(self) -> tuple[Node, ...]:  # asked for by every library check: one walk of the nodes
+        call = NodeKind.CALL
+        return tuple(n for n in self.nodes if n.kind is call)

@@ -114,6 +114,8 @@ class Execution:
 
     def arguments(self, node: CNode, pins: dict[str, Any]) -> dict[str, Any]:
         """A node's inputs: literal ``args``, ``$name`` args read from the parameters, then pins."""
+        if not node.param_args and not pins:
+            return dict(node.literal_args)
         args = dict(node.literal_args)
         params = self.params
         for name, param in node.param_args.items():
@@ -159,6 +161,8 @@ class Execution:
         token = queue.popleft()
         while not token.alive:
             token = queue.popleft()
+        if not queue:  # an empty deque is 600 bytes: one per edge of a 100,000-node chain was most of a run
+            self.queues[edge] = None
         token.alive = False
         self.live[edge] -= 1
         if token.edges is not None:
