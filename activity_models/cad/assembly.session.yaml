@@ -1,17 +1,16 @@
-# CAD session for the shipped assembly task: what a user clicks in the paper's CAD GUI, written
-# down next to the STEP file. `targets` gives each step of the task its target parts (the
-# annotations `actgen cad annotate` writes into the STEP file); `rules` say, per skill type, how
-# the parameters come from the targets' geometry (faces selected by their normal in the part's
-# frame; see docs/cad.md). Poses are TCP poses, metres, quaternions w-first.
+# Session for the shipped assembly task on the annotated STEP file (the CAD route): what a user
+# clicks in the paper's CAD GUI, written down next to the STEP file. `targets` gives each step
+# of the task its target parts (the annotations `actgen cad annotate` writes into the STEP file);
+# `rules` say, per skill type, how the parameters come from the targets' geometry (faces selected
+# by their normal in the part's frame; see docs/cad.md). Poses are TCP poses, metres, quaternions w-first.
 #   .venv/bin/python activity_models/cad/make_assembly.py
 #   actgen cad annotate activity_models/cad/assembly.step --task activity_models/tasks/assembly.yaml \
 #       --session activity_models/cad/assembly.session.yaml --out activity_models/cad/assembly.annotated.step
-#   actgen recipe make --step activity_models/cad/assembly.annotated.step \
-#       --session activity_models/cad/assembly.session.yaml --out activity_models/cad/assembly.recipe.json
-cad_session: 1
+#   actgen recipe make activity_models/cad/assembly.session.yaml --out activity_models/cad/assembly.recipe.json
+session: actgen-session/2
 task: ../tasks/assembly.yaml
 cell: ../cells/iiwa_cell.yaml
-step: assembly.annotated.step
+geometry: {step: assembly.annotated.step, annotations: true}   # skills and targets: the STEP file's annotations
 doc: Pick three localised 60x40x30 mm blocks and place each on the base plate, as the assembly shows.
 
 targets:                       # task node -> target part ids (a place also names what it is placed on)

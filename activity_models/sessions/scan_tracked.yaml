@@ -6,24 +6,25 @@
 #   actgen recipe make activity_models/sessions/scan_tracked.yaml --out activity_models/recipes/scan_tracked.json
 # The measurements below were produced for a tracker at [1.4, -0.6, 0.9] m, rotated by
 # 10, -20, 150 degrees about its x, y, z axes, with 0.1 mm (calibration) and 0.2 mm (path) noise.
-session: actgen-session/1
+session: actgen-session/2
 task: scan_inspection
 cell: ../cells/iiwa_cell.yaml
 doc: Scan the top face of a localised block along a path taught with a tracked pointer.
 
-parts:
-  block:                       # as in assembly.yaml: origin at the box centre, z up, metres
-    vertices:
-      - [-0.03, -0.02, -0.015]
-      - [ 0.03, -0.02, -0.015]
-      - [ 0.03,  0.02, -0.015]
-      - [-0.03,  0.02, -0.015]
-      - [-0.03, -0.02,  0.015]
-      - [ 0.03, -0.02,  0.015]
-      - [ 0.03,  0.02,  0.015]
-      - [-0.03,  0.02,  0.015]
-    edges: [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4], [0, 4], [1, 5], [2, 6], [3, 7]]
-    faces: {bottom: [0, 3, 2, 1], top: [4, 5, 6, 7], front: [0, 1, 5, 4], right: [1, 2, 6, 5], back: [2, 3, 7, 6], left: [3, 0, 4, 7]}
+geometry:
+  parts:
+    block:                     # as in assembly.yaml: origin at the box centre, z up, metres
+      vertices:
+        - [-0.03, -0.02, -0.015]
+        - [ 0.03, -0.02, -0.015]
+        - [ 0.03,  0.02, -0.015]
+        - [-0.03,  0.02, -0.015]
+        - [-0.03, -0.02,  0.015]
+        - [ 0.03, -0.02,  0.015]
+        - [ 0.03,  0.02,  0.015]
+        - [-0.03,  0.02,  0.015]
+      edges: [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4], [0, 4], [1, 5], [2, 6], [3, 7]]
+      faces: {bottom: [0, 3, 2, 1], top: [4, 5, 6, 7], front: [0, 1, 5, 4], right: [1, 2, 6, 5], back: [2, 3, 7, 6], left: [3, 0, 4, 7]}
 
 instances:
   block/block_2|assembly: {geometry: block, cell_part: block_2}

@@ -149,11 +149,11 @@ def test_bad_calibration_is_refused(tmp_path, library):
             "relative_to: approach, offset: {translate: [0, 0, -0.08]}",
             "cycle",
         ),
-        ("- [ 0.03,  0.02,  0.015]   # 6", "- [ 0.03,  0.02,  0.025]   # 6", "measures"),
+        ("- [ 0.03,  0.02,  0.015] # 6", "- [ 0.03,  0.02,  0.025] # 6", "measures"),
         (
-            "{template: pick_block, part: block/block_2|assembly}",
-            "{template: pick_bloc, part: block/block_2|assembly}",
-            "no template",
+            "{type: pick_localized, part: block/block_2|assembly}",
+            "{type: pick_localized, prat: block/block_2|assembly}",
+            "unknown key 'prat' in a skill entry; did you mean 'part'?",
         ),
         ("cell_part: block_3}", "cell_part: block_9}", "no part 'block_9'"),
         (
@@ -161,8 +161,8 @@ def test_bad_calibration_is_refused(tmp_path, library):
             "- {id: right_rim, kind: closed_curve, chain: [1, 2, 7]}",
             "no edge joins",
         ),
-        ("session: actgen-session/1", "session: actgen-session/0", "'session' must be"),
-        ("    type: place\n", "    type: place\n    colour: red\n", "unknown key 'colour'"),
+        ("session: actgen-session/2", "session: actgen-session/0", "'session' must be"),
+        ("  parts:\n", "  prts:\n", "unknown key 'prts' in 'geometry'; did you mean 'parts'?"),
     ],
 )
 def test_bad_sessions_name_line_and_element(tmp_path, library, old, new, message):
@@ -212,7 +212,7 @@ def test_cli_make_writes_the_recipe_or_nothing(tmp_path, capsys):
 
 
 STEP_SESSION = """\
-session: actgen-session/1
+session: actgen-session/2
 task: step_pick
 cell: {cell}
 instances:
@@ -269,7 +269,7 @@ def test_step_geometry_gives_the_same_poses_as_the_inline_geometry(tmp_path, ass
 
 def test_a_localised_pose_feeds_a_plain_pick(tmp_path, library):
     text = (SESSIONS / "assembly.yaml").read_text()
-    head = text[: text.index("templates:")].replace("task: assembly", "task: localize_and_pick")
+    head = text[: text.index("rules:")].replace("task: assembly", "task: localize_and_pick")
     head = head.replace("cell: ../cells/iiwa_cell.yaml", f"cell: {MODELS / 'cells' / 'iiwa_cell.yaml'}")
     skills = """
 skills:

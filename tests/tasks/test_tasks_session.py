@@ -23,8 +23,8 @@ def session_with(tmp_path, replace: dict[str, str]):
     return path
 
 
-PICK2 = "  - {template: pick_block, part: block/block_2|assembly}\n"
-PICK3 = "  - {template: pick_block, part: block/block_3|assembly}\n"
+PICK2 = "  - {type: pick_localized, part: block/block_2|assembly}\n"
+PICK3 = "  - {type: pick_localized, part: block/block_3|assembly}\n"
 
 
 def test_retry_and_fallback_in_a_session_make_a_tree(library, tmp_path):
@@ -32,8 +32,8 @@ def test_retry_and_fallback_in_a_session_make_a_tree(library, tmp_path):
         tmp_path,
         {
             PICK2: PICK2.replace("}", ", retry: 3}"),
-            PICK3: "  - {template: pick_block, part: block/block_3|assembly,\n"
-            "     fallback: {template: pick_block, retry: 2, parameters: {wait_pose: {position: [0.35, 0.45, 0.55], "
+            PICK3: "  - {type: pick_localized, part: block/block_3|assembly,\n"
+            "     fallback: {type: pick_localized, retry: 2, parameters: {wait_pose: {position: [0.35, 0.45, 0.55], "
             "quaternion: [0.0, 1.0, 0.0, 0.0]}}}}\n",
         },
     )
@@ -61,7 +61,7 @@ def test_a_session_without_control_still_writes_version_1(library):
 
 
 def test_a_bad_retry_in_a_session_names_its_line(library, tmp_path):
-    path = session_with(tmp_path, {PICK3: "  - {template: pick_block, part: block/block_3|assembly, retry: 0}\n"})
+    path = session_with(tmp_path, {PICK3: "  - {type: pick_localized, part: block/block_3|assembly, retry: 0}\n"})
     with pytest.raises(ModelError) as caught:
         make_recipe(path, library)
     diagnostic = caught.value.diagnostics[0]

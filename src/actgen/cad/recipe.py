@@ -21,7 +21,10 @@ from actgen.cad.stepnotes import read_annotations
 from actgen.cell import Cell, load_cell
 from actgen.errors import InputError
 from actgen.geometry import Pose
+from actgen.loaders.yaml_tree import YMap
 from actgen.recipe.derivation import recipe_document, recipe_skill
+from actgen.recipe.session_tree import control_tree
+from actgen.recipe.tree import FORMAT_V2
 
 
 def _nominal(cell: Cell) -> Any:
@@ -44,6 +47,7 @@ class DerivedTask:
     cell: Cell
     parts: dict[str, CadPart]
     skills: list[tuple[SkillAnnotation, Derivation]]
+    nominal: Any = None
 
 
 def skill_plan(step_path: str | Path, session: Session, assembly: Assembly) -> tuple[str, list[SkillAnnotation]]:
@@ -81,17 +85,32 @@ def derive_task(
     parts: dict[str, CadPart] = {p.id: p for p in cad_parts(assembly)}
     nominal = _nominal(cell)
     skills = []
-    for annotation in annotations:
-        rules = session.rules.get(annotation.type)
-        if rules is None:
+    known = {a.order for a in annotations}
+    for order, entry in session.entries.items():
+        if order not in known:
             raise InputError(
-                f"{session.line('rules')}: no rules for skill type {annotation.type!r} "
-                f"(skill {annotation.order}); rules exist for: {', '.join(session.rules) or 'none'}"
+                f"{session.file.location(entry.line_of('order'))}: no annotated skill of order {order} in "
+                f"{step_path}; its skills are {min(known, default=0)}..{max(known, default=0)}"
             )
+    for annotation in annotations:
         targets = [parts[assembly.find(t, f"{step_path}: skill {annotation.order}").id] for t in annotation.targets]
-        where = f"{session.path}: rules.{annotation.type} (skill {annotation.order})"
-        skills.append((annotation, derive(rules, targets, nominal, where)))
-    return DerivedTask(task_name, cell, parts, skills)
+        skills.append((annotation, _derive(session, annotation.type, annotation.order, False, targets, nominal)))
+    return DerivedTask(task_name, cell, parts, skills, nominal)
+
+
+def _derive(
+    session: Session, skill_type: str, order: int, fallback: bool, targets: list[CadPart], nominal: Any
+) -> Derivation:
+    """One skill's parameters: its type's rules, its entry's (or fallback's) parameters over them."""
+    rules = session.rules_for(skill_type, order, fallback)
+    if rules is None:
+        raise InputError(
+            f"{session.line('rules')}: no rules for skill type {skill_type!r} "
+            f"(skill {order}{', its fallback' if fallback else ''}); "
+            f"rules exist for: {', '.join(session.rules) or 'none'}"
+        )
+    where = f"{session.path}: rules.{skill_type} (skill {order}{' fallback' if fallback else ''})"
+    return derive(rules, targets, nominal, where)
 
 
 def recipe_from_step(step_path: str | Path, session_path: str | Path) -> dict[str, Any]:
@@ -99,15 +118,41 @@ def recipe_from_step(step_path: str | Path, session_path: str | Path) -> dict[st
     session = load_session(session_path)
     assembly = read_assembly(step_path)
     derived = derive_task(step_path, session, assembly, skill_plan(step_path, session, assembly))
-    skills = [recipe_skill(a.order, a.type, a.targets[0], list(a.targets), d.values) for a, d in derived.skills]
+    made = []
+    for annotation, derivation in derived.skills:
+        entry = session.entries.get(annotation.order, YMap())
+        targets = list(annotation.targets)
+        doc = str(entry.get("doc", ""))
+        made.append(
+            (entry, recipe_skill(annotation.order, annotation.type, targets[0], targets, derivation.values, doc))
+        )
+    skills = [skill for _, skill in made]
+    annotations = {a.order: a for a, _ in derived.skills}
+
+    def fallback(entry: YMap, order: int, of: dict[str, Any]) -> dict[str, Any]:
+        """The fallback of skill ``of``: on its targets, of its type unless it names another."""
+        annotation = annotations[of["order"]]
+        skill_type = str(entry.get("type", annotation.type))
+        targets = [
+            derived.parts[assembly.find(t, f"{step_path}: skill {annotation.order}").id] for t in annotation.targets
+        ]
+        values = _derive(session, skill_type, annotation.order, True, targets, derived.nominal).values
+        doc = str(entry.get("doc", ""))
+        skills.append(recipe_skill(order, skill_type, annotation.targets[0], list(annotation.targets), values, doc))
+        return skills[-1]
+
+    tree = control_tree(made, fallback)
     # tolerances per placed part are validated with the recipe (docs/recipe.md)
-    return recipe_document(
+    recipe = recipe_document(
         derived.task,
         derived.cell.cell,
         skills,
         f"derived from the skill annotations of {Path(step_path).name}",
         session.data.tolerances or None,
     )
+    if tree is not None:  # retry / fallback in the session's skill entries: a version-2 recipe (docs/tasks.md)
+        recipe["format"], recipe["tree"] = FORMAT_V2, tree
+    return recipe
 
 
 def make_recipe(step_path: str | Path, session_path: str | Path, library: str | Path | None = None) -> Any:

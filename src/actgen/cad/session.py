@@ -1,8 +1,12 @@
-"""The CAD session file: what a user clicks in the paper's GUI, written down next to the STEP file.
+"""The CAD route of a session file: skills from a STEP file's annotations, rules per skill type.
 
-It names the task, the cell and the default STEP file; gives each task step its target parts
-(``targets``, used by ``actgen cad annotate``); and, per skill *type*, the geometry rules that
-turn an annotated skill's targets into its parameters (``rules``). A rule is one of
+A session (``actgen.recipe.session_file``, ``actgen-session/2``) whose ``geometry`` is
+``{step: FILE.step, annotations: true}`` names the task file, the cell and the default STEP
+file; gives each task step its target parts (``targets``, used by ``actgen cad annotate``); and,
+per skill *type*, the geometry rules that turn an annotated skill's targets into its parameters
+(``rules``); ``skills`` entries, by the annotated ``order``, add ``parameters`` overrides,
+``retry`` and ``fallback``. The old ``cad_session: 1`` spelling is read through the same loader.
+A rule is one of
 
 - a literal pose ``{position, quaternion}`` (or any other literal value),
 - ``{select, target, frame, offset}``: a pose from selected vertices (figure 6),
@@ -22,8 +26,9 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from actgen.errors import Diagnostic, ModelError, SourceLocation
-from actgen.loaders.documents import line_at, read_yaml_mapping, validation_diagnostics
-from actgen.loaders.yaml_tree import YMap
+from actgen.loaders.documents import line_at, validation_diagnostics
+from actgen.loaders.yaml_tree import YMap, plain
+from actgen.recipe.session_file import SessionFile, read_session
 
 Vector3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 
@@ -85,7 +90,6 @@ RULE_KINDS: dict[str, type[_Strict]] = {"select": SelectedPose, "relative_to": R
 
 
 class CadSession(_Strict):
-    cad_session: Literal[1]
     task: str
     cell: str
     step: str | None = None
@@ -96,54 +100,95 @@ class CadSession(_Strict):
     tolerances: dict[str, dict[str, Any]] = Field(default_factory=dict)  # copied to the recipe, checked there
 
 
+Rules = dict[str, Any]  # parameter name -> validated rule (a RULE_KINDS model) or literal value
+
+
 class Session:
     """A validated session with its file's directory (paths in it are relative to the file)."""
 
-    def __init__(self, path: Path, data: CadSession, rules: dict[str, dict[str, Any]], tree: YMap):
-        self.path = path
+    def __init__(self, file: SessionFile, data: CadSession, rules: dict[str, Rules], entries: dict[int, YMap]):
+        self.path = file.path
+        self.file = file
         self.data = data
         self.rules = rules
-        self._tree = tree
+        self.entries = entries  # annotated order -> its skill entry (parameters, retry, fallback)
+        self.overrides: dict[tuple[int, bool], Rules] = {}  # (order, of its fallback) -> validated parameters
 
     def resolve(self, relative: str) -> Path:
         return (self.path.parent / relative).resolve()
 
     def line(self, *keys: str | int) -> SourceLocation:
-        return SourceLocation(str(self.path), _line_of(self._tree, keys))
+        return SourceLocation(str(self.path), line_at(self.file.tree, keys))
+
+    def rules_for(self, skill_type: str, order: int, fallback: bool = False) -> Rules | None:
+        """The type's rules with the skill entry's (or its fallback's) ``parameters`` over them."""
+        base = self.rules.get(skill_type)
+        override = self.overrides.get((order, fallback), {})
+        if base is None and not override:
+            return None
+        return {**(base or {}), **override}
 
 
 def load_session(path: str | Path) -> Session:
-    """Read and check a CAD session file; every problem is reported with its line."""
-    path = Path(path)
-    name = str(path)
-    tree = read_yaml_mapping(path, "CAD session file")
+    """Read and check a CAD session file (either spelling); every problem is reported with its line."""
+    file = read_session(path)
+    name, tree = str(file.path), file.tree
+    if not file.annotated:
+        message = "not a CAD session: its geometry has no 'annotations: true' (docs/cad.md)"
+        raise ModelError([Diagnostic("session", message, file.location(tree.line_of("geometry")))])
     problems: list[Diagnostic] = []
+    fields = {k: v for k, v in tree.items() if k not in ("session", "geometry", "skills")}
+    if "step" in file.geometry:
+        fields["step"] = file.geometry["step"]
     data = None
     try:
-        data = CadSession.model_validate(tree)
+        data = CadSession.model_validate(fields)
     except ValidationError as exc:
-        problems.extend(_diagnostics(name, tree, exc, ()))
-    rules: dict[str, dict[str, Any]] = {}
-    for skill, params in (data.rules if data else {}).items():
-        rules[skill] = {}
-        for param, value in params.items():
-            where = ("rules", skill, param)
-            kind = next((k for k in RULE_KINDS if isinstance(value, dict) and k in value), None)
-            if kind is None:
-                rules[skill][param] = value  # a literal value
-                continue
-            try:
-                rules[skill][param] = RULE_KINDS[kind].model_validate(value)
-            except ValidationError as exc:
-                problems.extend(_diagnostics(name, tree, exc, where))
+        problems.extend(validation_diagnostics(name, tree, exc, ()))
+    rules = {
+        skill: _rules(params, ("rules", skill), name, tree, problems)
+        for skill, params in (data.rules if data else {}).items()
+    }
+    if data is None:
+        raise ModelError(problems)
+    session = Session(file, data, rules, {})
+    _read_entries(session, problems)
     if problems:
         raise ModelError(problems)
-    assert data is not None
-    return Session(path, data, rules, tree)
+    return session
 
 
-_diagnostics = validation_diagnostics
+def _read_entries(session: Session, problems: list[Diagnostic]) -> None:
+    """The skill entries by annotated order, their (and their fallbacks') parameters validated as rules."""
+    tree = session.file.tree
+    for index, entry in enumerate(tree.get("skills", [])):
+        order = entry["order"]
+        if isinstance(order, bool) or not isinstance(order, int) or order < 1 or order in session.entries:
+            message = f"skill entry order {order!r}: the order of an annotated skill, one entry each"
+            problems.append(Diagnostic("session", message, session.file.location(entry.line_of("order"))))
+            continue
+        session.entries[order] = entry
+        for is_fallback, holder in ((False, entry), (True, entry.get("fallback"))):
+            if isinstance(holder, YMap) and "parameters" in holder:
+                where = ("skills", index, *(("fallback",) if is_fallback else ()), "parameters")
+                rules = _rules(holder["parameters"], where, str(session.path), tree, problems)
+                session.overrides[(order, is_fallback)] = rules
 
 
-def _line_of(tree: Any, where: tuple) -> int | None:
-    return line_at(tree, where)
+def _rules(params: Any, where: tuple, name: str, tree: YMap, problems: list[Diagnostic]) -> Rules:
+    """Each parameter's rule validated (a literal stays as written); problems are collected."""
+    if not isinstance(params, dict):
+        message = f"{'.'.join(map(str, where))}: a mapping of parameters"
+        problems.append(Diagnostic("session", message, SourceLocation(name, line_at(tree, where))))
+        return {}
+    rules: Rules = {}
+    for param, value in params.items():
+        kind = next((k for k in RULE_KINDS if isinstance(value, dict) and k in value), None)
+        if kind is None:
+            rules[param] = plain(value)  # a literal value
+            continue
+        try:
+            rules[param] = RULE_KINDS[kind].model_validate(plain(value))
+        except ValidationError as exc:
+            problems.extend(validation_diagnostics(name, tree, exc, (*where, param)))
+    return rules

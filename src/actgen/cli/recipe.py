@@ -1,9 +1,10 @@
 """``actgen recipe schema|validate|make``: the control recipe's JSON Schema, its validation
 against the model library, and its authoring from a session file.
 
-``recipe make SESSION.yaml --out RECIPE.json [--step FILE.step]`` takes either kind of session
-(authoring or CAD, told apart by the file's first key); ``--step`` is always the STEP file the
-session's geometry comes from. The old ``--step F --session S`` spelling still works, with a note.
+``recipe make SESSION.yaml --out RECIPE.json [--step FILE.step]`` takes any session file (one
+schema, ``actgen.recipe.session_file``; old spellings read with a note); ``--step`` is always the
+STEP file the session's geometry comes from (default: the session's own). The old
+``--step F --session S`` spelling still works, with a note.
 """
 
 from __future__ import annotations
@@ -11,11 +12,15 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.errors import InputError, ModelError, Severity
 from actgen.recipe import load_library, load_recipe, recipe_json_schema
 from actgen.recipe.source import write_json_atomic
+
+if TYPE_CHECKING:
+    from actgen.recipe.session_file import SessionFile
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -37,9 +42,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     compile_.add_argument("--library", metavar="DIR", help="model tree (default as for validate)")
     make = sub.add_parser(
         "make",
-        help="derive a recipe from a session file (authoring session or CAD session)",
-        description="SESSION.yaml is an authoring session (session: actgen-session/1, docs/recipe.md) "
-        "or a CAD session (cad_session: 1, docs/cad.md); the file says which.",
+        help="derive a recipe from a session file (any geometry source: inline, OBJ, STEP, annotated STEP)",
+        description="SESSION.yaml is a session file (session: actgen-session/2, docs/recipe.md; the older "
+        "'session: actgen-session/1' and 'cad_session: 1' are still read). Its 'geometry' says where the "
+        "geometry, and with 'annotations: true' the skill sequence, come from.",
     )
     make.add_argument("session", metavar="SESSION.yaml", nargs="?", help="the session file")
     make.add_argument("--out", required=True, metavar="RECIPE.json", help="where to write the recipe")
@@ -47,9 +53,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     make.add_argument(
         "--step",
         metavar="FILE.step",
-        help="the STEP file the session's geometry comes from: for a CAD session the "
-        "annotated assembly (default: the session's 'step'), for an authoring session the assembly of instances "
-        "marked 'step: true'",
+        help="the STEP file the session's geometry comes from (default: the session's 'geometry: {step: ...}'): "
+        "the annotated assembly with 'annotations: true', else the assembly of instances marked 'step: true'",
     )
     make.add_argument(
         "--session", dest="old_session", metavar="SESSION.yaml", help=argparse.SUPPRESS
@@ -87,25 +92,45 @@ def _validate(args: argparse.Namespace) -> int:
 
 def _make(args: argparse.Namespace) -> int:
     from actgen.recipe.session import make_recipe
+    from actgen.recipe.session_file import FORMAT, read_session
 
-    session = _session_argument(args)
+    path = _session_argument(args)
     if Path(args.out).suffix.lower() != ".json":
         raise InputError(f"--out {args.out!r}: a recipe is written as a .json file")
-    if is_cad_session(session):  # the annotated-STEP route (docs/cad.md)
+    session = read_session(path)
+    if session.spelling != FORMAT:
+        print(
+            f"actgen: note: {path} is written as {session.spelling!r}; it is read as {FORMAT!r} "
+            "(docs/recipe.md, 'Sessions')",
+            file=sys.stderr,
+        )
+    step = args.step or session.step()
+    if session.annotated:  # skills from the STEP file's annotations (docs/cad.md)
         from actgen.cli.cad import make_recipe_file
 
-        return make_recipe_file(args.step or _default_step(session), session, args.out, args.library)
-    library = load_library(args.library, session)
-    if args.step:
+        if step is None:
+            raise InputError(
+                f"{path}: this session takes its skills from an annotated STEP file: give --step FILE.step "
+                "or 'geometry: {step: FILE.step}' in the session"
+            )
+        return make_recipe_file(str(step), path, args.out, args.library or _own_library(session))
+    library = load_library(args.library or _own_library(session), path)
+    if step:
         import actgen.cad.geometry  # noqa: F401 - registers the STEP geometry reader sessions plug in
 
-    check = make_recipe(session, library, step=args.step)
+    check = make_recipe(path, library, step=step)
     if not check.ok:
         raise ModelError([d for d in check.diagnostics if d.severity is Severity.ERROR])
     print_diagnostics(check.warnings, show_source=False)
     write_json_atomic(args.out, check.recipe.to_json())
     print(f"wrote {args.out}: {len(check.recipe.skills)} skill(s) for task {check.recipe.task!r}")
     return 0
+
+
+def _own_library(session: SessionFile) -> str | None:
+    """The session's own ``library:`` (relative to the session file), if it names one."""
+    library = session.tree.get("library")
+    return str(session.path.parent / str(library)) if library else None
 
 
 def _session_argument(args: argparse.Namespace) -> str:
@@ -126,24 +151,6 @@ def _session_argument(args: argparse.Namespace) -> str:
             "recipe make needs a session file: actgen recipe make SESSION.yaml --out RECIPE.json [--step FILE.step]"
         )
     return args.session
-
-
-def is_cad_session(path: str) -> bool:
-    """A CAD session starts with ``cad_session:``; an authoring session with ``session:``."""
-    from actgen.loaders.documents import read_yaml_mapping
-
-    return "cad_session" in read_yaml_mapping(path, "session file")
-
-
-def _default_step(session: str) -> str:
-    from actgen.cad.session import load_session
-
-    loaded = load_session(session)
-    if not loaded.data.step:
-        raise InputError(
-            f"{session}: a CAD session needs the annotated STEP file: give --step FILE.step or 'step:' in the session"
-        )
-    return str(Path(session).parent / loaded.data.step)
 
 
 def _compile(args: argparse.Namespace) -> int:

@@ -22,6 +22,7 @@ from actgen.geometry.pose import Pose
 from actgen.geometry.rotation import GeometryError
 from actgen.loaders.yaml_tree import YList, YMap
 from actgen.recipe.model import PART_ID_PATTERN
+from actgen.suggest import did_you_mean
 
 SIZE_TOLERANCE = 1e-6  # metres: the session's geometry must be the cell's part
 
@@ -65,7 +66,10 @@ class Instance:
 def allowed_keys(data: YMap, keys: tuple[str, ...], what: str) -> None:
     for key in data:
         if key not in keys:
-            raise SessionProblem(f"unknown key {key!r} in {what}; allowed keys: {', '.join(keys)}", data.line_of(key))
+            raise SessionProblem(
+                f"unknown key {key!r} in {what}{did_you_mean(key, keys)} (allowed keys: {', '.join(keys)})",
+                data.line_of(key),
+            )
 
 
 def mapping(value: Any, what: str, line: int | None) -> YMap:
@@ -98,10 +102,10 @@ def _pose_literal(value: Any, line: int | None) -> Pose:
 
 
 def read_instances(
-    tree: YMap, cell: Cell, base: Path, step_geometries: Callable[[], dict[str, PartGeometry]]
+    tree: YMap, parts: YMap, cell: Cell, base: Path, step_geometries: Callable[[], dict[str, PartGeometry]]
 ) -> dict[str, Instance]:
-    """Instances by part id; ``step_geometries`` is called only if an instance wants STEP geometry."""
-    parts = mapping(tree["parts"], "parts", tree.line) if "parts" in tree else YMap()
+    """Instances by part id, on the session's ``parts`` (its ``geometry.parts``); ``step_geometries``
+    is called only if an instance wants STEP geometry."""
     local = {
         name: inline_geometry(name, mapping(data, f"part {name!r}", parts.line_of(name)), base)
         for name, data in parts.items()
