@@ -152,3 +152,41 @@ def test_an_inline_fallback_defaults_to_the_entrys_targets(tmp_path, library):
         fallback["targets"] == recipe["skills"][5]["targets"] == ["block/block_3|assembly", "plate/base_plate|assembly"]
     )
     assert plain(fallback["parameters"]) == recipe["skills"][5]["parameters"]
+
+
+def _schema_errors(document: dict) -> list[str]:
+    import jsonschema
+
+    from actgen.recipe.session_schema import session_json_schema
+
+    schema = session_json_schema()
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return [e.message for e in jsonschema.Draft202012Validator(schema).iter_errors(document)]
+
+
+@pytest.mark.parametrize("path", ["sessions/assembly.yaml", "sessions/scan_tracked.yaml", "cad/assembly.session.yaml"])
+def test_the_shipped_sessions_match_the_session_json_schema(path):
+    session = read_session(MODELS / path)
+    assert _schema_errors(plain(session.tree)) == []
+    assert _schema_errors(plain(read_session(OLD / "assembly.v1.yaml").tree)) == []  # the upgrade's output too
+
+
+def test_the_session_json_schema_and_the_loader_agree_on_the_shape(tmp_path):
+    from actgen.recipe.session_file import GEOMETRY_KEYS, TOP_KEYS
+    from actgen.recipe.session_schema import session_json_schema
+
+    schema = session_json_schema()
+    assert tuple(schema["properties"]) == TOP_KEYS
+    assert tuple(schema["properties"]["geometry"]["properties"]) == GEOMETRY_KEYS
+    cad = plain(read_session(MODELS / "cad" / "assembly.session.yaml").tree)
+    for skills in ([{"order": 3, "retry": 0}], [{"order": 3, "retyr": 2}], [{"retry": 2}], [{"order": 3, "type": "x"}]):
+        assert _schema_errors({**cad, "skills": skills}), skills  # each also refused by the loader (tests above)
+    assert _schema_errors({**cad, "skills": [{"order": 3, "retry": 2, "fallback": {"retry": 1}}]}) == []
+
+
+def test_recipe_schema_session_prints_the_session_schema(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "session.schema.json"
+    assert main(["recipe", "schema", "--session", "--out", str(out)]) == 0
+    assert json.loads(out.read_text())["properties"]["session"] == {"const": FORMAT}

@@ -25,8 +25,9 @@ if TYPE_CHECKING:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest="recipe_command", metavar="ACTION", required=True)
-    schema = sub.add_parser("schema", help="print the recipe JSON Schema")
+    schema = sub.add_parser("schema", help="print the recipe JSON Schema (or, with --session, the session file's)")
     schema.add_argument("--out", metavar="FILE", help="write the schema to FILE instead of printing it")
+    schema.add_argument("--session", action="store_true", help="the session file's schema (actgen-session/2)")
     validate = sub.add_parser("validate", help="check a recipe against the model library")
     validate.add_argument("file", metavar="FILE", help="recipe JSON file")
     validate.add_argument(
@@ -66,7 +67,12 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _schema(args: argparse.Namespace) -> int:
-    schema = recipe_json_schema()
+    if args.session:
+        from actgen.recipe.session_schema import session_json_schema
+
+        schema = session_json_schema()
+    else:
+        schema = recipe_json_schema()
     if args.out:
         write_json_atomic(args.out, schema)
     else:
