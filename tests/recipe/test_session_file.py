@@ -190,3 +190,18 @@ def test_recipe_schema_session_prints_the_session_schema(tmp_path, capsys):
     out = tmp_path / "session.schema.json"
     assert main(["recipe", "schema", "--session", "--out", str(out)]) == 0
     assert json.loads(out.read_text())["properties"]["session"] == {"const": FORMAT}
+
+
+def test_a_version_1_fallback_naming_a_template_gives_the_same_recipe_as_version_2(tmp_path, library):
+    wait = "parameters: {wait_pose: {position: [0.35, 0.45, 0.55], quaternion: [0.0, 1.0, 0.0, 0.0]}}"
+    v1_entry = "  - {template: pick_block, part: block/block_3|assembly}\n"
+    v2_entry = "  - {type: pick_localized, part: block/block_3|assembly}\n"
+    old_text = (OLD / "assembly.v1.yaml").read_text().replace("../../../activity_models/cells/", f"{CELL.parent}/")
+    old = tmp_path / "old.yaml"
+    old.write_text(
+        old_text.replace(v1_entry, v1_entry[:-2] + f", fallback: {{template: pick_block, retry: 2, {wait}}}}}\n")
+    )
+    new = _inline(tmp_path, v2_entry, v2_entry[:-2] + f", fallback: {{retry: 2, {wait}}}}}\n")
+    made = [make_recipe(path, library).raise_for_errors().to_json() for path in (old, new)]
+    assert made[0] == made[1] and made[0]["format"] == "actgen-recipe/2"
+    assert made[0]["skills"][-1]["parameters"]["wait_pose"]["position"] == [0.35, 0.45, 0.55]

@@ -1,8 +1,10 @@
 """The control recipe from an annotated STEP file (paper, section IV.A, last step).
 
 The skill annotations are read back from the file; each skill is parametrised one by one with
-the session's rules for its type, on the geometry of its target parts; the result is checked
-against the task (same skills in the same order) and validated against the library by
+the session's rules for its type (its skill entry's ``parameters`` over them), on the geometry of
+its target parts; entries with ``retry`` or ``fallback`` make the recipe's tree
+(``actgen.recipe.session_tree``, as for every geometry source). The result is checked against
+the task (same skills in the same order) and validated against the library by
 ``actgen.recipe``, so an invalid recipe is never written.
 """
 

@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     annotate.add_argument("--task", required=True, help="the task model (YAML/XMI)")
     annotate.add_argument(
         "--session",
-        help="CAD session file whose 'targets' give each task step its parts "
+        help="session file (geometry: {step: ..., annotations: true}) whose 'targets' give each task step its parts "
         "(default: NAME.session.yaml next to NAME.step, if present)",
     )
     annotate.add_argument(
@@ -60,13 +60,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "recipe", help="derive the control recipe from an annotated STEP file (= recipe make --step)"
     )
     recipe.add_argument("step", help="the annotated STEP file")
-    recipe.add_argument("--session", required=True, help="CAD session file with the geometry rules")
+    recipe.add_argument("--session", required=True, help="session file (annotations: true) with the geometry rules")
     recipe.add_argument("--out", required=True, help="the recipe JSON to write")
     recipe.add_argument("--library", help="model library (default: the session's 'library', else the task file's ../)")
 
     view = sub.add_parser("view", help="render the assembly with selected vertices, poses and features")
     view.add_argument("step")
-    view.add_argument("--session", help="CAD session: draw the poses and features its rules derive")
+    view.add_argument(
+        "--session", help="session file (annotations: true): draw the poses and features its rules derive"
+    )
     view.add_argument("--out", required=True, help="PNG or SVG file")
 
 

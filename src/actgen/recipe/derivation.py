@@ -1,18 +1,21 @@
-"""The one parameter-derivation engine behind both session routes (``actgen recipe make``).
+"""The one parameter-derivation engine behind every session (``actgen recipe make``).
 
-A session (an authoring session on inline/OBJ/STEP instances, ``actgen.recipe.session``, or a CAD
-session of rules per skill type on an annotated STEP file, ``actgen.cad.session``) names each skill
-parameter once: a literal, a pose from selected geometry, a pose ``relative_to`` another parameter,
-or a feature set. What the two routes share is decided here, once:
+A session file (one schema, ``actgen-session/2``, read by ``actgen.recipe.session_file``) names
+each skill parameter once, as its type's rule or an entry's override: a literal, a pose from
+selected geometry, a pose ``relative_to`` another parameter, or a feature set. What every
+geometry source shares is decided here, once:
 
 - ``offset_pose``: an offset ``{translate, rotate_deg}`` as a pose, applied in the pose's own frame;
 - ``Resolver``: parameters resolved in order and on demand (for ``relative_to``), cycles refused;
 - ``localisation_frame_problem``: a localised part's frame must be its localisation frame;
-- ``recipe_document``: the control recipe the derived skills make (format, units, rounding).
+- ``recipe_skill`` / ``recipe_document``: the control recipe the derived skills make (format,
+  units, rounding); ``actgen.recipe.session_tree`` adds retry and fallback.
 
-The routes differ only in how they read a selection (``actgen.recipe.session_specs`` on part
-geometry, ``actgen.cad.rules`` on OpenCascade faces, edges and wires) and where geometry comes from
-(``actgen.recipe.session_parts.GEOMETRY_READERS``: inline and OBJ here, STEP registered by ``actgen.cad``).
+The geometry sources plug in and differ only in how a selection is read: listed skills on inline,
+OBJ or STEP instances (``actgen.recipe.session``, selections by ``actgen.recipe.session_specs``,
+geometry from ``actgen.recipe.session_parts.GEOMETRY_READERS``: inline and OBJ here, STEP
+registered by ``actgen.cad``), and an annotated STEP file whose annotations give the sequence
+(``actgen.cad.recipe``, selections of OpenCascade faces, wires and edges by ``actgen.cad.rules``).
 """
 
 from __future__ import annotations

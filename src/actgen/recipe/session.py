@@ -94,7 +94,8 @@ def make_recipe(session_path: str | Path, library: Library, step: str | Path | N
     skills = [skill for _, skill in made]
 
     def fallback(entry: YMap, order: int, of: dict[str, Any]) -> dict[str, Any]:
-        defaults = YMap({"part": of["part"], "order": order, **({} if "part" in entry else {"targets": of["targets"]})})
+        keep = {"type": of["type"], "part": of["part"], "order": order}  # the entry's, unless the fallback says
+        defaults = YMap({**keep, **({} if "part" in entry else {"targets": of["targets"]})})
         skill = _skill(
             overlay(defaults, entry, entry.line), order, rules, instances, cell, f"fallback {order}", problem
         )
