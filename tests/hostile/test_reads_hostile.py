@@ -160,8 +160,8 @@ def test_a_session_whose_cell_or_mesh_is_a_fifo_device_or_huge_file_is_refused(h
     mesh.symlink_to(hostile["yaml"][kind])
     bad_mesh = tmp_path / "mesh_session.yaml"
     text = session.replace("cell: ../cells/iiwa_cell.yaml", f"cell: {CELL}")
-    at = text.index("  block:")
-    bad_mesh.write_text(text[:at] + f"  block:\n    mesh: {mesh}\n" + _after_vertices(text[at:]))
+    at = text.index("    block:")  # under geometry: parts:
+    bad_mesh.write_text(text[:at] + f"    block:\n      mesh: {mesh}\n" + _after_vertices(text[at:]))
     done = cli("recipe", "make", bad_mesh, "--out", tmp_path / "r2.json")
     assert_bad_input(done, str(mesh))
     assert not (tmp_path / "r1.json").exists() and not (tmp_path / "r2.json").exists()
@@ -170,5 +170,5 @@ def test_a_session_whose_cell_or_mesh_is_a_fifo_device_or_huge_file_is_refused(h
 def _after_vertices(block: str) -> str:
     """The session text after the inline ``block`` part (its geometry replaced by a mesh)."""
     lines = block.splitlines(keepends=True)[1:]
-    rest = [i for i, line in enumerate(lines) if line.strip() and not line.startswith("    ")]
+    rest = [i for i, line in enumerate(lines) if line.strip() and not line.startswith("      ")]
     return "".join(lines[rest[0] :]) if rest else ""

@@ -116,7 +116,7 @@ def check_shape(tree: YMap) -> None:
     annotated = geometry.get("annotations", False)
     if not isinstance(annotated, bool):
         raise SessionProblem("'annotations' is true or false", geometry.line_of("annotations"))
-    required = ("task", "cell", "rules") if annotated else ("task", "cell", "instances", "skills")
+    required = ("task", "cell") if annotated else ("task", "cell", "instances", "skills")  # cad annotate needs no rules
     for key in required:
         if key not in tree:
             raise SessionProblem(f"missing required key {key!r}", tree.line)

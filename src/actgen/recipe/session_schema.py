@@ -79,6 +79,6 @@ def session_json_schema() -> dict[str, Any]:
         "required": ["session", "task", "cell"],
         "additionalProperties": False,
         "if": {**is_annotated, "required": ["geometry"]},
-        "then": {"required": ["rules"], "properties": {"skills": {"items": annotated}}},
+        "then": {"properties": {"skills": {"items": annotated}}},
         "else": {"required": ["instances", "skills"], "properties": {"skills": {"minItems": 1, "items": listed}}},
     }
