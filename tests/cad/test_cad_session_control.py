@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 import pytest
-from cad_helpers import CAD, MODELS, ROOT, SESSION, batch, cli
+from cad_helpers import CAD, MODELS, ROOT, SESSION, batch, cli, code
 
 OLD = ROOT / "tests" / "recipe" / "old_sessions" / "assembly.cad1.session.yaml"
 CONTROL = """
@@ -34,11 +34,23 @@ def runs(tmp_path_factory) -> dict:
     out = tmp_path_factory.mktemp("cad_control")
     control = _session(out, "control.session.yaml", CONTROL)
     stray = _session(out, "stray.session.yaml", "skills:\n  - {order: 9, retry: 2}\n")
+    no_step = _session(out, "no_step.session.yaml", "")
+    no_step.write_text(no_step.read_text().replace(f"step: {CAD}/assembly.annotated.step, ", ""))
+    api = f"""
+        import json
+        import actgen.cad.recipe  # registers the annotated-STEP route of actgen.recipe sessions
+        from actgen.library import Library
+        from actgen.recipe.session import make_recipe
+        check = make_recipe({str(control)!r}, Library.load({str(MODELS)!r}))
+        emit(check.raise_for_errors().to_json())
+    """
     jobs = {
         "control": cli("recipe", "make", control, "--out", out / "control.json"),
         "validate": cli("recipe", "validate", out / "control.json", "--library", MODELS),
         "old": cli("recipe", "make", OLD, "--out", out / "old.json"),
         "stray": cli("recipe", "make", stray, "--out", out / "stray.json"),
+        "no_step": cli("recipe", "make", no_step, "--out", out / "no_step.json"),
+        "api": code("make_recipe through the registered route", api),
     }
     return {"out": out, "stray_session": stray, **dict(zip(jobs, batch(list(jobs.values()))))}
 
@@ -79,3 +91,14 @@ def test_an_entry_for_a_skill_the_file_does_not_annotate_names_its_line(runs):
     line = len(runs["stray_session"].read_text().splitlines())
     assert f"{runs['stray_session']}:{line}: no annotated skill of order 9" in runs["stray"].stderr
     assert "Traceback" not in runs["stray"].stderr
+
+
+def test_one_make_recipe_for_every_geometry_source(runs):
+    """The Python API takes an annotated-STEP session too (the route actgen.cad registers) and gives
+    what the CLI writes."""
+    assert runs["api"].result() == json.loads((runs["out"] / "control.json").read_text())
+
+
+def test_an_annotated_session_without_a_step_file_says_where_to_give_one(runs):
+    assert runs["no_step"].returncode == 2 and not (runs["out"] / "no_step.json").exists()
+    assert "give --step FILE.step or 'geometry: {step: FILE.step}'" in runs["no_step"].stderr

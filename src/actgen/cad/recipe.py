@@ -25,6 +25,7 @@ from actgen.errors import InputError
 from actgen.geometry import Pose
 from actgen.loaders.yaml_tree import YMap
 from actgen.recipe.derivation import recipe_document, recipe_skill
+from actgen.recipe.session import register_annotated_route
 from actgen.recipe.session_tree import control_tree
 from actgen.recipe.tree import FORMAT_V2
 
@@ -157,12 +158,27 @@ def recipe_from_step(step_path: str | Path, session_path: str | Path) -> dict[st
     return recipe
 
 
-def make_recipe(step_path: str | Path, session_path: str | Path, library: str | Path | None = None) -> Any:
-    """The recipe checked against the library: ``actgen.recipe.validate.RecipeCheck``."""
-    from actgen.library import Library
+def check_annotated(session_path: Path, library: Any, step: Path | None) -> Any:
+    """The recipe of an annotated-STEP session checked against ``library`` (``RecipeCheck``): the
+    route ``actgen.recipe.session.make_recipe`` takes for ``annotations: true``."""
     from actgen.recipe.validate import check_recipe
 
-    recipe = recipe_from_step(step_path, session_path)
+    if step is None:
+        raise InputError(
+            f"{session_path}: this session takes its skills from an annotated STEP file: give --step FILE.step "
+            "or 'geometry: {step: FILE.step}' in the session"
+        )
+    return check_recipe(recipe_from_step(step, session_path), library, f"{step} (derived recipe)")
+
+
+def make_recipe(step_path: str | Path | None, session_path: str | Path, library: str | Path | None = None) -> Any:
+    """The recipe checked against the library (``actgen.recipe.validate.RecipeCheck``); without
+    ``step_path`` an InputError says where to give the annotated STEP file."""
+    from actgen.library import Library
+
     models = Library.load(library or library_path(load_session(session_path)))
     models.raise_for_errors()
-    return check_recipe(recipe, models, f"{step_path} (derived recipe)")
+    return check_annotated(Path(session_path), models, Path(step_path) if step_path else None)
+
+
+register_annotated_route("step", check_annotated)  # the annotated-STEP source of actgen.recipe sessions

@@ -171,7 +171,7 @@ def _skills(args: argparse.Namespace) -> int:
     return 0
 
 
-def make_recipe_file(step: str, session: str, out: str, library: str | None = None) -> int:
+def make_recipe_file(step: str | None, session: str, out: str, library: str | None = None) -> int:
     """Derive, validate and write the recipe (shared with ``actgen recipe make --step``)."""
     from pathlib import Path
 

@@ -114,12 +114,7 @@ def _make(args: argparse.Namespace) -> int:
     if session.annotated:  # skills from the STEP file's annotations (docs/cad.md)
         from actgen.cli.cad import make_recipe_file
 
-        if step is None:
-            raise InputError(
-                f"{path}: this session takes its skills from an annotated STEP file: give --step FILE.step "
-                "or 'geometry: {step: FILE.step}' in the session"
-            )
-        return make_recipe_file(str(step), path, args.out, args.library or _own_library(session))
+        return make_recipe_file(str(step) if step else None, path, args.out, args.library or _own_library(session))
     library = load_library(args.library or _own_library(session), path)
     if step:
         import actgen.cad.geometry  # noqa: F401 - registers the STEP geometry reader sessions plug in

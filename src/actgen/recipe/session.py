@@ -1,5 +1,5 @@
 """``actgen recipe make``: a session file (the headless stand-in for the paper's CAD GUI and its
-collaborative programming) becomes a control recipe, for sessions that list their skills.
+collaborative programming) becomes a control recipe: one entry, ``make_recipe``, for every source.
 
 The session (``actgen.recipe.session_file``: one schema, ``actgen-session/2``) names the task,
 the cell, the geometry (inline parts, OBJ meshes, STEP instances), the assembly's instances, the
@@ -8,7 +8,7 @@ rules per skill type and the skill sequence; each parameter is a literal or a sp
 cell and tracked-pointer measurements. A skill's specs are its type's ``rules`` with the entry's
 ``parameters`` over them. Every problem is collected with its line; the recipe is validated
 against the library before returning. Sessions whose skills are a STEP file's annotations are
-made by ``actgen.cad.recipe`` on the same engine.
+made by the route ``actgen.cad.recipe`` registers (``ANNOTATED_ROUTES``), on the same engine.
 """
 
 from __future__ import annotations
@@ -31,6 +31,14 @@ from actgen.recipe.tree import FORMAT_V2
 from actgen.recipe.validate import RecipeCheck, check_recipe
 
 Problem = Callable[[SessionProblem, str | None, int | None], None]
+AnnotatedRoute = Callable[[Path, Library, Path | None], RecipeCheck]  # (session, library, STEP file) -> checked recipe
+# Sessions whose skills are a STEP file's annotations are made above this package: ``actgen.cad.recipe``
+# registers "step" here, as ``actgen.cad.geometry`` registers its reader in ``GEOMETRY_READERS``.
+ANNOTATED_ROUTES: dict[str, AnnotatedRoute] = {}
+
+
+def register_annotated_route(kind: str, route: AnnotatedRoute) -> None:
+    ANNOTATED_ROUTES[kind] = route
 
 
 def step_loader(step: str | Path | None) -> Callable[[], dict[str, PartGeometry]]:
@@ -54,20 +62,20 @@ def step_loader(step: str | Path | None) -> Callable[[], dict[str, PartGeometry]
 
 
 def make_recipe(session_path: str | Path, library: Library, step: str | Path | None = None) -> RecipeCheck:
-    """The recipe a session with listed skills describes, checked against ``library``; problems
-    raise ModelError. ``step`` (default: the session's ``geometry.step``) feeds ``step: true`` instances."""
+    """The recipe a session describes, whatever its geometry source, checked against ``library``;
+    problems raise ModelError. ``step`` (default: the session's ``geometry.step``) is the STEP file
+    of ``step: true`` instances, or the annotated file of an ``annotations: true`` session."""
     session = read_session(session_path)
-    if session.annotated:
-        raise ModelError(
-            [
-                Diagnostic(
-                    "session",
-                    "this session takes its skills from a STEP file's annotations: make it with actgen.cad.recipe "
-                    "('actgen recipe make SESSION --step FILE.step')",
-                    session.location(session.geometry.line_of("annotations")),
-                )
-            ]
-        )
+    if session.annotated:  # the sequence is the STEP file's annotations: the route actgen.cad registers
+        route = ANNOTATED_ROUTES.get("step")
+        if route is None:
+            message = (
+                "a session with 'annotations: true' needs the route actgen.cad registers; import actgen.cad.recipe"
+            )
+            raise ModelError(
+                [Diagnostic("session", message, session.location(session.geometry.line_of("annotations")))]
+            )
+        return route(session.path, library, Path(step) if step else session.step())
     tree, name = session.tree, str(session_path)
     problems: list[Diagnostic] = []
 
