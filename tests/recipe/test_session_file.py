@@ -205,3 +205,10 @@ def test_a_version_1_fallback_naming_a_template_gives_the_same_recipe_as_version
     made = [make_recipe(path, library).raise_for_errors().to_json() for path in (old, new)]
     assert made[0] == made[1] and made[0]["format"] == "actgen-recipe/2"
     assert made[0]["skills"][-1]["parameters"]["wait_pose"]["position"] == [0.35, 0.45, 0.55]
+
+
+def test_every_bad_skill_entry_is_reported_at_once(tmp_path):
+    path = _cad(tmp_path, "skills:\n  - {order: 2, retry: 0}   # one\n  - {order: 4, retyr: 1}   # two\n")
+    with pytest.raises(ModelError) as caught:
+        load_session(path)
+    assert [d.location.line for d in caught.value.diagnostics] == [_line(path, "# one"), _line(path, "# two")]

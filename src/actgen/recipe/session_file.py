@@ -74,9 +74,12 @@ def read_session(path: str | Path) -> SessionFile:
     tree = read_yaml_mapping(path, "session file")
     try:
         upgraded, spelling = upgrade(tree)
-        check_shape(upgraded)
+        problems = check_shape(upgraded)
     except SessionProblem as exc:
-        raise ModelError([Diagnostic("session", str(exc), SourceLocation(str(path), exc.line or tree.line))]) from None
+        problems = [exc]
+    if problems:  # each skill entry's problem, or the first of the top level
+        where = [SourceLocation(str(path), exc.line or tree.line) for exc in problems]
+        raise ModelError([Diagnostic("session", str(exc), at) for exc, at in zip(problems, where)])
     return SessionFile(path, upgraded, spelling)
 
 
@@ -108,8 +111,9 @@ def upgrade(tree: YMap) -> tuple[YMap, str]:
     return tree, FORMAT
 
 
-def check_shape(tree: YMap) -> None:
-    """Top-level keys, the geometry source, and each skill entry's keys, retry and fallback."""
+def check_shape(tree: YMap) -> list[SessionProblem]:
+    """Top-level keys and the geometry source (the first problem raises), and each skill entry's
+    keys, retry and fallback (one problem per entry, returned)."""
     allowed_keys(tree, TOP_KEYS, "a session")
     geometry = mapping(tree.get("geometry", YMap()), "'geometry'", tree.line_of("geometry"))
     allowed_keys(geometry, GEOMETRY_KEYS, "'geometry'")
@@ -133,35 +137,36 @@ def check_shape(tree: YMap) -> None:
             "'targets' (task node -> part ids) is for 'annotations: true'; a listed skill names its own targets",
             tree.line_of("targets"),
         )
-    _check_skills(tree, annotated)
-
-
-def _check_skills(tree: YMap, annotated: bool) -> None:
     skills = tree.get("skills", YList())
     if not isinstance(skills, YList) or (not skills and not annotated):
         raise SessionProblem("'skills' must be a non-empty list", tree.line_of("skills"))
-    keys, fallback_keys = (ANNOTATED_SKILL_KEYS, ANNOTATED_FALLBACK_KEYS) if annotated else (SKILL_KEYS, FALLBACK_KEYS)
+    problems = []
     for index, raw in enumerate(skills):
-        entry = mapping(raw, "a skill entry", skills.line_of(index))
-        allowed_keys(entry, keys, "a skill entry" + (" (annotations: true)" if annotated else ""))
-        if annotated and "order" not in entry:
+        try:
+            _check_entry(mapping(raw, "a skill entry", skills.line_of(index)), annotated)
+        except SessionProblem as exc:
+            problems.append(exc)
+    return problems
+
+
+def _check_entry(entry: YMap, annotated: bool) -> None:
+    """One skill entry: its keys (the closest suggested), ``order`` when annotated, retry, fallback."""
+    keys, fallback_keys = (ANNOTATED_SKILL_KEYS, ANNOTATED_FALLBACK_KEYS) if annotated else (SKILL_KEYS, FALLBACK_KEYS)
+    allowed_keys(entry, keys, "a skill entry" + (" (annotations: true)" if annotated else ""))
+    if annotated and "order" not in entry:
+        raise SessionProblem("with 'annotations: true' a skill entry names the annotated skill's 'order'", entry.line)
+    check_retry(entry)
+    if "fallback" in entry:
+        alternative = entry["fallback"]
+        if not isinstance(alternative, YMap):
+            raise SessionProblem("fallback is a skill entry (type, parameters, retry, ...)", entry.line_of("fallback"))
+        if "fallback" in alternative:
             raise SessionProblem(
-                "with 'annotations: true' a skill entry names the annotated skill's 'order'", entry.line
+                "a fallback has no fallback of its own here; write the tree in the recipe (docs/tasks.md)",
+                alternative.line_of("fallback"),
             )
-        check_retry(entry)
-        if "fallback" in entry:
-            alternative = entry["fallback"]
-            if not isinstance(alternative, YMap):
-                raise SessionProblem(
-                    "fallback is a skill entry (type, parameters, retry, ...)", entry.line_of("fallback")
-                )
-            if "fallback" in alternative:
-                raise SessionProblem(
-                    "a fallback has no fallback of its own here; write the tree in the recipe (docs/tasks.md)",
-                    alternative.line_of("fallback"),
-                )
-            allowed_keys(alternative, fallback_keys, "a fallback")
-            check_retry(alternative)
+        allowed_keys(alternative, fallback_keys, "a fallback")
+        check_retry(alternative)
 
 
 def check_retry(entry: YMap) -> None:
