@@ -212,3 +212,26 @@ def test_every_bad_skill_entry_is_reported_at_once(tmp_path):
     with pytest.raises(ModelError) as caught:
         load_session(path)
     assert [d.location.line for d in caught.value.diagnostics] == [_line(path, "# one"), _line(path, "# two")]
+
+
+def test_recipe_upgrade_writes_the_new_spelling_that_gives_the_same_recipe(tmp_path, capsys):
+    old = tmp_path / "assembly.yaml"
+    old.write_text((OLD / "assembly.v1.yaml").read_text().replace("../../../activity_models/cells/", f"{CELL.parent}/"))
+    new = tmp_path / "assembly.v2.yaml"
+    assert main(["recipe", "upgrade", str(old), "--out", str(new)]) == 0
+    assert read_session(new).spelling == FORMAT
+    out = tmp_path / "assembly.json"
+    assert main(["recipe", "make", str(new), "--out", str(out), "--library", str(MODELS)]) == 0
+    assert out.read_bytes() == (MODELS / "recipes" / "assembly.json").read_bytes()
+    cad_old = tmp_path / "cad.session.yaml"
+    cad_old.write_text(
+        (OLD / "assembly.cad1.session.yaml").read_text().replace("../../../activity_models/", f"{MODELS}/")
+    )
+    cad_new = tmp_path / "cad.v2.session.yaml"
+    assert main(["recipe", "upgrade", str(cad_old), "--out", str(cad_new)]) == 0
+    upgraded, original = load_session(cad_new), load_session(cad_old)
+    assert upgraded.file.spelling == FORMAT and original.file.spelling == CAD_V1
+    assert upgraded.rules == original.rules and upgraded.data == original.data
+    capsys.readouterr()
+    elsewhere = main(["recipe", "upgrade", str(old), "--out", str(tmp_path / "sub" / "x.yaml")])
+    assert elsewhere == 2 and "beside" in capsys.readouterr().err and not (tmp_path / "sub").exists()

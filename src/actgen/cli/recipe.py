@@ -41,6 +41,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     compile_.add_argument("--out", required=True, metavar="TASK.yaml", help="where to write the task activity")
     compile_.add_argument("--name", metavar="NAME", help="the activity's name (default: TASK_tree)")
     compile_.add_argument("--library", metavar="DIR", help="model tree (default as for validate)")
+    upgrade = sub.add_parser(
+        "upgrade", help="write a session file of an older spelling as actgen-session/2 (comments are not kept)"
+    )
+    upgrade.add_argument(
+        "session", metavar="SESSION.yaml", help="the session file (actgen-session/1 or cad_session: 1)"
+    )
+    upgrade.add_argument("--out", required=True, metavar="NEW.yaml", help="where to write the converted session")
     make = sub.add_parser(
         "make",
         help="derive a recipe from a session file (any geometry source: inline, OBJ, STEP, annotated STEP)",
@@ -107,7 +114,7 @@ def _make(args: argparse.Namespace) -> int:
     if session.spelling != FORMAT:
         print(
             f"actgen: note: {path} is written as {session.spelling!r}; it is read as {FORMAT!r} "
-            "(docs/recipe.md, 'Sessions')",
+            f"(docs/recipe.md, 'Sessions'; convert it with 'actgen recipe upgrade {path} --out NEW.yaml')",
             file=sys.stderr,
         )
     step = args.step or session.step()
@@ -154,6 +161,24 @@ def _session_argument(args: argparse.Namespace) -> str:
     return args.session
 
 
+def _upgrade(args: argparse.Namespace) -> int:
+    from actgen.atomic import write_file
+    from actgen.recipe.session_file import FORMAT, read_session, upgraded_text
+
+    if Path(args.out).suffix.lower() not in (".yaml", ".yml"):
+        raise InputError(f"--out {args.out!r}: a session is written as a .yaml file")
+    out, source = Path(args.out).resolve(), Path(args.session).resolve()
+    if out == source or out.parent != source.parent:  # its paths (cell, task, meshes, STEP) are relative to it
+        raise InputError(f"--out {args.out!r}: write the converted session beside {args.session}, under another name")
+    session = read_session(args.session)
+    if session.spelling == FORMAT:
+        print(f"{args.session} is already {FORMAT!r}; nothing written")
+        return 0
+    write_file(args.out, upgraded_text(session))
+    print(f"wrote {args.out}: {args.session} ({session.spelling!r}) as {FORMAT!r}")
+    return 0
+
+
 def _compile(args: argparse.Namespace) -> int:
     from actgen.atomic import write_file
     from actgen.exporters.yaml import write_yaml
@@ -170,4 +195,4 @@ def _compile(args: argparse.Namespace) -> int:
     return 0
 
 
-ACTIONS = {"schema": _schema, "validate": _validate, "make": _make, "compile": _compile}
+ACTIONS = {"schema": _schema, "validate": _validate, "make": _make, "upgrade": _upgrade, "compile": _compile}

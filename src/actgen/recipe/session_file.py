@@ -239,3 +239,16 @@ def overlay(base: Any, top: Any, line: int | None) -> YMap:
     merged.line = top.line or base.line or (line or 0)
     merged.key_lines = {**base.key_lines, **top.key_lines}
     return merged
+
+
+def upgraded_text(session: SessionFile) -> str:
+    """The session as ``actgen-session/2`` YAML (``actgen recipe upgrade``): the shape ``upgrade``
+    gives, so a version-1 template is written into each entry that named it; comments are not kept."""
+    import yaml
+
+    from actgen.loaders.yaml_tree import plain
+
+    header = f"# {session.path.name}, converted from {session.spelling!r} by 'actgen recipe upgrade'\n"
+    return header + yaml.safe_dump(
+        plain(session.tree), sort_keys=False, allow_unicode=True, width=120, default_flow_style=None
+    )
