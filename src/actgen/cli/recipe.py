@@ -124,7 +124,7 @@ def _make(args: argparse.Namespace) -> int:
         return make_recipe_file(str(step) if step else None, path, args.out, args.library or _own_library(session))
     library = load_library(args.library or _own_library(session), path)
     if step:
-        import actgen.cad.geometry  # noqa: F401 - registers the STEP geometry reader sessions plug in
+        import actgen.cad.step_reader  # noqa: F401 - registers the STEP geometry reader sessions plug in
 
     check = make_recipe(path, library, step=step)
     if not check.ok:

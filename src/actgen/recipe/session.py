@@ -33,7 +33,7 @@ from actgen.recipe.validate import RecipeCheck, check_recipe
 Problem = Callable[[SessionProblem, str | None, int | None], None]
 AnnotatedRoute = Callable[[Path, Library, Path | None], RecipeCheck]  # (session, library, STEP file) -> checked recipe
 # Sessions whose skills are a STEP file's annotations are made above this package: ``actgen.cad.recipe``
-# registers "step" here, as ``actgen.cad.geometry`` registers its reader in ``GEOMETRY_READERS``.
+# registers "step" here, as ``actgen.cad.step_reader`` registers its reader in ``GEOMETRY_READERS``.
 ANNOTATED_ROUTES: dict[str, AnnotatedRoute] = {}
 
 
@@ -53,7 +53,7 @@ def step_loader(step: str | Path | None) -> Callable[[], dict[str, PartGeometry]
         reader = GEOMETRY_READERS.get("step")
         if reader is None:
             raise SessionProblem(
-                "--step needs actgen.cad, which registers the STEP geometry reader; import actgen.cad.geometry"
+                "--step needs actgen.cad, which registers the STEP geometry reader; import actgen.cad.step_reader"
             )
         return reader(step)
 

@@ -14,7 +14,7 @@ from lark import v_args
 from actgen.languages.urscript import LANGUAGE
 from actgen.robotcode import ast as A
 from actgen.robotcode.errors import ProgramRefused
-from actgen.robotcode.parsing import Builder, meta_line, parse, parse_file
+from actgen.robotcode.parsing import Builder, meta_line, parse_built, parse_file
 
 
 def fold(name: str) -> str:
@@ -61,11 +61,10 @@ class _Builder(Builder):
     def elif_part(self, meta, ch):
         return ("elif", ch[0], tuple(ch[1]))
 
-    def or_(self, meta, ch):
-        return A.Bin("or", ch[0], ch[1], meta_line(meta))
+    PRECEDENCE = {"OR_KW": 1, "AND_KW": 2, "ADD_OP": 3, "MUL_OP": 4}  # "and" before "or", * / % before + -
 
-    def and_(self, meta, ch):
-        return A.Bin("and", ch[0], ch[1], meta_line(meta))
+    def binary(self, op, left, right, line):
+        return A.Bin(str(op), left, right, line)
 
     def not_(self, meta, ch):
         return A.Un("not", ch[0], meta_line(meta))
@@ -120,8 +119,8 @@ def _hoist(body: tuple, routines: dict[str, A.Routine], file: str) -> tuple:
 
 
 def parse_units_fast(text: str, file: str) -> list:
-    """The units of one file without source positions: the check of generated code."""
-    return _Builder(file).transform(parse(LANGUAGE, text, file, positions=False))
+    """The units of one file without source positions, built while parsing: the check of generated code."""
+    return parse_built(LANGUAGE, _Builder, text, file)
 
 
 def load(path: str | Path) -> A.Program:
