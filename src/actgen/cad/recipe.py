@@ -1,8 +1,10 @@
 """The control recipe from an annotated STEP file (paper, section IV.A, last step).
 
 The skill annotations are read back from the file; each skill is parametrised one by one with
-the session's rules for its type, on the geometry of its target parts; the result is checked
-against the task (same skills in the same order) and validated against the library by
+the session's rules for its type (its skill entry's ``parameters`` over them), on the geometry of
+its target parts; entries with ``retry`` or ``fallback`` make the recipe's tree
+(``actgen.recipe.session_tree``, as for every geometry source). The result is checked against
+the task (same skills in the same order) and validated against the library by
 ``actgen.recipe``, so an invalid recipe is never written.
 """
 
@@ -21,7 +23,11 @@ from actgen.cad.stepnotes import read_annotations
 from actgen.cell import Cell, load_cell
 from actgen.errors import InputError
 from actgen.geometry import Pose
+from actgen.loaders.yaml_tree import YMap
 from actgen.recipe.derivation import recipe_document, recipe_skill
+from actgen.recipe.session import register_annotated_route
+from actgen.recipe.session_tree import control_tree
+from actgen.recipe.tree import FORMAT_V2
 
 
 def _nominal(cell: Cell) -> Any:
@@ -44,6 +50,7 @@ class DerivedTask:
     cell: Cell
     parts: dict[str, CadPart]
     skills: list[tuple[SkillAnnotation, Derivation]]
+    nominal: Any = None
 
 
 def skill_plan(step_path: str | Path, session: Session, assembly: Assembly) -> tuple[str, list[SkillAnnotation]]:
@@ -81,17 +88,32 @@ def derive_task(
     parts: dict[str, CadPart] = {p.id: p for p in cad_parts(assembly)}
     nominal = _nominal(cell)
     skills = []
-    for annotation in annotations:
-        rules = session.rules.get(annotation.type)
-        if rules is None:
+    known = {a.order for a in annotations}
+    for order, entry in session.entries.items():
+        if order not in known:
             raise InputError(
-                f"{session.line('rules')}: no rules for skill type {annotation.type!r} "
-                f"(skill {annotation.order}); rules exist for: {', '.join(session.rules) or 'none'}"
+                f"{session.file.location(entry.line_of('order'))}: no annotated skill of order {order} in "
+                f"{step_path}; its skills are {min(known, default=0)}..{max(known, default=0)}"
             )
+    for annotation in annotations:
         targets = [parts[assembly.find(t, f"{step_path}: skill {annotation.order}").id] for t in annotation.targets]
-        where = f"{session.path}: rules.{annotation.type} (skill {annotation.order})"
-        skills.append((annotation, derive(rules, targets, nominal, where)))
-    return DerivedTask(task_name, cell, parts, skills)
+        skills.append((annotation, _derive(session, annotation.type, annotation.order, False, targets, nominal)))
+    return DerivedTask(task_name, cell, parts, skills, nominal)
+
+
+def _derive(
+    session: Session, skill_type: str, order: int, fallback: bool, targets: list[CadPart], nominal: Any
+) -> Derivation:
+    """One skill's parameters: its type's rules, its entry's (or fallback's) parameters over them."""
+    rules = session.rules_for(skill_type, order, fallback)
+    if rules is None:
+        raise InputError(
+            f"{session.line('rules')}: no rules for skill type {skill_type!r} "
+            f"(skill {order}{', its fallback' if fallback else ''}); "
+            f"rules exist for: {', '.join(session.rules) or 'none'}"
+        )
+    where = f"{session.path}: rules.{skill_type} (skill {order}{' fallback' if fallback else ''})"
+    return derive(rules, targets, nominal, where)
 
 
 def recipe_from_step(step_path: str | Path, session_path: str | Path) -> dict[str, Any]:
@@ -99,23 +121,64 @@ def recipe_from_step(step_path: str | Path, session_path: str | Path) -> dict[st
     session = load_session(session_path)
     assembly = read_assembly(step_path)
     derived = derive_task(step_path, session, assembly, skill_plan(step_path, session, assembly))
-    skills = [recipe_skill(a.order, a.type, a.targets[0], list(a.targets), d.values) for a, d in derived.skills]
+    made = []
+    for annotation, derivation in derived.skills:
+        entry = session.entries.get(annotation.order, YMap())
+        targets = list(annotation.targets)
+        doc = str(entry.get("doc", ""))
+        made.append(
+            (entry, recipe_skill(annotation.order, annotation.type, targets[0], targets, derivation.values, doc))
+        )
+    skills = [skill for _, skill in made]
+    annotations = {a.order: a for a, _ in derived.skills}
+
+    def fallback(entry: YMap, order: int, of: dict[str, Any]) -> dict[str, Any]:
+        """The fallback of skill ``of``: on its targets, of its type unless it names another."""
+        annotation = annotations[of["order"]]
+        skill_type = str(entry.get("type", annotation.type))
+        targets = [
+            derived.parts[assembly.find(t, f"{step_path}: skill {annotation.order}").id] for t in annotation.targets
+        ]
+        values = _derive(session, skill_type, annotation.order, True, targets, derived.nominal).values
+        doc = str(entry.get("doc", ""))
+        skills.append(recipe_skill(order, skill_type, annotation.targets[0], list(annotation.targets), values, doc))
+        return skills[-1]
+
+    tree = control_tree(made, fallback)
     # tolerances per placed part are validated with the recipe (docs/recipe.md)
-    return recipe_document(
+    recipe = recipe_document(
         derived.task,
         derived.cell.cell,
         skills,
         f"derived from the skill annotations of {Path(step_path).name}",
         session.data.tolerances or None,
     )
+    if tree is not None:  # retry / fallback in the session's skill entries: a version-2 recipe (docs/tasks.md)
+        recipe["format"], recipe["tree"] = FORMAT_V2, tree
+    return recipe
 
 
-def make_recipe(step_path: str | Path, session_path: str | Path, library: str | Path | None = None) -> Any:
-    """The recipe checked against the library: ``actgen.recipe.validate.RecipeCheck``."""
-    from actgen.library import Library
+def check_annotated(session_path: Path, library: Any, step: Path | None) -> Any:
+    """The recipe of an annotated-STEP session checked against ``library`` (``RecipeCheck``): the
+    route ``actgen.recipe.session.make_recipe`` takes for ``annotations: true``."""
     from actgen.recipe.validate import check_recipe
 
-    recipe = recipe_from_step(step_path, session_path)
+    if step is None:
+        raise InputError(
+            f"{session_path}: this session takes its skills from an annotated STEP file: give --step FILE.step "
+            "or 'geometry: {step: FILE.step}' in the session"
+        )
+    return check_recipe(recipe_from_step(step, session_path), library, f"{step} (derived recipe)")
+
+
+def make_recipe(step_path: str | Path | None, session_path: str | Path, library: str | Path | None = None) -> Any:
+    """The recipe checked against the library (``actgen.recipe.validate.RecipeCheck``); without
+    ``step_path`` an InputError says where to give the annotated STEP file."""
+    from actgen.library import Library
+
     models = Library.load(library or library_path(load_session(session_path)))
     models.raise_for_errors()
-    return check_recipe(recipe, models, f"{step_path} (derived recipe)")
+    return check_annotated(Path(session_path), models, Path(step_path) if step_path else None)
+
+
+register_annotated_route("step", check_annotated)  # the annotated-STEP source of actgen.recipe sessions
