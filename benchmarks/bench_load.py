@@ -6,9 +6,9 @@ both figures alike. Figures are CPU seconds of the process (or of the child comm
 line says wall; the peak is the child's maximum resident set size.
 
 Goals: 1000x50 library load + validate < 1 s; seq 100k ``simulate --json`` < 3 s end to end and
-< 300 MiB peak; ``validate`` of one small file < 120 ms wall; a second run of a command takes
+< 300 MiB peak; a second run of a command takes
 the compiled library from the cache; the 11 MB indented-JSON model passes with a raised limit.
-Run: .venv/bin/python benchmarks/bench_load.py
+Run: .venv/bin/python benchmarks/bench_load.py  (``validate`` of one small file: bench_startup.py)
 """
 
 from __future__ import annotations
@@ -27,7 +27,6 @@ ROOT = Path(__file__).resolve().parents[1]
 GOAL_LIBRARY_S = 1.0
 GOAL_SIMULATE_S = 3.0
 GOAL_SIMULATE_MIB = 300.0
-GOAL_VALIDATE_MS = 120.0
 LIBRARY_SIZE = (1000, 46)  # activities, actions each (+ initial, fork, join, final = 50 nodes)
 SEQ_NODES = 100_000
 
@@ -207,34 +206,11 @@ def bench_big_json(tmp: Path, env: dict) -> None:
     line("  peak memory", f"{peak:.0f} MiB", f"{f_peak:.0f} MiB", peak / f_peak, "", None)
 
 
-def bench_validate_small(tmp: Path, env: dict) -> None:
-    small = ROOT / "activity_models" / "primitives" / "io.yaml"
-    import yaml
-
-    as_json = tmp / "io.json"
-    as_json.write_text(json.dumps(yaml.safe_load(small.read_text())))
-    walls, cpus, floor_walls, floor_cpus = [], [], [], []
-    for _ in range(5):
-        wall, cpu, _peak, done = actgen("validate", str(small), env=env)
-        assert done.returncode == 0, done.stdout + done.stderr
-        walls.append(wall)
-        cpus.append(cpu)
-        floor_wall, floor_cpu, _ = fresh_json_floor(as_json)
-        floor_walls.append(floor_wall)
-        floor_cpus.append(floor_cpu)
-    wall, floor, cpu, floor_cpu = min(walls), min(floor_walls), min(cpus), min(floor_cpus)
-    print(f"validate of one small file ({small.relative_to(ROOT)}), best of 5 fresh commands")
-    line("actgen validate FILE (wall)", f"{wall * 1e3:.0f} ms", f"{floor * 1e3:.0f} ms", wall / floor, f"< {GOAL_VALIDATE_MS:.0f} ms",
-         wall * 1e3 < GOAL_VALIDATE_MS)
-    line("actgen validate FILE (CPU)", f"{cpu * 1e3:.0f} ms", f"{floor_cpu * 1e3:.0f} ms", cpu / floor_cpu, "", None)
-
-
 def main() -> int:
     print(f"machine load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     with tempfile.TemporaryDirectory() as name:
         tmp = Path(name)
         env = {"ACTGEN_CACHE_DIR": str(tmp / "cache"), "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-        bench_validate_small(tmp, env)
         bench_library(tmp, env)
         bench_simulate(tmp, env)
         bench_big_json(tmp, env)
