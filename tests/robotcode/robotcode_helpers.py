@@ -96,6 +96,21 @@ class PcServer:
         head, self.buffer = self.buffer[:count], self.buffer[count:]
         return head
 
+    def receive(self, decoder, pending: list, timeout: float = 10.0):
+        """The next message ``decoder`` makes of what the robot sends; ``pending`` keeps the ones a
+        read decoded beyond it."""
+        assert self.conn is not None
+        deadline = time.monotonic() + timeout
+        while not pending:
+            if time.monotonic() > deadline:
+                raise TimeoutError("no message from the robot")
+            self.conn.settimeout(max(0.05, deadline - time.monotonic()))
+            data = self.conn.recv(65536)
+            if not data:
+                raise ConnectionError("the robot closed the connection")
+            pending.extend(decoder.feed(data))
+        return pending.pop(0)
+
     def drop(self) -> None:
         """The PC disappears: close the connection and stop listening."""
         if self.conn is not None:

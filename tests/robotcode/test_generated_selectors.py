@@ -55,16 +55,7 @@ class Robot:
         self.hash = table["library_hash"]
 
     def receive(self, timeout: float = 10.0) -> p.Message:
-        deadline = time.monotonic() + timeout
-        while not self.messages:
-            if time.monotonic() > deadline:
-                raise TimeoutError("no message from the robot")
-            self.pc.conn.settimeout(max(0.05, deadline - time.monotonic()))
-            data = self.pc.conn.recv(65536)
-            if not data:
-                raise ConnectionError("the robot closed the connection")
-            self.messages.extend(self.decoder.feed(data))
-        return self.messages.pop(0)
+        return self.pc.receive(self.decoder, self.messages, timeout)
 
     def command(self, seq: int, skill_id: int, values) -> p.Message:
         self.pc.send(p.encode(p.command(seq, skill_id, values), self.encoding))

@@ -10,7 +10,6 @@ import json
 import math
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -198,16 +197,7 @@ class Reader:
         self.pc, self.decoder, self.pending = pc, p.Decoder(p.ENCODING_OF["rapid"]), []
 
     def next(self, timeout: float = 15.0) -> p.Message:
-        deadline = time.monotonic() + timeout
-        while not self.pending:
-            if time.monotonic() > deadline:
-                raise TimeoutError("no message from the robot")
-            self.pc.conn.settimeout(max(0.05, deadline - time.monotonic()))
-            data = self.pc.conn.recv(65536)
-            if not data:
-                raise ConnectionError("the robot closed the connection")
-            self.pending.extend(self.decoder.feed(data))
-        return self.pending.pop(0)
+        return self.pc.receive(self.decoder, self.pending, timeout)
 
 
 def test_a_cell_whose_urdf_the_reader_cannot_take_gets_no_configuration_on_either_side():

@@ -22,7 +22,6 @@ import hashlib
 import json
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 from actgen import __version__
@@ -118,16 +117,4 @@ def write(entry_key: str, diagnostics: list[Diagnostic]) -> None:
     text = json.dumps(
         {"key": entry_key, "format": FORMAT, "diagnostics": [codec.diagnostic_data(d) for d in diagnostics]}
     )
-    try:
-        entry.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
-        fd, temp = tempfile.mkstemp(dir=entry.parent, prefix=".", suffix=".tmp")  # private, 0600
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as handle:
-                handle.write(text)
-            os.replace(temp, entry)
-        except BaseException:
-            os.unlink(temp)
-            raise
-        cache.STATS["stored"] += 1
-    except OSError:
-        cache.STATS["unstorable"] += 1
+    cache.store(entry, text)

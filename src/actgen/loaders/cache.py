@@ -132,6 +132,12 @@ def _write(entry: Path, key: str, checked: Checked, codec: Codec) -> None:
     except (TypeError, ValueError, RecursionError):  # a value JSON cannot hold (a YAML date): not cached
         STATS["unstorable"] += 1
         return
+    store(entry, text)
+
+
+def store(entry: Path, text: str) -> None:
+    """Write one cache entry whole (a private temporary file renamed into place) in a private
+    folder; a full disk or a read-only home only costs time: the cache is never an error."""
     try:
         entry.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
         entry.parent.parent.chmod(0o700)
@@ -144,7 +150,7 @@ def _write(entry: Path, key: str, checked: Checked, codec: Codec) -> None:
             os.unlink(temp)
             raise
         STATS["stored"] += 1
-    except OSError:  # a full disk or a read-only home: the cache is an optimisation, never an error
+    except OSError:
         STATS["unstorable"] += 1
 
 
