@@ -43,15 +43,25 @@ def code_fingerprint(root: Path = PACKAGE) -> str:
     Python and installed libraries the checks run on."""
     digest = hashlib.blake2b(digest_size=16)
     digest.update(f"{__version__}\0{FORMAT}\0{sys.version}\0".encode())
-    for folder, subfolders, files in os.walk(root, followlinks=True):
-        subfolders[:] = sorted(d for d in subfolders if d != "__pycache__")
-        for name in sorted(files):
-            path = os.path.join(folder, name)
-            info = os.stat(path)
-            digest.update(f"{os.path.relpath(path, root)}\0{info.st_size}\0{info.st_mtime_ns}\n".encode())
+    _walk(digest, str(root), "")
     for entry in sys.path:  # where imports come from; installs (and language plug-ins) land in site folders
         digest.update(f"{entry}\0{_installed(entry)}\n".encode())
     return digest.hexdigest()
+
+
+def _walk(digest, folder: str, relative: str) -> None:
+    """Every file below ``folder`` (links followed, ``__pycache__`` skipped) in name order, as
+    relative path, size and time; scandir and plain strings keep this a few milliseconds."""
+    with os.scandir(folder) as found:
+        entries = sorted(found, key=lambda entry: entry.name)
+    for entry in entries:
+        name = relative + entry.name
+        if entry.is_dir():
+            if entry.name != "__pycache__":
+                _walk(digest, entry.path, name + "/")
+            continue
+        info = entry.stat()
+        digest.update(f"{name}\0{info.st_size}\0{info.st_mtime_ns}\n".encode())
 
 
 def _installed(entry: str) -> int | None:

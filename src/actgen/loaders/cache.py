@@ -20,7 +20,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
@@ -138,6 +137,8 @@ def _write(entry: Path, key: str, checked: Checked, codec: Codec) -> None:
 def store(entry: Path, text: str) -> None:
     """Write one cache entry whole (a private temporary file renamed into place) in a private
     folder; a full disk or a read-only home only costs time: the cache is never an error."""
+    import tempfile  # only a miss writes; a hit (the common case) never pays for this import
+
     try:
         entry.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
         entry.parent.parent.chmod(0o700)
