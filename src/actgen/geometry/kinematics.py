@@ -118,15 +118,21 @@ def resolve_urdf(text: str) -> Path:
     return Path(pybullet_data.getDataPath()) / path
 
 
-def load_chain(path: Path, flange_link: str, lenient: bool = False) -> Chain:
-    """The revolute chain of a URDF from its root link to ``flange_link`` (fixed joints folded in);
+def urdf_root(path: Path, lenient: bool = False) -> etree._Element:
+    """The root element of a URDF file, read safely (no entities, no network, size-limited);
     ``lenient``: read past undeclared namespace prefixes (extension elements), as pybullet does."""
     if not path.is_file() or path.stat().st_size > MAX_URDF_BYTES:
         raise InputError(f"{path}: no URDF file (or larger than {MAX_URDF_BYTES} bytes)")
     try:
-        root = etree.parse(str(path), _LENIENT if lenient else _PARSER).getroot()
+        return etree.parse(str(path), _LENIENT if lenient else _PARSER).getroot()
     except etree.XMLSyntaxError as exc:
         raise InputError(f"{path}:{exc.lineno}: not a URDF this reader takes: {exc.msg}") from None
+
+
+def load_chain(path: Path, flange_link: str, lenient: bool = False) -> Chain:
+    """The revolute chain of a URDF from its root link to ``flange_link`` (fixed joints folded in);
+    ``lenient``: read past undeclared namespace prefixes (extension elements), as pybullet does."""
+    root = urdf_root(path, lenient)
     by_child = {j.find("child").get("link"): j for j in root.iter("joint") if j.find("child") is not None}
     path_joints, link = [], flange_link
     while link in by_child:
@@ -137,7 +143,7 @@ def load_chain(path: Path, flange_link: str, lenient: bool = False) -> Chain:
         raise InputError(f"{path}: no joint leads to the flange link {flange_link!r}")
     joints, pending = [], np.eye(4)
     for element in reversed(path_joints):
-        origin = pending @ _origin(element)
+        origin = pending @ urdf_origin(element)
         if element.get("type") in ("revolute", "continuous"):
             axis = np.array(
                 [
@@ -342,7 +348,7 @@ def _wrist_twin(q: np.ndarray, limits: Sequence[tuple[float, float]]) -> np.ndar
 
 def joint_limits(path: Path, chain: Chain, lenient: bool = False) -> list[tuple[float, float]]:
     """(lower, upper) of each chain joint, from the URDF's <limit> elements."""
-    root = etree.parse(str(path), _LENIENT if lenient else _PARSER).getroot()
+    root = urdf_root(path, lenient)
     found = {j.get("name"): j.find("limit") for j in root.iter("joint")}
     out = []
     for joint in chain.joints:
@@ -425,7 +431,8 @@ def _six(chain: Chain) -> None:
         raise InputError(f"robot configuration bits are defined for 6-axis arms; this one has {len(chain.joints)} axes")
 
 
-def _origin(element: etree._Element) -> np.ndarray:
+def urdf_origin(element: etree._Element) -> np.ndarray:
+    """The 4x4 transform of an element's <origin> (identity when it has none)."""
     origin = element.find("origin")
     xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()]
     rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None else "0 0 0").split()]

@@ -22,10 +22,8 @@ import numpy as np
 from lxml import etree
 
 from actgen.errors import InputError
-from actgen.geometry.kinematics import Chain, load_chain, pose_matrix
-from actgen.geometry.kinematics import _origin as urdf_origin
+from actgen.geometry.kinematics import Chain, load_chain, pose_matrix, urdf_origin, urdf_root
 
-_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, recover=True)
 RIM_POINTS = 16
 MAX_MESH_BYTES = 32 * 1024 * 1024
 
@@ -195,7 +193,7 @@ def _rim_slack(radius: float) -> float:
 
 def _geometry_by_frame(urdf: Path, flange_link: str, chain: Chain) -> dict[int, list]:
     """Collision geometry (points, slack) of every link, in the chain frame it rides on."""
-    root = etree.parse(str(urdf), _PARSER).getroot()
+    root = urdf_root(urdf, lenient=True)
     joints = {j.find("child").get("link"): j for j in root.iter("joint") if j.find("child") is not None}
     names = [j.name for j in chain.joints]
     placed: dict[str, tuple[int, np.ndarray]] = {}
