@@ -181,7 +181,7 @@ def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
         cwd=ROOT,
     )
     report = json.loads(done.stdout)
-    assert done.returncode == 0, (report.get("robot_connections"), done.stderr[-2000:])
+    assert done.returncode == 0, (report.get("failure"), report.get("robot_connections"), done.stderr[-2000:])
     assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6
     assert report["robot_connections"][0]["motions"] > 0
 

@@ -82,6 +82,30 @@ def test_the_route_is_chosen_in_one_place():
         route_kind("dry", {"controller": "rapid"})
 
 
+class LostRobot(Elsewhere):
+    """The robot program stopped on its own error: the PC saw only the connection close."""
+
+    def run_skill(self, library, skill, inputs, seed=0, max_steps=0):
+        if skill.order == 2:
+            raise DeviceError("robot closed the connection while the PC waited for reply to place (seq 3)")
+        return super().run_skill(library, skill, inputs, seed, max_steps)
+
+    def summary(self):
+        ended = "error: sel.src:243: move_lin refused before any motion: target [0.4, -0.23, 0.04] is unreachable"
+        return {"parts": [], "robot_connections": [{"language": "krl", "ended": ended}]}
+
+
+def test_a_robot_program_error_is_named_where_the_connection_was_lost(library, recipe, capsys):
+    backend = LostRobot()
+    result = finish_report(run_recipe(recipe, library, backend), backend)
+    cause = "the krl program stopped: sel.src:243: move_lin refused before any motion"
+    assert result["skills"][1]["message"].startswith("robot closed the connection")
+    assert cause in result["skills"][1]["message"]
+    assert all(cause not in (s["message"] or "") for s in result["skills"] if s["order"] != 2)
+    print_report(result)
+    assert cause in capsys.readouterr().out.strip().splitlines()[-1]
+
+
 def test_one_report_shape_and_one_printer(library, recipe, capsys):
     backend = Elsewhere(fail_at=2)
     result = finish_report(run_recipe(recipe, library, backend), backend)

@@ -173,3 +173,34 @@ emit({"clean": clean, "touched": len(dev.table_contacts)})
     )
     assert result["clean"] == 0
     assert result["touched"] > 0
+
+
+def test_a_descent_near_the_wrist_singularity_is_solved_to_tolerance(isolated):
+    """A tool-down descent low and close to the KR 6 has axis 5 a degree from 0, where pybullet's
+    damped IK stalls a few hundredths of a millimetre off: the demo's first pick at seed 1 (these
+    poses) was refused with "closest IK solution 0.02 mm off". The cell finishes such a solve."""
+    result = isolated(
+        """
+import math
+from actgen.cell import load_cell
+from actgen.model.elements import Node, NodeKind
+from actgen.semantics.devices import OpRequest
+from actgen.sim.devices import SimDevices
+from actgen.sim.scene import build_scene
+cell = load_cell(MODELS + "/cells/kr6_cell.yaml")
+scene = build_scene(cell, seed=1)
+dev = SimDevices(scene)
+NODE = Node(id="n", kind=NodeKind.ACTION)
+def op(name, **args):
+    return dev.run(OpRequest(name, args, "robot", "test/" + name, NODE, 0.2, dev.clock))
+turn = [0.0019063478432762107, 0.9882396609699422, -0.15290058241663976, -0.00038758298034390065]
+grip = [0.4005504643917084, -0.23191078108549118, 0.039973585397005074]
+op("move_ptp", target={"position": [grip[0], grip[1], grip[2] + 0.08], "quaternion": turn}, speed=0.5)
+op("move_lin", target={"position": grip, "quaternion": turn}, speed=0.05)
+q = scene.arm.commanded
+emit({"fk_mm": float(np.linalg.norm(scene.arm.forward(q).translation - np.array(grip))) * 1000,
+      "a5_deg": abs(math.degrees(q[4]))})
+"""
+    )
+    assert result["fk_mm"] <= 0.01
+    assert result["a5_deg"] < 3.0  # the descent does end next to the singularity, as meant

@@ -27,9 +27,27 @@ ROUTE_NAMES = {
 def finish_report(report: RunReport, backend: Backend) -> dict[str, Any]:
     """The run's JSON report: the skills, the backend's fields, the placed parts' verdict."""
     result: dict[str, Any] = {**report.to_json(), **backend.summary(), "route": backend.name}
+    _name_program_stop(result)
     if isinstance(result.get("parts"), list):
         conclude(result, result["parts"])
     return backend.complete(result)
+
+
+def _name_program_stop(result: dict[str, Any]) -> None:
+    """A robot program that stopped on an error (an unreachable target, a configuration fault)
+    closes its connection, and the PC only sees that: the skill that lost its robot and the run's
+    failure name the program's own error, so the cause is not left in ``robot_connections``."""
+    errors = [
+        f"the {c.get('language', 'robot')} program stopped: {c['ended'][len('error: ') :]}"
+        for c in result.get("robot_connections") or ()
+        if isinstance(c, Mapping) and str(c.get("ended", "")).startswith("error: ")
+    ]
+    if not errors:
+        return
+    for skill in result.get("skills") or ():
+        if skill.get("status") == "failed" and "closed the connection" in (skill.get("message") or ""):
+            skill["message"] = f"{skill['message']}: {'; '.join(errors)}"
+    result.setdefault("failure", "; ".join(errors))
 
 
 def skill_printer(clock: str) -> Callable[[SkillReport], None]:

@@ -4,7 +4,10 @@ Every motion is planned completely (every waypoint solved and checked) before th
 step, so an unreachable target is refused with the robot standing still. IK runs in a separate
 gravity-free kinematic client, so solving never disturbs the physics world. A single pybullet IK
 call is about 1.4 mm off; iterating with ``restPoses`` set to the last solution and checking by
-forward kinematics reaches the tolerance (default 0.01 mm).
+forward kinematics reaches the tolerance (default 0.01 mm). Near the wrist singularity (axis 5 a
+degree or two from 0, as for a tool pointing straight down) pybullet's damped solver gains only a few
+per cent per call and stalls some hundredths of a millimetre off: Newton steps on the kinematic twin
+(a finite-difference Jacobian, almost no damping) finish such a solve.
 """
 
 from __future__ import annotations
@@ -17,12 +20,15 @@ import numpy as np
 
 from actgen.errors import ActgenError
 from actgen.geometry import Pose
+from actgen.geometry.rotation import quaternion_multiply, quaternion_to_rotvec
 from actgen.sim.bullet import JointInfo, World
 from actgen.sim.transforms import pose_of, qangle, qslerp
 
 IK_ROUNDS = 60  # pybullet IK calls per start posture; each call is bounded (100 iterations)
 ORIENTATION_TOLERANCE = 1e-4  # rad
 MAX_WAYPOINT_JUMP = 0.35  # rad between neighbouring Cartesian waypoints: more means a flip
+NEWTON_STEPS = 12  # after pybullet's rounds; each converges quadratically from a stalled solve
+NEWTON_REACH = 1e-3  # m: a stall farther off than this is a wrong basin, not a slow solver
 
 
 class MotionError(ActgenError):
@@ -99,7 +105,7 @@ class Arm:
     def _iterate(self, target: Pose, seed: np.ndarray) -> tuple[np.ndarray | None, float]:
         kin, body = self.b.kinematics, self.b.kinematic_body
         rest = seed
-        best_error = math.inf
+        best_error, best_q = math.inf, None
         for _ in range(IK_ROUNDS):
             kin.reset_joints(body, self.indices, rest)
             q = kin.inverse_kinematics(
@@ -111,13 +117,40 @@ class Arm:
             reached = self.forward(q)
             error = float(np.linalg.norm(reached.translation - target.translation))
             turn = qangle(reached.quaternion, target.quaternion)
-            best_error = min(best_error, error)
+            if error < best_error:
+                best_error, best_q = error, q
             if error <= self.tolerance and turn <= ORIENTATION_TOLERANCE:
-                if np.any(q < self.lower - 1e-9) or np.any(q > self.upper + 1e-9):
-                    return None, best_error  # a solution beyond a joint stop is no solution
-                return q, error
+                return self._within_limits(q), error
             rest = q
+        if best_q is not None and best_error <= NEWTON_REACH:
+            return self._newton(target, best_q), best_error
         return None, best_error
+
+    def _within_limits(self, q: np.ndarray) -> np.ndarray | None:
+        """``q``, or None when it is beyond a joint stop (which is no solution)."""
+        return None if np.any(q < self.lower - 1e-9) or np.any(q > self.upper + 1e-9) else q
+
+    def _newton(self, target: Pose, q: np.ndarray) -> np.ndarray | None:
+        """Finish a solve pybullet's IK left close to the target: Gauss-Newton on the pose error
+        (position, and rotation as axis times angle) with a forward-difference Jacobian."""
+        q = q.copy()
+        for _ in range(NEWTON_STEPS):
+            error = self._pose_error(target, q)
+            if np.linalg.norm(error[:3]) <= self.tolerance and np.linalg.norm(error[3:]) <= ORIENTATION_TOLERANCE:
+                return self._within_limits(q)
+            jacobian = np.empty((6, len(q)))
+            for i in range(len(q)):
+                nudged = q.copy()
+                nudged[i] += 1e-7
+                jacobian[:, i] = (error - self._pose_error(target, nudged)) / 1e-7
+            q = q + jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + 1e-12 * np.eye(6), error)
+        return None
+
+    def _pose_error(self, target: Pose, q: np.ndarray) -> np.ndarray:
+        reached = self.forward(q)
+        conjugate = np.asarray(reached.quaternion) * [1.0, -1.0, -1.0, -1.0]
+        turn = quaternion_to_rotvec(quaternion_multiply(target.quaternion, conjugate))
+        return np.concatenate([np.asarray(target.translation) - reached.translation, turn])
 
     # -- planning -----------------------------------------------------------------------------
     def plan_ptp(self, target: Pose, speed: float, dt: float) -> np.ndarray:
