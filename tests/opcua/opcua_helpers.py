@@ -20,12 +20,15 @@ from typing import Any
 
 from asyncua import Client, Node, ua
 
+from actgen.cell import load_cell
+
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ROOT / "activity_models"
 CELL = MODELS / "cells" / "iiwa_cell.yaml"
 NAMESPACE = "urn:actgen:skills"
 DOWN = [0.0, 1.0, 0.0, 0.0]  # tool pointing down (w, x, y, z)
 START_TIMEOUT_S = 120.0
+BLOCK_X, BLOCK_Y, _ = load_cell(CELL).part("block_1").start.position  # the first block, as the cell lays it out
 
 
 def free_port() -> int:

@@ -8,6 +8,8 @@ import json
 import pytest
 from asyncua import Client, ua
 from opcua_helpers import (
+    BLOCK_X,
+    BLOCK_Y,
     call_raw,
     child_value,
     ns_of,
@@ -22,7 +24,7 @@ from opcua_helpers import (
 
 pytestmark = [pytest.mark.opcua, pytest.mark.sim]
 
-PATH_X = (0.4, 0.72)  # the scan runs along x at y = -0.25, z = 0.1: over the three blocks
+PATH_X = (0.4, 0.72)  # the scan runs along x at y = -0.25, z = 0.1: along the row of blocks, above them
 Y = -0.25
 SCAN_SPEED = 0.01  # m/s: 32 s of physics (a few seconds of wall time) for the 0.32 m path
 
@@ -55,7 +57,9 @@ def test_pick_in_the_pybullet_cell_grips_the_part(sim_server):
             seen = await watch_state(watcher, await program(watcher, "Skills", "pick"))
             await seen.until(["Ready"], 5)
             pick = await program(caller, "Skills", "pick")
-            await pick.call_method("0:Start", pose(0.4, -0.25, 0.15), pose(0.4, -0.25, 0.031), pose(0.4, -0.25, 0.2))
+            await pick.call_method(
+                "0:Start", pose(BLOCK_X, BLOCK_Y, 0.15), pose(BLOCK_X, BLOCK_Y, 0.031), pose(BLOCK_X, BLOCK_Y, 0.2)
+            )
             states = await seen.until(["Running", "Ready"], 120)
             result = json.loads(await child_value(pick, f"{ns}:LastResult"))
             ok = await child_value(pick, "0:FinalResultData", f"{ns}:ok")
@@ -65,7 +69,9 @@ def test_pick_in_the_pybullet_cell_grips_the_part(sim_server):
     states, result, ok, tcp = run(scenario())
     assert states[-3:] == ["Ready", "Running", "Ready"]
     assert result["status"] == "succeeded" and ok is True  # the vacuum switch confirmed the grip
-    assert abs(tcp[0] - 0.4) < 0.005 and abs(tcp[1] + 0.25) < 0.005 and abs(tcp[2] - 0.2) < 0.005  # measured at depart
+    assert (
+        abs(tcp[0] - BLOCK_X) < 0.005 and abs(tcp[1] - BLOCK_Y) < 0.005 and abs(tcp[2] - 0.2) < 0.005
+    )  # measured at depart
 
 
 def test_halt_stops_a_running_scan_mid_path(sim_server):

@@ -11,6 +11,8 @@ import sys
 import pytest
 from asyncua import Client
 from opcua_helpers import (
+    BLOCK_X,
+    BLOCK_Y,
     CELL,
     MODELS,
     ROOT,
@@ -83,7 +85,10 @@ def test_pick_runs_on_a_robot_controller_connected_over_tcp(tmp_path, monkeypatc
                 )
                 for _ in range(50):  # the robot connects within a few retries
                     await pick.call_method(
-                        "0:Start", pose(0.4, -0.25, 0.15), pose(0.4, -0.25, 0.031), pose(0.4, -0.25, 0.2)
+                        "0:Start",
+                        pose(BLOCK_X, BLOCK_Y, 0.15),
+                        pose(BLOCK_X, BLOCK_Y, 0.031),
+                        pose(BLOCK_X, BLOCK_Y, 0.2),
                     )
                     final = await wait_state(pick, "Ready", 60)
                     result = json.loads(await child_value(pick, f"{ns}:LastResult"))

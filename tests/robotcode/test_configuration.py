@@ -273,7 +273,8 @@ def test_the_work_status_is_the_status_of_every_shipped_target_on_the_kr6():
         found = configurator.arm.solutions(pose_matrix(pose.position, pose.quaternion) @ flange_of_tcp)
         assert work_status(config_from_cell(KR6)) in {kuka_status(chain, q) for q in found}, pose
     nearest = [configurator.posture(pose) for pose in poses]
-    # and it is the posture nearest the work posture, except where the wrist is within a few degrees
-    # of its singularity (A5 near 0: low picks close to the base), where both wrist sides are as near
-    assert all(kuka_status(chain, q) == 2 or abs(math.degrees(q[4])) < 5.0 for q in nearest)
+    # and it is the posture nearest the work posture: the layout keeps every target's wrist at least
+    # 10 degrees from its singularity (A5 = 0, where both wrist sides would be as near)
+    assert min(abs(math.degrees(q[4])) for q in nearest) >= 10.0
+    assert all(kuka_status(chain, q) == 2 for q in nearest)
     assert len({kuka_turn(q) for q in nearest}) > 1

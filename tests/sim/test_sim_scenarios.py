@@ -46,7 +46,7 @@ def test_demo_places_every_block_within_tolerance_without_touching_the_table(dem
     assert report["table_contacts"] == 0
     assert report["sim_seconds"] > 20.0 and report["wall_seconds"] > 0.0
     starts = report["start_part_poses"]
-    assert starts["block_1"]["position"][:2] != pytest.approx([0.40, -0.25], abs=1e-4)  # randomised start
+    assert starts["block_1"]["position"][:2] != pytest.approx([0.52, -0.25], abs=1e-4)  # randomised start
     written = sorted(p.name for p in folder.iterdir())
     for name in (
         "gantt.svg",

@@ -20,6 +20,8 @@ from actgen.recipe import load_library, load_recipe, recipe_json_schema
 from actgen.recipe.source import write_json_atomic
 
 if TYPE_CHECKING:
+    from actgen.cell import Cell
+    from actgen.errors import Diagnostic
     from actgen.recipe.session_file import SessionFile
 
 
@@ -34,6 +36,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--library", metavar="DIR", help="model tree (default: the recipe's model tree, else ./activity_models)"
     )
     validate.add_argument("--json", action="store_true", help="print a machine-readable report")
+    validate.add_argument(
+        "--cell",
+        metavar="CELL",
+        help="also check the linear motions on this cell's arm (wrist singularity, the part's start jitter)",
+    )
     compile_ = sub.add_parser(
         "compile", help="compile the recipe's task tree into a task activity (YAML) for simulate, verify, diagram"
     )
@@ -89,7 +96,12 @@ def _schema(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     library = load_library(args.library, args.file)
-    check = load_recipe(args.file, library)
+    cell = None
+    if args.cell:
+        from actgen.cell import load_cell
+
+        cell = load_cell(args.cell)
+    check = load_recipe(args.file, library, cell)
     if args.json:
         print_json({"ok": check.ok, "diagnostics": [d.to_json() for d in check.diagnostics]})
     else:
@@ -98,9 +110,23 @@ def _validate(args: argparse.Namespace) -> int:
             recipe = check.recipe
             print(
                 f"{args.file}: valid recipe for task {recipe.task!r} in cell {recipe.cell!r}, "
-                f"{len(recipe.skills)} skill(s)"
+                f"{len(recipe.skills)} skill(s){_motions_note(cell, check.diagnostics)}"
             )
     return 0 if check.ok else 2
+
+
+def _motions_note(cell: Cell | None, diagnostics: list[Diagnostic]) -> str:
+    """What ``--cell`` checked: the linear motions on a 6-axis arm, nothing on other arms (the
+    warnings printed above say where a motion comes close)."""
+    if cell is None or any(d.code.startswith("wrist-") for d in diagnostics):
+        return ""
+    from actgen.recipe.wrist_check import MARGIN_DEG, cell_configurator
+
+    if cell_configurator(cell) is None:
+        return f"; cell {cell.cell!r}: not a 6-axis arm, linear motions not checked for wrist singularities"
+    return (
+        f"; its linear motions keep the arm of cell {cell.cell!r} {MARGIN_DEG:g} deg or more from its wrist singularity"
+    )
 
 
 def _make(args: argparse.Namespace) -> int:

@@ -406,6 +406,16 @@ def abb_confdata(chain: Chain, q: Sequence[float]) -> tuple[int, int, int, int]:
     return quadrant(q[0]), quadrant(q[3]), quadrant(q[5]), cfx
 
 
+def wrist_clearance(chain: Chain, q: Sequence[float]) -> float:
+    """Radians between the axes of joints 4 and 6, folded into [0, pi/2]: 0 where they line up, the
+    wrist singularity of a 6-axis arm (A5 = 0 of a spherical wrist, q5 = 0 or pi of a UR arm), where
+    a straight-line motion needs unbounded wrist speed and controllers stop."""
+    _six(chain)
+    frames = chain.frames(q)
+    axis4, axis6 = (frames[i][:3, :3] @ chain.joints[i].axis for i in (3, 5))
+    return math.acos(min(1.0, abs(float(axis4 @ axis6))))
+
+
 def quadrant(angle: float) -> int:
     """ABB's quadrant number: floor(angle / 90 degrees)."""
     return math.floor(math.degrees(angle) / 90.0 + 1e-9)

@@ -5,7 +5,8 @@ skills, unique order numbers, each skill's parameters (known names, required one
 declared types, and the types every activity the value is passed down to expects: what the
 composite skills' parts need), feature sets that belong to the skill's part or targets, output
 references to earlier skills, and, when the recipe's task is in the library, that the skill
-sequence is the task's. Non-unit quaternions are normalised with a warning.
+sequence is the task's. Non-unit quaternions are normalised with a warning. With a cell, the
+linear motions on the cell's arm: none may cross its wrist singularity (``wrist_check``).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from actgen.cell import Cell
 from actgen.errors import Diagnostic, ModelError, Severity, has_errors
 from actgen.library import Library
 from actgen.model.elements import Activity, EdgeKind, Layer, NodeKind
@@ -27,6 +29,7 @@ from actgen.recipe.source import Findings, LineIndex, PathParts, read_json_docum
 from actgen.recipe.tree import FORMAT_V2
 from actgen.recipe.tree_check import check_task_tree
 from actgen.recipe.values import check_pose, check_pose_list, check_value, is_output_ref
+from actgen.recipe.wrist_check import check_wrist
 
 MAX_CALL_DEPTH = 32
 
@@ -52,14 +55,19 @@ class RecipeCheck:
         return self.recipe
 
 
-def load_recipe(path: str | Path, library: Library) -> RecipeCheck:
-    """Read and check a recipe file (an unreadable or malformed file raises ModelError)."""
+def load_recipe(path: str | Path, library: Library, cell: Cell | None = None) -> RecipeCheck:
+    """Read and check a recipe file (an unreadable or malformed file raises ModelError); with a
+    ``cell``, also its linear motions on that cell's arm (``wrist_check``)."""
     document, lines = read_json_document(path)
-    return check_recipe(document, library, str(path), lines)
+    return check_recipe(document, library, str(path), lines, cell)
 
 
 def check_recipe(
-    document: Any, library: Library, source: str = "<recipe>", lines: LineIndex | None = None
+    document: Any,
+    library: Library,
+    source: str = "<recipe>",
+    lines: LineIndex | None = None,
+    cell: Cell | None = None,
 ) -> RecipeCheck:
     findings = Findings(source, lines)
     if not isinstance(document, dict):
@@ -89,6 +97,8 @@ def check_recipe(
         _check_task_sequence(library, data["task"], skills, findings)
     check_task_tree(library, findings, data, skills)
     _check_tolerances(library, data.get("tolerances"), skills, findings)
+    if cell is not None and not findings.has_errors:  # the motions of a well-formed recipe, on the cell's arm
+        check_wrist(library, findings, data, cell)
     if findings.has_errors:
         return RecipeCheck(None, findings.diagnostics)
     return RecipeCheck(Recipe.model_validate(data), findings.diagnostics)

@@ -1,0 +1,225 @@
+"""``recipe validate --cell``: linear motions that cross or graze the arm's wrist singularity.
+
+A ``move_lin`` (and each leg of a ``follow_path``) keeps the tool's orientation along a straight
+line. Where the line passes the wrist singularity of a 6-axis arm (axes 4 and 6 in line: A5 = 0
+on a KUKA or ABB arm, q5 = 0 or pi on a UR), the controller stops before moving (KSS, the KRL
+interpreter here) or needs ``SingArea \\Wrist`` (RAPID): a cell layout that puts a low pick close
+to the base fails at run time, only for some part positions. This check finds it before the run,
+on the cell's own arm (its URDF, work posture and tool): each line is sampled, every sample
+solved for the posture the arm takes (the one nearest the work posture, ``Configurator``), and
+the angle between axes 4 and 6 measured. Poses in a localised part's frame are checked with the
+part where the cell lays it out and at the extremes of the cell's start jitter. Arms that are not 6-axis
+(the iiwa's seven axes) are skipped with no claim.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+from actgen.cell import Cell
+from actgen.errors import InputError
+from actgen.geometry.configuration import Configurator
+from actgen.geometry.kinematics import Arm, joint_limits, load_chain, resolve_urdf, wrist_clearance
+from actgen.geometry.pose import Pose
+from actgen.geometry.rotation import GeometryError
+from actgen.library import Library
+from actgen.recipe.motion_trace import Motion, skill_motions
+from actgen.recipe.placement import cell_part_id
+from actgen.recipe.source import Findings, PathParts
+
+SINGULAR_DEG = 5.0  # closer than this: the controller stops or the wrist whips (an error)
+MARGIN_DEG = 10.0  # closer than this: works on paper, no margin for a part off its nominal pose (a warning)
+STEP_M = 0.02  # the line is sampled at least this densely
+STEP_DEG = 5.0  # and at least every this many degrees of tool rotation
+HINT = "move the part farther from the base, lower the robot, or use an angled tool"
+
+
+@dataclass
+class _Sweep:
+    """What the samples of one motion showed."""
+
+    low: float = math.inf
+    high: float = -math.inf
+    unreachable: int = 0
+    samples: int = 0
+
+    def add(self, degrees: float | None) -> None:
+        self.samples += 1
+        if degrees is None:
+            self.unreachable += 1
+        else:
+            self.low, self.high = min(self.low, degrees), max(self.high, degrees)
+
+
+def cell_configurator(cell: Cell) -> Configurator | None:
+    """The cell's arm as the controller solves it; None for an arm that is not 6-axis."""
+    if len(cell.robot.home_joints) != 6:
+        return None
+    path = resolve_urdf(cell.robot.urdf)
+    chain = load_chain(path, cell.robot.flange_link, lenient=True)  # vendor URDFs carry extension tags
+    if len(chain.joints) != 6:
+        return None
+    arm = Arm(chain, tuple(joint_limits(path, chain, lenient=True)), tuple(cell.robot.home_joints))
+    tcp = cell.tool.tcp
+    return Configurator(arm, Pose(tcp.position, tcp.quaternion))
+
+
+def check_wrist(library: Library, findings: Findings, data: dict[str, Any], cell: Cell) -> None:
+    """Report every linear motion of the recipe's skills that comes within ``MARGIN_DEG`` of the
+    wrist singularity of ``cell``'s arm (an error within ``SINGULAR_DEG``)."""
+    try:
+        configurator = cell_configurator(cell)
+    except InputError as exc:
+        findings.warning([], "wrist-unchecked", f"cell {cell.cell!r}: the arm's kinematics cannot be read: {exc}")
+        return
+    if configurator is None:
+        return
+    skills = [s for s in data.get("skills", []) if isinstance(s, dict)]
+    nominal = {s.get("order"): _nominal(s, cell) for s in skills}
+    check = _WristCheck(configurator, cell)
+    for index, skill in enumerate(data.get("skills", [])):
+        activity = library.activities.get(skill.get("type", "")) if isinstance(skill, dict) else None
+        if activity is None:
+            continue
+        before: _Placed | None = None
+        for motion in skill_motions(library, activity):
+            value = skill.get("parameters", {}).get(motion.parameter)
+            frame = _frame_of(value, motion, skill, nominal)
+            if value is None or (motion.framed and frame is None):
+                before = None
+                continue
+            here = _Placed(_poses(value), frame)
+            if motion.kind != "ptp":
+                sweep = check.motion(before, here)
+                _report(findings, ["skills", index, "parameters", motion.parameter], motion, skill, sweep, cell, frame)
+            before = _Placed(here.poses[-1:], frame)
+
+
+@dataclass(frozen=True)
+class _Placed:
+    """Poses as a recipe gives them: in ``frame`` (a part's nominal pose, world frame) or, with
+    ``frame`` None, in the robot's base frame."""
+
+    poses: list[Pose]
+    frame: Pose | None
+
+
+class _WristCheck:
+    def __init__(self, configurator: Configurator, cell: Cell):
+        self.configurator = configurator
+        self.chain = configurator.arm.chain if configurator.arm is not None else None
+        base = cell.robot.base
+        self.base_inverse = Pose(base.position, base.quaternion).inverse()
+        self.jitter, self.turn = cell.sim.start_jitter_m, cell.sim.start_jitter_deg
+        self.known: dict[tuple[float, ...], float | None] = {}
+
+    def frames(self, nominal: Pose) -> list[Pose]:
+        """The part at its nominal pose and at its start jitter's extremes (world frame)."""
+        j, turn, (x, y, z) = self.jitter, self.turn, nominal.position
+        out = [nominal]
+        for dx, dy, angle in ((-j, -j, -turn), (j, j, turn), (j, -j, turn), (-j, j, -turn)):
+            out.append(Pose((x + dx, y + dy, z), nominal.quaternion) * Pose.from_euler_deg([0.0, 0.0, angle]))
+        return out
+
+    def variants(self, placed: _Placed) -> list[list[Pose]]:
+        """The poses in the base frame, once per placement of their part (once for base-frame poses)."""
+        if placed.frame is None:
+            return [placed.poses]
+        return [[self.base_inverse * f * p for p in placed.poses] for f in self.frames(placed.frame)]
+
+    def motion(self, before: _Placed | None, here: _Placed) -> _Sweep:
+        """Sample the legs ``before -> poses[0] -> ... -> poses[-1]`` for every placement of the part."""
+        sweep = _Sweep()
+        targets, starts = self.variants(here), self.variants(before) if before is not None else [[]]
+        for k in range(max(len(targets), len(starts))):
+            points = [*starts[k % len(starts)], *targets[k % len(targets)]]
+            for a, b in zip(points, points[1:]) if len(points) > 1 else [(points[0], points[0])]:
+                for sample in _line(a, b):
+                    sweep.add(self.clearance(sample))
+        return sweep
+
+    def clearance(self, pose: Pose) -> float | None:
+        key = tuple(round(float(v), 6) for v in (*pose.position, *pose.quaternion))
+        if key not in self.known:
+            try:
+                q = self.configurator.posture(pose)
+            except GeometryError:
+                self.known[key] = None
+            else:
+                self.known[key] = math.degrees(wrist_clearance(self.chain, q)) if self.chain is not None else None
+        return self.known[key]
+
+
+def _line(a: Pose, b: Pose) -> list[Pose]:
+    """Poses along the straight line from ``a`` to ``b``, orientation slerped, ends included."""
+    length = float(np.linalg.norm(np.subtract(b.position, a.position)))
+    rotations = Rotation.from_matrix(np.stack([a.rotation, b.rotation]))
+    angle = math.degrees((rotations[0].inv() * rotations[1]).magnitude())
+    steps = max(1, math.ceil(length / STEP_M), math.ceil(angle / STEP_DEG))
+    slerp = Slerp([0.0, 1.0], rotations)
+    out = []
+    for t in np.linspace(0.0, 1.0, steps + 1):
+        x, y, z, w = slerp([t])[0].as_quat()
+        out.append(Pose(tuple(np.add(a.position, t * np.subtract(b.position, a.position))), (w, x, y, z)))
+    return out
+
+
+def _poses(value: Any) -> list[Pose]:
+    """The pose or path a parameter value gives (``local`` of an output reference)."""
+    if isinstance(value, dict) and "output_of" in value:
+        value = value.get("local")
+    if isinstance(value, list):
+        return [Pose.coerce(p) for p in value]
+    return [Pose.coerce(value)]
+
+
+def _nominal(skill: dict[str, Any], cell: Cell) -> Pose | None:
+    """Where the skill's part lies before it is localised (world frame): at its start in the cell
+    (where it really is), turned as the recipe's localisation frame (its feature set's
+    ``nominal_pose``); the ``nominal_pose`` itself for a part the cell does not lay out."""
+    features = next(
+        (v for v in (skill.get("parameters") or {}).values() if isinstance(v, dict) and "nominal_pose" in v), None
+    )
+    if features is None or not isinstance(features["nominal_pose"], dict):
+        return None
+    nominal = Pose.coerce(features["nominal_pose"])
+    part = features.get("part", skill.get("part"))
+    known = cell_part_id(part, (p.id for p in cell.parts)) if isinstance(part, str) else None
+    return Pose(cell.part(known).start.position, nominal.quaternion) if known else nominal
+
+
+def _frame_of(value: Any, motion: Motion, skill: dict[str, Any], nominal: dict[Any, Pose | None]) -> Pose | None:
+    """The part frame a value is given in: the skill's own localisation, or the one an output
+    reference takes (the referenced skill's part); None for a world pose."""
+    if isinstance(value, dict) and isinstance(value.get("output_of"), dict) and "local" in value:
+        return nominal.get(value["output_of"].get("order"))
+    return nominal.get(skill.get("order")) if motion.framed else None
+
+
+def _report(
+    findings: Findings,
+    path: PathParts,
+    motion: Motion,
+    skill: dict[str, Any],
+    sweep: _Sweep,
+    cell: Cell,
+    frame: Pose | None,
+) -> None:
+    if sweep.unreachable == sweep.samples or sweep.low >= MARGIN_DEG:
+        return
+    where = (
+        f"{motion.primitive} of skill {skill.get('order')} ({skill.get('type')}, part {skill.get('part')}) "
+        f"comes within {sweep.low:.1f} deg of the wrist singularity of the arm of cell {cell.cell!r} (A5, the "
+        f"angle between axes 4 and 6, from {sweep.low:.1f} to {sweep.high:.1f} deg along the line"
+    )
+    jitter = f", the part at its nominal start and its start jitter extremes +-{cell.sim.start_jitter_m * 1000:g} mm"
+    where += (jitter + f" +-{cell.sim.start_jitter_deg:g} deg)") if frame is not None else ")"
+    if sweep.low < SINGULAR_DEG:
+        findings.error(path, "wrist-singularity", f"{where}: the controller stops there or the wrist whips; {HINT}")
+    else:
+        findings.warning(path, "wrist-margin", f"{where}, less than {MARGIN_DEG:g} deg of margin; {HINT}")
