@@ -158,7 +158,9 @@ def test_a_target_beside_the_robot_is_solved_the_short_way():
 @pytest.mark.sim
 def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
     """The whole assembly with the KRL program in its interpreter as the KR 6's controller (the
-    cell process passes the arm, so every PTP goes through the Status check)."""
+    cell process passes the arm, so every PTP goes through the Status check), at seed 8: in the
+    old layout (block_1 at x 0.40) that start jitter put the first pick's descent through A5 = 0
+    and the program stopped ("move_lin refused before any motion")."""
     import subprocess
     import sys
 
@@ -174,6 +176,8 @@ def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
             "--controller",
             "krl",
             "--json",
+            "--seed",
+            "8",
         ],
         capture_output=True,
         text=True,

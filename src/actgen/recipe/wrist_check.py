@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from actgen.cell import Cell
 from actgen.errors import InputError
 from actgen.geometry.configuration import Configurator
-from actgen.geometry.kinematics import Arm, joint_limits, load_chain, resolve_urdf, wrist_clearance
+from actgen.geometry.kinematics import Arm, joint_limits, load_chain, pose_matrix, resolve_urdf, solve, wrist_clearance
 from actgen.geometry.pose import Pose
 from actgen.geometry.rotation import GeometryError
 from actgen.library import Library
@@ -87,6 +87,7 @@ def check_wrist(library: Library, findings: Findings, data: dict[str, Any], cell
         if activity is None:
             continue
         before: _Placed | None = None
+        check.carried.clear()
         for motion in skill_motions(library, activity):
             value = skill.get("parameters", {}).get(motion.parameter)
             frame = _frame_of(value, motion, skill, nominal)
@@ -94,7 +95,9 @@ def check_wrist(library: Library, findings: Findings, data: dict[str, Any], cell
                 before = None
                 continue
             here = _Placed(_poses(value), frame)
-            if motion.kind != "ptp":
+            if motion.kind == "ptp":  # the arm lands in the posture the controller takes for a PTP target
+                check.carried.clear()
+            else:
                 sweep = check.motion(before, here)
                 _report(findings, ["skills", index, "parameters", motion.parameter], motion, skill, sweep, cell, frame)
             before = _Placed(here.poses[-1:], frame)
@@ -111,12 +114,15 @@ class _Placed:
 
 class _WristCheck:
     def __init__(self, configurator: Configurator, cell: Cell):
-        self.configurator = configurator
-        self.chain = configurator.arm.chain if configurator.arm is not None else None
+        assert configurator.arm is not None
+        self.configurator, self.arm = configurator, configurator.arm
+        tcp = cell.tool.tcp
+        self.flange_of_tcp = np.linalg.inv(pose_matrix(tcp.position, tcp.quaternion))
         base = cell.robot.base
         self.base_inverse = Pose(base.position, base.quaternion).inverse()
         self.jitter, self.turn = cell.sim.start_jitter_m, cell.sim.start_jitter_deg
-        self.known: dict[tuple[float, ...], float | None] = {}
+        self.known: dict[tuple[float, ...], np.ndarray | None] = {}
+        self.carried: dict[int, np.ndarray | None] = {}  # per placement of the part: the arm's last posture
 
     def frames(self, nominal: Pose) -> list[Pose]:
         """The part at its nominal pose and at its start jitter's extremes (world frame)."""
@@ -133,25 +139,34 @@ class _WristCheck:
         return [[self.base_inverse * f * p for p in placed.poses] for f in self.frames(placed.frame)]
 
     def motion(self, before: _Placed | None, here: _Placed) -> _Sweep:
-        """Sample the legs ``before -> poses[0] -> ... -> poses[-1]`` for every placement of the part."""
+        """Sample the legs ``before -> poses[0] -> ... -> poses[-1]`` for every placement of the part,
+        each sample solved from the one before (the arm moves continuously along a line)."""
         sweep = _Sweep()
         targets, starts = self.variants(here), self.variants(before) if before is not None else [[]]
         for k in range(max(len(targets), len(starts))):
             points = [*starts[k % len(starts)], *targets[k % len(targets)]]
+            q = self.carried.get(k)  # where the motion before left the arm
             for a, b in zip(points, points[1:]) if len(points) > 1 else [(points[0], points[0])]:
                 for sample in _line(a, b):
-                    sweep.add(self.clearance(sample))
+                    q = self.follow(sample, q)
+                    sweep.add(None if q is None else math.degrees(wrist_clearance(self.arm.chain, q)))
+            self.carried[k] = q
         return sweep
 
-    def clearance(self, pose: Pose) -> float | None:
+    def follow(self, pose: Pose, seed: np.ndarray | None) -> np.ndarray | None:
+        """The posture at ``pose``: from ``seed`` when there is one, else (or when that does not
+        converge) the one the controller takes from its work posture; None when unreachable."""
+        if seed is not None:
+            flange = pose_matrix(pose.position, pose.quaternion) @ self.flange_of_tcp
+            q = solve(self.arm.chain, flange, seed, self.arm.limits, iterations=60)
+            if q is not None:
+                return q
         key = tuple(round(float(v), 6) for v in (*pose.position, *pose.quaternion))
         if key not in self.known:
             try:
-                q = self.configurator.posture(pose)
+                self.known[key] = self.configurator.posture(pose)
             except GeometryError:
                 self.known[key] = None
-            else:
-                self.known[key] = math.degrees(wrist_clearance(self.chain, q)) if self.chain is not None else None
         return self.known[key]
 
 
