@@ -46,9 +46,9 @@ sim:
   start_jitter_m: 0.02                  # each block start shifted up to +-20 mm in x and y
   start_jitter_deg: 25                  # and turned up to +-25 degrees about z
 parts:
-  - {id: block_1, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.52, -0.25, 0.015]}, target: {position: [0.6, 0.25, 0.045]}}
-  - {id: block_2, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.64, -0.25, 0.015]}, target: {position: [0.6, 0.30, 0.045]}}
-  - {id: block_3, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.76, -0.25, 0.015]}, target: {position: [0.6, 0.35, 0.045]}}
+  - {id: block_1, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.03, 0.015]}, target: {position: [0.6, 0.25, 0.045]}}
+  - {id: block_2, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.14, 0.015]}, target: {position: [0.6, 0.30, 0.045]}}
+  - {id: block_3, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.25, 0.015]}, target: {position: [0.6, 0.35, 0.045]}}
   - {id: base_plate, size: [0.10, 0.18, 0.03], mass: 1.0, fixed: true, start: {position: [0.6, 0.30, 0.015]}, color: [0.3, 0.4, 0.7, 1.0]}
 # What the robot side accepts in a command (docs/codegen.md, "Value ranges"): larger speeds,
 # longer waits and TCP positions outside this box (robot base frame, m) get BAD_VALUE, no motion.

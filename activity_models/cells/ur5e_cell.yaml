@@ -55,7 +55,7 @@ tolerance: {position_mm: 2.0, orientation_deg: 2.0}
 # Part frames follow the localisation convention (docs/cell.md): x along the longest horizontal
 # extent, z up out of the top face; the plate's 180 mm side runs along world y, so it is turned.
 parts:
-  - {id: block_1, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.52, -0.25, 0.015]}, target: {position: [0.6, 0.25, 0.045]}}
-  - {id: block_2, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.64, -0.25, 0.015]}, target: {position: [0.6, 0.30, 0.045]}}
-  - {id: block_3, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.76, -0.25, 0.015]}, target: {position: [0.6, 0.35, 0.045]}}
+  - {id: block_1, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.03, 0.015]}, target: {position: [0.6, 0.25, 0.045]}}
+  - {id: block_2, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.14, 0.015]}, target: {position: [0.6, 0.30, 0.045]}}
+  - {id: block_3, size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.25, 0.015]}, target: {position: [0.6, 0.35, 0.045]}}
   - {id: base_plate, size: [0.18, 0.10, 0.03], mass: 1.0, fixed: true, start: {position: [0.6, 0.30, 0.015], quaternion: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}, color: [0.3, 0.4, 0.7, 1.0]}

@@ -6,6 +6,7 @@ skill, the part, the A5 range and a hint; arms that are not 6-axis get no claim.
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -22,12 +23,13 @@ RECIPES = ("assembly.json", "assembly_tasks.json", "scan_tracked.json")
 SIX_AXIS = ("kr6_cell.yaml", "irb1200_cell.yaml", "ur5e_cell.yaml")
 
 
-def cell_with_block(tmp_path: Path, cell: str, block: str, x: float) -> Path:
-    """A copy of a shipped cell with one block's start moved along x (the rest as shipped)."""
+def cell_with_block(tmp_path: Path, cell: str, block: str, x: float, y: float = -0.25) -> Path:
+    """A copy of a shipped cell with one block's start moved to ``x, y`` (the rest as shipped); the
+    old layout had block_1 at 0.40, -0.25."""
     text = (MODELS / "cells" / cell).read_text()
     line = next(row for row in text.splitlines() if f"id: {block}," in row)
-    old_x = line.split("start: {position: [", 1)[1].split(",", 1)[0]
-    moved = line.replace(f"start: {{position: [{old_x},", f"start: {{position: [{x:.2f},")
+    moved = re.sub(r"start: \{position: \[[^\]]*\]", f"start: {{position: [{x:.2f}, {y:.2f}, 0.015]", line)
+    assert moved != line
     path = tmp_path / f"{block}_{x:.2f}_{cell}"
     path.write_text(text.replace(line, moved))
     return path

@@ -9,6 +9,8 @@ import sys
 import pytest
 from sim_helpers import CELL, MODELS, ROOT
 
+from actgen.cell import load_cell
+
 pytestmark = pytest.mark.sim
 RECIPE = MODELS / "recipes" / "assembly.json"
 
@@ -46,7 +48,9 @@ def test_demo_places_every_block_within_tolerance_without_touching_the_table(dem
     assert report["table_contacts"] == 0
     assert report["sim_seconds"] > 20.0 and report["wall_seconds"] > 0.0
     starts = report["start_part_poses"]
-    assert starts["block_1"]["position"][:2] != pytest.approx([0.52, -0.25], abs=1e-4)  # randomised start
+    nominal = load_cell(CELL).part("block_1").start.position
+    assert starts["block_1"]["position"][:2] != pytest.approx(nominal[:2], abs=1e-4)  # randomised start
+    assert starts["block_1"]["position"][:2] == pytest.approx(nominal[:2], abs=0.021)  # within the jitter
     written = sorted(p.name for p in folder.iterdir())
     for name in (
         "gantt.svg",

@@ -114,7 +114,8 @@ class _Placed:
 
 class _WristCheck:
     def __init__(self, configurator: Configurator, cell: Cell):
-        assert configurator.arm is not None
+        if configurator.arm is None:
+            raise GeometryError("the wrist check needs a 6-axis arm")
         self.configurator, self.arm = configurator, configurator.arm
         tcp = cell.tool.tcp
         self.flange_of_tcp = np.linalg.inv(pose_matrix(tcp.position, tcp.quaternion))
@@ -232,8 +233,9 @@ def _report(
         f"comes within {sweep.low:.1f} deg of the wrist singularity of the arm of cell {cell.cell!r} (A5, the "
         f"angle between axes 4 and 6, from {sweep.low:.1f} to {sweep.high:.1f} deg along the line"
     )
-    jitter = f", the part at its nominal start and its start jitter extremes +-{cell.sim.start_jitter_m * 1000:g} mm"
-    where += (jitter + f" +-{cell.sim.start_jitter_deg:g} deg)") if frame is not None else ")"
+    jitter = cell.sim.start_jitter_m * 1000, cell.sim.start_jitter_deg
+    placed = f", the part at its start in the cell and its start jitter extremes +-{jitter[0]:g} mm +-{jitter[1]:g} deg"
+    where += f"{placed})" if frame is not None else ")"
     if sweep.low < SINGULAR_DEG:
         findings.error(path, "wrist-singularity", f"{where}: the controller stops there or the wrist whips; {HINT}")
     else:
