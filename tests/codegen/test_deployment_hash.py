@@ -33,7 +33,10 @@ def _hash(shipped, tmp_path, edit: str = "", old: str = "") -> int:
         ("outputs: {vacuum: 1}", "outputs: {vacuum: 2}"),  # another I/O map
         ("tcp_speed: 0.5 ", "tcp_speed: 0.4 "),  # other limits
         ("urdf: kuka_iiwa/model.urdf", "urdf: kuka_iiwa/model_free_base.urdf"),  # another robot
-        ("mass: 0.2, start: {position: [0.40", "mass: 0.9, start: {position: [0.40"),  # a heavier part: another payload
+        (
+            "mass: 0.2, start: {position: [0.62, -0.03",
+            "mass: 0.9, start: {position: [0.62, -0.03",
+        ),  # a heavier part: another payload
     ],
 )
 def test_every_cell_fact_in_the_program_changes_the_hash(shipped, tmp_path, old, new):

@@ -20,13 +20,13 @@ BAD_CELLS = {
     "nan home joint": ("home_joints: [1.0,", "home_joints: [.nan,", "robot.home_joints.0"),
     "inf home joint": ("home_joints: [1.0,", "home_joints: [.inf,", "robot.home_joints.0"),
     "huge part size": (
-        "size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.40",
-        "size: [1e300, 0.04, 0.03], mass: 0.2, start: {position: [0.40",
+        "size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.03",
+        "size: [1e300, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.03",
         "parts.0.size",
     ),
     "nan part size": (
-        "size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.40",
-        "size: [.nan, 0.04, 0.03], mass: 0.2, start: {position: [0.40",
+        "size: [0.06, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.03",
+        "size: [.nan, 0.04, 0.03], mass: 0.2, start: {position: [0.62, -0.03",
         "parts.0.size.0",
     ),
     "nan table size": ("size: [0.8, 1.2, 0.05]", "size: [0.8, .nan, 0.05]", "table.size.1"),

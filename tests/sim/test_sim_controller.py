@@ -150,10 +150,10 @@ def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
 def test_pick_case_reports_the_vacuum_switch_as_its_ok_output(robot):
     pc, service = robot
     pc.receive()
-    empty = {"position": [0.6, -0.05, 0.0], "quaternion": DOWN}  # bare table: nothing to grip
-    above = {"position": [0.6, -0.05, 0.1], "quaternion": DOWN}
+    empty = {"position": [0.45, -0.15, 0.0], "quaternion": DOWN}  # bare table, clear of the blocks: nothing to grip
+    above = {"position": [0.45, -0.15, 0.1], "quaternion": DOWN}
     reply = pc.send(
-        1, "pick", {"approach": above, "grip": {"position": [0.6, -0.05, 0.002], "quaternion": DOWN}, "depart": above}
+        1, "pick", {"approach": above, "grip": {"position": [0.45, -0.15, 0.002], "quaternion": DOWN}, "depart": above}
     )
     assert reply.code == p.Status.OK and reply.values == (0.0,)  # ok = false: the switch tells the truth
     assert [o["op"] for o in service.report()["operations"]][-2:] == ["wait_input", "vacuum_off"]
