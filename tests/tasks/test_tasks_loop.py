@@ -65,7 +65,7 @@ class Attempts(DeviceHandler):
 
 def attempts_of(run) -> list[tuple[int, bool]]:
     return [
-        (int(e.node.removeprefix("s")), next(iter(e.outputs.values())))
+        (int(e.node.removeprefix("s").split("_")[0]), next(iter(e.outputs.values())))  # s4, s1_each2
         for e in run.events
         if e.kind.value == "call" and e.depth == 0 and e.op.startswith("stand_in_")
     ]
@@ -82,32 +82,33 @@ def stand_ins(library: Library, task: Activity) -> Library:
     for node in task.nodes:
         callee = library.activities.get(node.behavior or "")
         if node.kind is NodeKind.CALL and callee is not None and callee.layer is Layer.SKILL:
-            order = int(node.id.removeprefix("s"))
+            order = int(node.id.removeprefix("s").split("_")[0])  # s4, or s1_each2 in a for_each
             flag = "found" if "found" in callee.output_map else "ok"
-            stand._add(
-                Activity(
-                    name=f"stand_in_{order}",
-                    layer=Layer.SKILL,
-                    outputs=(Parameter(name=flag, type="bool"),),
-                    lanes=(Lane(name=f"lane_{order}"),),
-                    nodes=(
-                        Node(id="start", kind=NodeKind.INITIAL),
-                        Node(
-                            id="act",
-                            kind=NodeKind.ACTION,
-                            lane=f"lane_{order}",
-                            op=f"attempt_{order}",
-                            outputs=(Pin(name=flag, type="bool"),),
+            if f"stand_in_{order}" not in stand.activities:
+                stand._add(
+                    Activity(
+                        name=f"stand_in_{order}",
+                        layer=Layer.SKILL,
+                        outputs=(Parameter(name=flag, type="bool"),),
+                        lanes=(Lane(name=f"lane_{order}"),),
+                        nodes=(
+                            Node(id="start", kind=NodeKind.INITIAL),
+                            Node(
+                                id="act",
+                                kind=NodeKind.ACTION,
+                                lane=f"lane_{order}",
+                                op=f"attempt_{order}",
+                                outputs=(Pin(name=flag, type="bool"),),
+                            ),
+                            Node(id="end", kind=NodeKind.FINAL),
                         ),
-                        Node(id="end", kind=NodeKind.FINAL),
-                    ),
-                    edges=(
-                        Edge(source="start", target="act"),
-                        Edge(source="act", target="end"),
-                        Edge(source="act", source_pin=flag, target=f"${flag}", kind="object"),
-                    ),
+                        edges=(
+                            Edge(source="start", target="act"),
+                            Edge(source="act", target="end"),
+                            Edge(source="act", source_pin=flag, target=f"${flag}", kind="object"),
+                        ),
+                    )
                 )
-            )
             node = node.model_copy(update={"behavior": f"stand_in_{order}", "args": {}})
         nodes.append(node)
     stand._add(task.model_copy(update={"nodes": tuple(nodes)}))
@@ -157,3 +158,22 @@ def test_the_gantt_of_the_compiled_task_shows_each_attempt(library, tasks):
     (calls,) = [events for name, events, *_ in gantt_rows(run) if name == "calls"]
     picks = [e for e in calls if e.label == "4:pick"]
     assert len(picks) == 2 and picks[0].end <= picks[1].start  # two bars, one after the other
+
+
+def test_an_if_inside_for_each_reads_the_output_of_this_iterations_skill(library, tasks):
+    # part 1: skill 1 succeeds, so the if runs skill 2; part 2: skill 1 fails, the fallback runs
+    # skill 3 and the if (reading this iteration's skill 1, not the first one's) skips skill 2
+    body = {
+        "sequence": [
+            {"fallback": [{"skill": 1}, {"skill": 3}]},
+            {"if": {"condition": {"output": {"order": 1, "output": "ok"}}, "then": {"skill": 2}}},
+        ]
+    }
+    tree = {"for_each": {"parts": ["block/block_1|assembly", "block/block_2|assembly"], "do": body}}
+    activity = compile_tree(parse_tree(tree, Findings("x"), {1, 2, 3}), tasks["skills"], library, "tree")
+    guards = {e.guard for e in activity.edges if e.guard and e.guard.startswith("s1")}
+    assert guards == {"s1_each1.ok == true", "s1_each2.ok == true"}
+    run = execute(stand_ins(library, activity), "tree", devices=Attempts({1: [True, False]}))
+    assert run.status.value == "completed", run.message
+    assert [(order, ok) for order, ok in attempts_of(run)] == [(1, True), (2, True), (1, False), (3, True)]
+    assert run.outputs["ok"] is True

@@ -73,6 +73,7 @@ class _Builder:
         self.count = 0
         self.mapping: dict[str, str] = {}
         self.suffix = ""
+        self.latest: dict[int, str] = {}  # skill order -> its call compiled last (for_each copies it)
 
     def fresh(self, stem: str) -> str:
         self.count += 1
@@ -118,7 +119,7 @@ class _Builder:
         raw = substitute(self.skills[node.order], self.mapping)
         # the values are shared with the skills (read-only: an activity never changes its args)
         args = {name: _literal(value) for name, value in (raw.get("parameters") or {}).items()}
-        call = self.node(
+        call = self.latest[node.order] = self.node(
             self.fresh(f"s{node.order}"),
             NodeKind.CALL,
             behavior=raw["type"],
@@ -236,8 +237,9 @@ class _Builder:
     def _if(self, node: IfNode) -> tuple[str, Ports, Ports]:
         decision = self.node(self.fresh("if"), NodeKind.DECISION)
         condition = node.condition
-        if condition.kind == "output":
-            guard = f"s{condition.arg['order']}.{condition.arg['output']} == {_guard_literal(condition.equals)}"
+        if condition.kind == "output":  # the skill's copy compiled last: in a for_each, this part's
+            call = self.latest.get(condition.arg["order"], f"s{condition.arg['order']}")
+            guard = f"{call}.{condition.arg['output']} == {_guard_literal(condition.equals)}"
         else:
             name = f"if_{len(self.parameters) + 1}"
             static = evaluate(condition, State())
