@@ -59,6 +59,8 @@ def test_the_two_robot_assembly_places_every_part_with_both_programs_interpreted
     assert code == 0 and two["status"] == "completed" and two["failure"] is None
     assert {(r["robot"], r["language"]) for r in two["robots"]} == {("ur5e", "urscript"), ("kr6", "krl")}
     assert all(r["motions"] > 5 and r["fault"] is None for r in two["robots"])
+    # the KR 6's controller is as strict as in its one-robot cell: every Cartesian PTP's Status checked
+    assert next(r for r in two["robots"] if r["robot"] == "kr6")["configurations_checked"] > 0
     assert len(two["parts"]) == 6 and all(p["within_tolerance"] and p["position_error_mm"] < 2.0 for p in two["parts"])
     assert two["robot_contacts"] == {}
     both = {row["lane"] for row in two["steps"]}

@@ -26,6 +26,7 @@ from actgen.codegen.generator import config_from_cell
 from actgen.errors import ActgenError, InputError, RunError
 from actgen.geometry import Pose
 from actgen.languages import generate, load_program
+from actgen.languages.controller import controller_options
 from actgen.library import Library
 from actgen.model.elements import Layer
 from actgen.multicell import MultiCell, RobotEntry
@@ -82,9 +83,8 @@ class _Shared:
         self.lockstep.abort(why)
 
 
-def _program(library: Library, cell: MultiCell, entry: RobotEntry, port: int, folder: Path) -> tuple[Path, dict]:
+def _program(library: Library, config: Any, entry: RobotEntry, port: int, folder: Path) -> tuple[Path, dict]:
     """Generate ``entry``'s skill selector for a link to 127.0.0.1:``port``: main file, skill table."""
-    config = config_from_cell(cell.robot_cell(entry.name))
     config.robot_language, config.host, config.port = entry.controller.value, "127.0.0.1", port
     files = generate(library, [entry.controller.value], config).files
     for name, text in files.items():
@@ -105,13 +105,16 @@ def _start_robot(
     view = cell.robot_cell(entry.name)
     token = view.lane("robot").token
     # the table and hash come from the program's own generation; the port is chosen first
+    config = config_from_cell(view)  # the robot's arm: the configuration sent with each RAPID pose
     probe = support.RobotLink(support.RobotConfig("127.0.0.1", 0, language, token), {}, 0).listen()
     port = probe.port
     probe.close()
-    program, table = _program(library, cell, entry, port, folder / entry.name)
+    program, table = _program(library, config, entry, port, folder / entry.name)
     signatures = load_table(table)
     link = support.RobotLink(
-        support.RobotConfig("127.0.0.1", port, language, token), {s.id: s for s in signatures}, table_hash(table)
+        support.RobotConfig("127.0.0.1", port, language, token, arm=config.arm),
+        {s.id: s for s in signatures},
+        table_hash(table),
     ).listen()
     parsed, lang = load_program(program, language)  # a program the interpreter refuses never meets the cell
     devices = RobotDevices(entry.name, world.scenes[entry.name], lockstep)
@@ -119,7 +122,7 @@ def _start_robot(
     bridge = RobotBridge(
         devices, entry.io, nominal=nominal_durations(library), tcp=tcp, max_joint_speed=entry.robot.max_joint_speed
     )
-    run = ProgramRun(parsed, lang, bridge).start()
+    run = ProgramRun(parsed, lang, bridge, **controller_options(view, language)).start()
     return _Robot(
         entry,
         language,
@@ -299,6 +302,8 @@ def _report(
                 "language": r.language,
                 "program": r.program.name,
                 "motions": len(r.bridge.motions),
+                # PTP targets the controller checked against their configuration (KRL Status, RAPID ConfJ \On)
+                "configurations_checked": len(getattr(r.run.runtime, "solutions", [])),
                 "fault": ended[lane],
             }
             for lane, r in sorted(robots.items())

@@ -17,11 +17,9 @@ import threading
 from collections.abc import Sequence
 from pathlib import Path
 
-from actgen.errors import InputError
 from actgen.geometry import Pose
-from actgen.geometry.kinematics import arm_of
 from actgen.languages import load_program
-from actgen.languages.krl.runtime import taught_frames
+from actgen.languages.controller import controller_options
 from actgen.robotcode.device import RobotBridge, nominal_durations
 from actgen.robotcode.program import ProgramRun
 from actgen.runtime.processes.virtual import cell_process_main, load_cell_library, start_service
@@ -69,16 +67,7 @@ def _serve(args: argparse.Namespace) -> int:
         tcp=tcp,
         max_joint_speed=cell.robot.max_joint_speed,
     )
-    lane = next((d for d in cell.deployment.values() if d.controller.value == "krl"), None)
-    options: dict = {}
-    if args.language in ("krl", "rapid"):  # the controller as the cell file says it is set up, with its arm
-        try:
-            options["arm"] = arm_of(cell.robot.urdf, cell.robot.flange_link, cell.robot.home_joints)
-        except InputError:  # a URDF this reader cannot take: the program runs without configuration checks
-            options["arm"] = None
-    if args.language == "krl":
-        options.update(taught_frames(lane, tcp))
-    run = ProgramRun(program, lang, bridge, **options)  # the controller as the cell file says it is set up
+    run = ProgramRun(program, lang, bridge, **controller_options(cell, args.language))  # as the cell sets it up
     print(json.dumps({"ready": True, "service_port": server.getsockname()[1]}), flush=True)
     run.start()
     service.stopped.wait()
