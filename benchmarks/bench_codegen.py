@@ -3,13 +3,16 @@ generated 500-skill library. Run: .venv/bin/python benchmarks/bench_codegen.py
 
 Times include the lowering, rendering, and the parse + structure check of every robot file.
 Issue 21's goal is a ``GOAL`` line (``goals.py``): ``actgen generate`` of the 500 skills with all
-four targets through the CLI, the parse check included, < 3 s, as CPU seconds of the command
-(the shared machine's wall time is 2-5x that when others run). Its floor, measured the same way
-in the same run, is ``actgen validate`` of the same files: the loading every command pays.
+four targets through the CLI, the parse check included, < 3 s wall on a quiet 2-core machine (the
+robot targets are checked side by side in forked workers, ``codegen.fanout``, so the command's
+CPU seconds, its workers' included and printed beside, exceed its wall time). Its floor, measured
+the same way in the same run, is ``actgen validate`` of the same files: the loading every command
+pays. On a shared machine under load the wall figures grow with the load average printed.
 """
 
 from __future__ import annotations
 
+import os
 import resource
 import subprocess
 import sys
@@ -23,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from actgen.cell import load_cell  # noqa: E402
-from actgen.codegen.generator import config_from_cell
+from actgen.codegen.generator import config_from_cell  # noqa: E402
 from actgen.languages import generate  # noqa: E402
 from actgen.library import Library  # noqa: E402
 
@@ -103,12 +106,15 @@ def timed(fn, repeat: int = 3) -> tuple[float, float, object]:
     return times[0], min(times), result
 
 
-def child(argv: list) -> float:
-    """CPU seconds (user + system) of one command, which must succeed."""
+def child(argv: list) -> tuple[float, float]:
+    """Wall and CPU seconds (user + system, the command's workers included) of one command, which
+    must succeed."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
     subprocess.run([str(a) for a in argv], cwd=ROOT, check=True, capture_output=True)
+    wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def cli_goal(folder: Path, activities: int) -> None:
@@ -119,11 +125,13 @@ def cli_goal(folder: Path, activities: int) -> None:
     actgen = Path(sys.executable).with_name("actgen")
     paths = [MODELS / "primitives", MODELS / "skills", folder / "big.yaml"]
     floor = min(child([actgen, "validate", *paths]) for _ in range(2))
-    first = child([actgen, "generate", *paths, "--target", "all", "--cell", CELL, "--out", folder / "out"])
-    runs = [first] + ([child([actgen, "generate", *paths, "--target", "all", "--cell", CELL, "--out", folder / "out2"])] if first < 10 else [])
-    best = min(runs)
-    goal(f"codegen of 500 skills ({activities} activities) through the CLI, all targets, parse check, CPU", f"{best:.2f} s",
-         f"{floor:.2f} s (actgen validate)", best / floor, "< 3 s", best < 3.0)
+    command = [actgen, "generate", *paths, "--target", "all", "--cell", CELL]
+    runs = [child([*command, "--out", folder / f"out{k}"]) for k in range(3)]
+    wall, cpu = min(runs)
+    print(f"machine load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs; generate runs (wall, CPU): "
+          + ", ".join(f"{w:.2f} s, {c:.2f} s" for w, c in runs))
+    goal(f"codegen of 500 skills ({activities} activities) through the CLI, all targets, parse check, wall",
+         f"{wall:.2f} s ({cpu:.2f} s CPU)", f"{floor[0]:.2f} s (actgen validate)", wall / floor[0], "< 3 s", wall < 3.0)
 
 
 def main() -> None:

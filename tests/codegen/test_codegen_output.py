@@ -98,6 +98,14 @@ def test_the_wheel_ships_templates_and_grammars(tmp_path):
         (lambda t: t.replace("  LOOP\n", "  LIN tgt\n  LOOP\n", 1), "outside a case"),
         (lambda t: t.replace("    CASE 5\n", "    CASE 55\n", 1), "no case for skill id(s) 5"),
         (lambda t: t.replace("PTP tgt", "PTPP tgt", 1), "does not parse"),
+        (  # a case nested in another case's body is not the selector's case
+            lambda t: t.replace("    CASE 5\n", "    CASE 55\n", 1).replace(
+                "    CASE 6\n",
+                "    CASE 6\n      SWITCH rx_cmd\n      CASE 5\n        SendReply(rx_seq, 0, 0)\n      ENDSWITCH\n",
+                1,
+            ),
+            "no case for skill id(s) 5",
+        ),
     ],
 )
 def test_hand_broken_krl_is_refused(shipped_files, breakage, message):

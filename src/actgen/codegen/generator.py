@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 from actgen.catalogue.constraints import ROBOT_LANGUAGES, Deployment, runs_on_robot, wire_problem
 from actgen.catalogue.constraints import check as check_constraints
 from actgen.codegen.backends.base import GenerateConfig, codegen_error
+from actgen.codegen.fanout import render_targets
 from actgen.codegen.lowering import lower
 from actgen.errors import Diagnostic, InputError, ModelError, has_errors
 from actgen.gcpause import paused_gc
@@ -167,8 +168,7 @@ def generate(
         TABLE_FILE: json.dumps(table_json(program.signatures, program.retired, facts), indent=2) + "\n"
     }
     with paused_gc():  # the parse check builds a syntax tree per robot file and frees no cycles
-        for target in targets:
-            backend = backends[target](program, config)
-            for name, text in backend.render(check).items():
-                files[f"{target}/{name}"] = text
+        rendered = render_targets(targets, lambda t: backends[t](program, config), config, check, len(program.cases))
+    for target, texts in rendered.items():
+        files.update({f"{target}/{name}": text for name, text in texts.items()})
     return Generated(files, list(config.warnings))

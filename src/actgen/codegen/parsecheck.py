@@ -41,28 +41,33 @@ def cases(language: LanguageDescription, units: list) -> dict[int, tuple[A.Stmt,
 
 
 def _switch_cases(units: list) -> dict[int, tuple[A.Stmt, ...]]:
+    """The walk does not enter a case body (``inside``): a case is a selector's, not a statement's
+    nested in another case, and the bodies, most of the program, are not read twice."""
     found: dict[int, tuple[A.Stmt, ...]] = {}
-    for node in walk(units):
+    inside: set[int] = set()
+    for node in walk(units, inside):
         if isinstance(node, A.Switch):
             for values, body in node.cases:
-                for value in values:
-                    number = _integer(value)
-                    if number is not None:
-                        found[number] = body
+                numbers = [n for n in map(_integer, values) if n is not None]
+                found.update(dict.fromkeys(numbers, body))
+                if numbers:
+                    inside.add(id(body))
     return found
 
 
 def _chain_cases(units: list, shape: CaseShape, fold: Any) -> dict[int, tuple[A.Stmt, ...]]:
     found: dict[int, tuple[A.Stmt, ...]] = {}
+    inside: set[int] = set()  # as in _switch_cases: case bodies are not entered
     for routine in walk(units):
         if not isinstance(routine, A.Routine) or fold(routine.name) != fold(shape.routine or ""):
             continue
-        for node in walk(routine.body):
+        for node in walk(routine.body, inside):
             if isinstance(node, A.If):
                 for cond, body in node.branches:
                     number = _case_number(cond, shape.subject)
                     if number is not None:
                         found[number] = body
+                        inside.add(id(body))
     return found
 
 

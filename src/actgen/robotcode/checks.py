@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Iterator
+from collections.abc import Set as AbstractSet
 from typing import Any
 
 from actgen.robotcode import ast as A
@@ -17,9 +18,10 @@ from actgen.robotcode.core import Semantics
 from actgen.robotcode.errors import ProgramError, ProgramRefused
 
 
-def walk(node: Any, skip: frozenset[int] = frozenset()) -> Iterator[Any]:
+def walk(node: Any, skip: AbstractSet[int] = frozenset()) -> Iterator[Any]:
     """Every syntax node inside ``node`` (itself included), depth first, in program order; not
-    into the nodes or statement tuples whose ``id`` is in ``skip``."""
+    into the nodes or statement tuples whose ``id`` is in ``skip``. A node's parts are visited
+    after it is yielded, so a caller may add them to ``skip`` (a set) to pass them by."""
     stack = [node]
     while stack:
         item = stack.pop()
