@@ -12,7 +12,7 @@ trusted as the rest of the user's home: an entry can at worst describe another g
 whoever can write there could also do by editing the installed grammar files.
 
 A miss builds the tables, stores them and then loads them exactly as a hit does, so both paths
-give the same parser. Off with ``ACTGEN_CACHE=off`` (the tables are then built in every process).
+give the same parser. Off with ``ACTGEN_CACHE=off`` or ``--no-cache``: built in every process.
 """
 
 from __future__ import annotations
