@@ -266,7 +266,8 @@ def check_calls(library: Library, activity: Activity) -> Iterator[Diagnostic]:
     for edge in activity.edges:
         if edge.kind is EdgeKind.OBJECT and edge.target_pin and not is_boundary_ref(edge.target):
             fed_by_flow.setdefault(edge.target, set()).add(edge.target_pin)
-    for node in activity.nodes:
+    # in a primitive only call nodes can be wrong here: walk those alone (same findings, same order)
+    for node in activity.nodes if activity.layer is not Layer.PRIMITIVE else activity.calls():
         if (
             node.kind is NodeKind.ACTION
             and node.op

@@ -49,3 +49,16 @@ def test_build_refuses_what_the_constructor_refuses():
     with pytest.raises(ValueError):
         Node.build("a", "no-such-kind")
     assert Edge.build("a", "b", kind="object").kind is EdgeKind.OBJECT
+
+
+def test_a_builder_without_post_init_makes_the_same_record_from_finished_values():
+    """The loader's fast path passes a NodeKind, a tuple of pins, an EdgeKind: skipping
+    ``__post_init__`` then gives the very record the constructor gives."""
+    node = fast_builder(Node, post_init=False)(
+        "a", NodeKind.ACTION, "", "l", None, "w", {}, 0.5, None, (), None, "", HERE
+    )
+    edge = fast_builder(Edge, post_init=False)("a", "b", None, None, None, 1, EdgeKind.CONTROL, "", HERE)
+    assert type(node) is Node and node == Node("a", NodeKind.ACTION, lane="l", op="w", duration=0.5, loc=HERE)
+    assert type(edge) is Edge and edge == Edge("a", "b", loc=HERE) and hash(edge) == hash(Edge("a", "b", loc=HERE))
+    # and it is what skips the conversion: text stays text (the loader never passes any)
+    assert fast_builder(Edge, post_init=False)("a", "b", kind="object").kind == "object"

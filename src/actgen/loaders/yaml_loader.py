@@ -40,13 +40,17 @@ PIN_KEYS = ("name", "type", "range")
 LANE_KEYS = ("name", "concurrent", "doc")
 
 _NODE_KEY_SET = frozenset(NODE_KEYS)
+_PLAIN_NODE_KEYS = _NODE_KEY_SET - {"args", "outputs"}  # a node of text values only: the fast path
 _EDGE_KEY_SET = frozenset(EDGE_KEYS)
 _KINDS = {kind.value: kind for kind in NodeKind}  # Enum(value) costs a microsecond a node
 _TEXT_KEYS = ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
 _TEXT_TYPES = frozenset({str, type(None)})
-_PLAIN_ID = re.compile(r"[^$.]+\Z")  # an endpoint with no pin and no $parameter
-_NEW_NODE, _NEW_EDGE, _NEW_LOCATION = Node.build, Edge.build, fast_builder(SourceLocation)
+_NEW_NODE, _NEW_LOCATION = Node.build, fast_builder(SourceLocation)
+# the fast paths pass a NodeKind, a tuple of pins, an EdgeKind: what __post_init__ would make
+_PLAIN_NODE, _PLAIN_EDGE = fast_builder(Node, post_init=False), fast_builder(Edge, post_init=False)
+_CONTROL = EdgeKind.CONTROL
 ID_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*$")
+_ID_MATCH = ID_PATTERN.match
 NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
@@ -231,24 +235,24 @@ class _Shape:
                     yield node
 
     def node(self, entry: YMap) -> Node | None:
-        texts = tuple(map(entry.get, _TEXT_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
-        kind_text, node_id, duration = entry.get("kind"), entry.get("id"), entry.get("duration")
+        get = entry.get
+        kind_text, node_id, duration = get("kind"), get("id"), get("duration")
+        texts = tuple(map(get, _TEXT_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
         kind = _KINDS.get(kind_text) if kind_text.__class__ is str else None
         if (
             kind is None
             or node_id.__class__ is not str
-            or not _NODE_KEY_SET.issuperset(entry)
+            or not _PLAIN_NODE_KEYS.issuperset(entry)
             or not _TEXT_TYPES.issuperset(map(type, texts))
-            or not ID_PATTERN.match(node_id)
+            or not _ID_MATCH(node_id)
             or (duration is not None and duration.__class__ is not float)
-            or "args" in entry
-            or "outputs" in entry
         ):
             return self.checked_node(entry)  # anything but plain text: every check, with its message
         name, lane, behavior, op, signal, decision_input, doc = texts
-        return _NEW_NODE(
-            node_id, kind, name or "", lane, behavior, op, {}, duration, signal, (), decision_input, doc or "",
-            self.loc(entry.line),
+        line = entry.line
+        loc = self.locations.get(line) or self.loc(line)
+        return _PLAIN_NODE(
+            node_id, kind, name or "", lane, behavior, op, {}, duration, signal, (), decision_input, doc or "", loc
         )  # fmt: skip
 
     def checked_node(self, entry: YMap) -> Node | None:
@@ -342,6 +346,7 @@ class _Shape:
     def flow(self, data: YMap, element: str | None) -> Iterable[Edge]:
         items = self.sequence(data.get("flow"), "flow", data.line_of("flow"), element)
         chains = [items] if not any(isinstance(i, YList) for i in items) else items
+        locations, loc = self.locations, self.loc
         for chain_index, chain in enumerate(chains):
             chain_line = items.line_of(chain_index) if chains is items else items.line
             if not isinstance(chain, YList):
@@ -355,10 +360,11 @@ class _Shape:
                 if not isinstance(source, str) or not isinstance(target, str):
                     self.error("bad-value", "'flow' entries must be node ids", line, element)
                     continue
-                yield _NEW_EDGE(source, target, loc=self.loc(line))
+                yield _PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", locations.get(line) or loc(line))
 
     def edges(self, data: YMap, element: str | None) -> Iterable[Edge]:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
+        locations, loc = self.locations, self.loc
         for index, item in enumerate(items):
             items[index] = None  # freed as its edge is built
             entry = item if item.__class__ is YMap else self.mapping(item, "an edge", items.line_of(index), element)
@@ -369,10 +375,15 @@ class _Shape:
                 len(entry) == 2
                 and source.__class__ is str
                 and target.__class__ is str
-                and _PLAIN_ID.match(source)
-                and _PLAIN_ID.match(target)
+                and source
+                and target
+                and "." not in source
+                and "$" not in source
+                and "." not in target
+                and "$" not in target
             ):  # the common edge, node to node: what the checks below would find
-                yield _NEW_EDGE(source, target, loc=self.loc(entry.line))
+                line = entry.line
+                yield _PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", locations.get(line) or loc(line))
                 continue
             if not _EDGE_KEY_SET.issuperset(entry):
                 self.keys(entry, EDGE_KEYS, "edge", element)

@@ -228,6 +228,12 @@ class Activity(_Frozen):
         return {n.id: n for n in self.nodes}
 
     @cached_property
+    def index_of(self) -> dict[str, int]:
+        """Each node id's position in ``nodes`` (of the last node with that id, as ``node_map``):
+        the integer graphs of the reachability checks and of the executor's compiled form."""
+        return {n.id: number for number, n in enumerate(self.nodes)}
+
+    @cached_property
     def lane_map(self) -> dict[str, Lane]:
         return {lane.name: lane for lane in self.lanes}
 

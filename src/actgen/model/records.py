@@ -13,8 +13,10 @@ import dataclasses
 from typing import Any
 
 
-def fast_builder(cls: type) -> type:
-    """A callable that makes ``cls`` records (``cls`` a frozen dataclass with ``slots=True``)."""
+def fast_builder(cls: type, post_init: bool = True) -> type:
+    """A callable that makes ``cls`` records (``cls`` a frozen dataclass with ``slots=True``).
+    ``post_init`` False skips ``__post_init__``: for a caller that passes every value already in
+    the form it would make (a loader's checked fast path), where it would only cost time."""
     fields = dataclasses.fields(cls)
     scope: dict[str, Any] = {"_cls": cls, "_MISSING": dataclasses.MISSING}
     params, body = [], []
@@ -31,7 +33,7 @@ def fast_builder(cls: type) -> type:
             params.append(f.name)
             body.append(f"    self.{f.name} = {f.name}")
     body.append("    self.__class__ = _cls")
-    if hasattr(cls, "__post_init__"):
+    if post_init and hasattr(cls, "__post_init__"):
         body.append("    _cls.__post_init__(self)")
     # the source is made of the dataclass's own field names, as dataclasses itself does
     exec(f"def __init__(self, {', '.join(params)}):\n" + "\n".join(body), scope)  # noqa: S102

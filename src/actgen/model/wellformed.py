@@ -7,7 +7,7 @@ library run the same list. Cross-activity checks (calls, arguments, layers) live
 
 from __future__ import annotations
 
-from collections import Counter, defaultdict
+from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from operator import attrgetter
 
@@ -178,82 +178,93 @@ def _roots(activity: Activity) -> list[str]:
     return [n.id for n in activity.nodes if n.kind is initial or (n.kind is accept and not activity.incoming(n.id))]
 
 
-def _signal_links(activity: Activity) -> tuple[dict[str, list[str]], dict[str, list[str]]]:
-    """A send enables the accepts of its signal in other lanes: send -> accepts, accept -> sends."""
-    accepts: dict[str, list[str]] = {}
-    sends: dict[str, list[str]] = {}
+def _signal_links(activity: Activity, index_of: dict[str, int]) -> tuple[dict[int, list[int]], dict[int, list[int]]]:
+    """A send enables the accepts of its signal in other lanes: send -> accepts, accept -> sends
+    (by node index, ``index_of``: the last node of an id, as ``node_map``)."""
+    accepts: dict[str, list[int]] = {}
+    sends: dict[str, list[int]] = {}
     accept, send = NodeKind.ACCEPT, NodeKind.SEND
     for node in activity.nodes:
         kind = node.kind
         if kind is not accept and kind is not send:
             continue
         if kind is accept and node.signal:
-            accepts.setdefault(node.signal, []).append(node.id)
+            accepts.setdefault(node.signal, []).append(index_of[node.id])
         elif kind is send and node.signal:
-            sends.setdefault(node.signal, []).append(node.id)
+            sends.setdefault(node.signal, []).append(index_of[node.id])
     forward = {send: accepts[signal] for signal, ids in sends.items() if signal in accepts for send in ids}
     backward = {accept: sends[signal] for signal, ids in accepts.items() if signal in sends for accept in ids}
     return forward, backward
 
 
-def _reach(
-    start: Iterable[str], following: dict[str, list[str]], links: dict[str, list[str]], known: dict[str, Node]
-) -> set[str]:
-    """Nodes reached from ``start`` along ``following`` (node id -> the ids one edge away) and
-    signal links; ends that are no node of ``known`` ($parameters, unknown ids) are not followed."""
-    seen = set(start)
-    queue = list(seen)
-    push, add = queue.append, seen.add
+def _reach(start: Iterable[int], following: list[list[int]], links: dict[int, list[int]]) -> bytearray:
+    """Marks of the nodes reached from ``start`` along ``following`` (node index -> the indices
+    one edge away) and signal links."""
+    seen = bytearray(len(following))
+    queue = []
+    push = queue.append
+    for node in start:
+        if not seen[node]:
+            seen[node] = 1
+            push(node)
     for node in queue:  # the list grows as it is walked: breadth first, no deque needed
-        for nxt in following.get(node, ()):
-            if nxt not in seen and nxt in known:
-                add(nxt)
+        for nxt in following[node]:
+            if not seen[nxt]:
+                seen[nxt] = 1
                 push(nxt)
-        for nxt in links.get(node, ()):
-            if nxt not in seen:
-                add(nxt)
-                push(nxt)
+        if links:
+            for nxt in links.get(node, ()):
+                if not seen[nxt]:
+                    seen[nxt] = 1
+                    push(nxt)
     return seen
 
 
-def _neighbours(activity: Activity) -> tuple[dict[str, list[str]], dict[str, list[str]]]:
-    """Successors and predecessors by id, over every edge (``_reach`` skips ends that are no node)."""
-    successors: defaultdict[str, list[str]] = defaultdict(list)
-    predecessors: defaultdict[str, list[str]] = defaultdict(list)
+def _neighbours(activity: Activity, index_of: dict[str, int]) -> tuple[list[list[int]], list[list[int]]]:
+    """Successors and predecessors by node index, over the edges between two nodes (an edge to a
+    $parameter or an unknown id leads nowhere a walk could go on from)."""
+    successors: list[list[int]] = [[] for _ in activity.nodes]
+    predecessors: list[list[int]] = [[] for _ in activity.nodes]
+    where = index_of.get
     for edge in activity.edges:
-        successors[edge.source].append(edge.target)
-        predecessors[edge.target].append(edge.source)
+        source, target = where(edge.source), where(edge.target)
+        if source is not None and target is not None:
+            successors[source].append(target)
+            predecessors[target].append(source)
     return successors, predecessors
 
 
 def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
-    roots = _roots(activity)
+    index_of = activity.index_of
+    roots = [index_of[i] for i in _roots(activity)]
     if not roots:
         return
-    forward, backward = _signal_links(activity)
-    successors, predecessors = _neighbours(activity)
-    reached = _reach(roots, successors, forward, activity.node_map)
-    if len(reached) < len(activity.nodes):
+    forward, backward = _signal_links(activity, index_of)
+    successors, predecessors = _neighbours(activity, index_of)
+    reached = _reach(roots, successors, forward)
+    if reached.count(1) < len(activity.nodes):
         for node in activity.nodes:
-            if node.id not in reached:
+            if not reached[index_of[node.id]]:
                 yield _diag(
                     "unreachable", f"{node.kind.value} node cannot be reached from an initial node", node.loc, node.id
                 )
     final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL  # identity: an Enum hashes in Python
-    finals = [n.id for n in activity.nodes if n.kind is final or n.kind is flow_final]
+    finals = [index_of[n.id] for n in activity.nodes if n.kind is final or n.kind is flow_final]
     if not finals:
         yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
         return
-    can_finish = _reach(finals, predecessors, backward, activity.node_map)
-    if not reached <= can_finish:
-        for node in activity.nodes:
-            if node.id in reached and node.id not in can_finish:
-                yield _diag(
-                    "no-path-to-final",
-                    f"no final node can be reached from this {node.kind.value} node",
-                    node.loc,
-                    node.id,
-                )
+    can_finish = _reach(finals, predecessors, backward)
+    if can_finish.count(1) == len(index_of):  # every node can finish: the common case, no walk
+        return
+    for node in activity.nodes:
+        index = index_of[node.id]
+        if reached[index] and not can_finish[index]:
+            yield _diag(
+                "no-path-to-final",
+                f"no final node can be reached from this {node.kind.value} node",
+                node.loc,
+                node.id,
+            )
 
 
 def check_arity(activity: Activity) -> Iterator[Diagnostic]:
@@ -351,10 +362,12 @@ def check_guard_names(
 ) -> Iterator[Diagnostic]:
     """Guards that read names nothing provides fail at load time, not mid-run. ``unresolved``:
     call nodes whose callee is unknown; their pins are that error's, not a second one (no cascade)."""
-    known = guard_names(activity, call_outputs)
+    known: set[str] | None = None  # built at the first guard: most edges of big models have none
     for edge in activity.edges:
         if edge.guard is None or edge.is_else:
             continue
+        if known is None:
+            known = guard_names(activity, call_outputs)
         try:
             expr = parse(edge.guard)
         except ExpressionError:

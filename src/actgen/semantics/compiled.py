@@ -208,7 +208,7 @@ def _decision_input(activity: Activity, node: Any, incoming: list[CEdge]) -> tup
 
 def compile_activity(activity: Activity) -> CompiledActivity:
     """The indexed form of one activity (callees are compiled separately, when first called)."""
-    index_of = {node.id: number for number, node in enumerate(activity.nodes)}
+    index_of = activity.index_of  # shared with the reachability checks
     edges = _edges(activity, index_of)
     incoming: list[list[CEdge]] = [[] for _ in activity.nodes]
     outgoing: list[list[int]] = [[] for _ in activity.nodes]

@@ -27,7 +27,7 @@ from actgen.semantics.devices import DefaultDevices, DeviceError, DeviceHandler,
 from actgen.semantics.firing import FIRE, block_token, guard_holds
 from actgen.semantics.inputs import bind_inputs
 from actgen.semantics.report import build_result, leftovers
-from actgen.semantics.state import Execution, RunFailure, Token, check_duration
+from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token, check_duration
 from actgen.semantics.steps import steps_of
 from actgen.semantics.trace import Event, EventKind, ExecutionResult, Status, StuckToken
 
@@ -50,30 +50,6 @@ def _pick_random(queue: deque, rng: random.Random) -> Any:
 POLICIES: dict[str, Callable[[deque, random.Random], Any]] = {"ordered": _pick_first, "random": _pick_random}
 
 
-class _Running:
-    """An action that fired: waiting for its lane (``event`` None) or running until its end."""
-
-    __slots__ = ("execution", "node", "args", "cause", "event", "outputs", "alive")
-
-    def __init__(self, execution: Execution, node: CNode, args: dict[str, Any], cause: int | None):
-        self.execution = execution
-        self.node = node
-        self.args = args
-        self.cause = cause
-        self.event: int | None = None
-        self.outputs: Mapping[str, Any] = {}
-        self.alive = True
-
-
-class _Lane:
-    __slots__ = ("holder", "waiting", "last_event")
-
-    def __init__(self) -> None:
-        self.holder: _Running | None = None
-        self.waiting: deque[_Running] = deque()
-        self.last_event: int | None = None
-
-
 class Run:
     """The state of one run: clock, ready queue, timed completions, lanes, signals, trace."""
 
@@ -81,6 +57,8 @@ class Run:
                  console: Console | None = None):
         self.activities = activities
         self.devices = devices
+        # the plain timing model, exactly (a subclass may answer otherwise): its answer is known
+        self.timing_only = devices.__class__ is DefaultDevices
         self.console = console or Console()
         self.pick = POLICIES[policy]
         self.chaining = policy == "ordered"  # a step may run the node it alone made ready (steps.Step)
@@ -89,9 +67,9 @@ class Run:
         self.steps = 0
         self.now = 0.0
         self.ready: deque[tuple[Execution, int]] = deque()
-        self.heap: list[tuple[float, int, _Running]] = []
+        self.heap: list[tuple[float, int, Running]] = []
         self.seq = 0
-        self.lanes: dict[str, _Lane] = {}
+        self.lanes: dict[str, LaneState] = {}
         self.signals: dict[str, deque[int | None]] = {}
         self.accepts: dict[str, list[tuple[Execution, int]]] = {}
         self.events: list[Event] = []
@@ -350,21 +328,21 @@ class Run:
         self.produce(execution, node, outputs, node.pins, execution.last_cause)
 
     def start_action(self, execution: Execution, node: CNode, pins: dict[str, Any], cause: int | None) -> None:
-        running = _Running(execution, node, execution.arguments(node, pins), cause)
+        running = Running(execution, node, execution.arguments(node, pins), cause)
         execution.busy[node.index] = True
         execution.active += 1
         execution.running[node.index] = running
         if node.lane is not None and node.sequential:
             lane = self.lanes.get(node.lane)
             if lane is None:
-                lane = self.lanes[node.lane] = _Lane()
+                lane = self.lanes[node.lane] = LaneState()
             if lane.holder is not None:
                 lane.waiting.append(running)
                 return
             lane.holder = running
         self.begin(running)
 
-    def begin(self, running: _Running) -> None:
+    def begin(self, running: Running) -> None:
         """The action gets its lane now: ask the builtin or the device how long it takes."""
         execution, node = running.execution, running.node
         nominal = node.duration if node.duration.__class__ is float else execution.nominal_duration(node)
@@ -381,20 +359,17 @@ class Run:
             except BuiltinError as exc:
                 raise RunFailure(f"{path}: {node.op}: {exc}") from None
             duration = nominal
-        else:
-            model_node = execution.compiled.activity.nodes[node.index]
-            request = new_request(node.op or "", running.args, node.lane, path, model_node, nominal, self.now)
-            try:
-                result = self.devices.run(request)
-            except DeviceError as exc:
-                raise RunFailure(f"{path}: device operation {node.op!r} failed: {exc}") from None
-            duration = result.duration
-            if duration.__class__ is not float or not 0.0 <= duration < _INF:  # NaN fails the test too
+        elif self.timing_only:  # DefaultDevices answers the nominal time, no outputs: no request needed
+            duration, outputs = nominal, {}
+            if not 0.0 <= duration < _INF:  # as the device path checks what a handler returned
                 duration = check_duration(duration, path, f"the duration {type(self.devices).__name__} returned")
-            outputs = result.outputs or {}
+        else:
+            duration, outputs = self.ask_device(execution, running, nominal, path)
         after = running.cause
         if node.lane is not None and node.sequential:
-            after = self.latest((after, self.lanes[node.lane].last_event))
+            last = self.lanes[node.lane].last_event  # Run.latest of (after, last), without the call
+            if last is not None and self.events[last].end > (self.events[after].end if after is not None else -1.0):
+                after = last
         label = execution.action_label or node.label
         self.events.append(
             Event(self.now, self.now + duration, node.lane, node.id, path, execution.compiled.activity.name,
@@ -405,7 +380,21 @@ class Run:
         self.seq += 1
         heapq.heappush(self.heap, (self.now + duration, self.seq, running))
 
-    def complete_action(self, running: _Running) -> None:
+    def ask_device(self, execution: Execution, running: Running, nominal: float, path: str) -> tuple[float, Any]:
+        """One device operation: the handler's duration (checked) and output pins."""
+        node = running.node
+        model_node = execution.compiled.activity.nodes[node.index]
+        request = new_request(node.op or "", running.args, node.lane, path, model_node, nominal, self.now)
+        try:
+            result = self.devices.run(request)
+        except DeviceError as exc:
+            raise RunFailure(f"{path}: device operation {node.op!r} failed: {exc}") from None
+        duration = result.duration
+        if duration.__class__ is not float or not 0.0 <= duration < _INF:  # NaN fails the test too
+            duration = check_duration(duration, path, f"the duration {type(self.devices).__name__} returned")
+        return duration, result.outputs or {}
+
+    def complete_action(self, running: Running) -> None:
         execution, node = running.execution, running.node
         running.alive = False
         execution.busy[node.index] = False
@@ -420,7 +409,7 @@ class Run:
         if execution.active == 0:
             self.maybe_finish(execution)
 
-    def release_lane(self, running: _Running) -> None:
+    def release_lane(self, running: Running) -> None:
         node = running.node
         if node.lane is None or not node.sequential:
             return

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Mapping
 from typing import Any
 
 from actgen.errors import ActgenError
@@ -230,3 +231,29 @@ class Execution:
             if not any(self.live[e] >= group.weight for e in group.edges):
                 missing.append(" | ".join(edges[e].text for e in group.edges))
         return missing
+
+
+class Running:
+    """An action that fired: waiting for its lane (``event`` None) or running until its end."""
+
+    __slots__ = ("execution", "node", "args", "cause", "event", "outputs", "alive")
+
+    def __init__(self, execution: Execution, node: CNode, args: dict[str, Any], cause: int | None):
+        self.execution = execution
+        self.node = node
+        self.args = args
+        self.cause = cause
+        self.event: int | None = None
+        self.outputs: Mapping[str, Any] = {}
+        self.alive = True
+
+
+class LaneState:
+    """A sequential lane: the action holding it, those waiting, the event that last held it."""
+
+    __slots__ = ("holder", "waiting", "last_event")
+
+    def __init__(self) -> None:
+        self.holder: Running | None = None
+        self.waiting: deque[Running] = deque()
+        self.last_event: int | None = None
