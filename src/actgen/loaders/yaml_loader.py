@@ -7,37 +7,30 @@ line, before anything is returned.
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Iterable
 from typing import Any
 
 from actgen.errors import Diagnostic, SourceLocation
 from actgen.loaders.base import LoadResult
+from actgen.loaders.yaml_keys import (
+    ACTIVITY_KEYS,
+    EDGE_KEYS,
+    ID_PATTERN,
+    LANE_KEYS,
+    NAME_PATTERN,
+    NODE_KEYS,
+    PARAMETER_KEYS,
+    PIN_KEYS,
+    describe_kind,
+    endpoint,
+    guard_text,
+    is_number,
+)
 from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, plain, read_text
 from actgen.model.elements import Activity, Edge, EdgeKind, Lane, Layer, Node, NodeKind, Parameter, Pin
 from actgen.model.records import fast_builder
 from actgen.model.wellformed import MAX_DURATION_S
-
-ACTIVITY_KEYS = ("activity", "layer", "doc", "parameters", "outputs", "lanes", "nodes", "flow", "edges")
-NODE_KEYS = (
-    "id",
-    "kind",
-    "lane",
-    "behavior",
-    "args",
-    "op",
-    "duration",
-    "signal",
-    "name",
-    "doc",
-    "outputs",
-    "decision_input",
-)
-EDGE_KEYS = ("from", "to", "guard", "weight", "name")
-PARAMETER_KEYS = ("name", "type", "default", "unit", "range", "doc")
-PIN_KEYS = ("name", "type", "range")
-LANE_KEYS = ("name", "concurrent", "doc")
 
 _NODE_KEY_SET = frozenset(NODE_KEYS)
 _PLAIN_NODE_KEYS = _NODE_KEY_SET - {"args", "outputs"}  # a node of text values only: the fast path
@@ -49,9 +42,7 @@ _NEW_NODE, _NEW_LOCATION = Node.build, fast_builder(SourceLocation)
 # the fast paths pass a NodeKind, a tuple of pins, an EdgeKind: what __post_init__ would make
 _PLAIN_NODE, _PLAIN_EDGE = fast_builder(Node, post_init=False), fast_builder(Edge, post_init=False)
 _CONTROL = EdgeKind.CONTROL
-ID_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*$")
 _ID_MATCH = ID_PATTERN.match
-NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class _Shape:
@@ -85,7 +76,7 @@ class _Shape:
     def mapping(self, value: Any, what: str, line: int, element: str | None = None) -> YMap | None:
         if isinstance(value, YMap):
             return value
-        self.error("bad-value", f"{what} must be a mapping, got {_kind(value)}", line, element)
+        self.error("bad-value", f"{what} must be a mapping, got {describe_kind(value)}", line, element)
         return None
 
     def sequence(self, value: Any, what: str, line: int, element: str | None = None) -> YList:
@@ -93,7 +84,7 @@ class _Shape:
             return YList()
         if isinstance(value, YList):
             return value
-        self.error("bad-value", f"{what} must be a list, got {_kind(value)}", line, element)
+        self.error("bad-value", f"{what} must be a list, got {describe_kind(value)}", line, element)
         return YList()
 
     def string(
@@ -107,7 +98,7 @@ class _Shape:
                 self.error("missing-key", f"missing required key {key!r}", data.line, element)
             return None
         if isinstance(value, bool) or not isinstance(value, (str, int, float)):
-            self.error("bad-value", f"{key!r} must be a string, got {_kind(value)}", data.line_of(key), element)
+            self.error("bad-value", f"{key!r} must be a string, got {describe_kind(value)}", data.line_of(key), element)
             return None
         text = str(value)
         if pattern is not None and not pattern.match(text):
@@ -126,7 +117,7 @@ class _Shape:
         if value is None:
             return None
         bounds = list(value) if isinstance(value, YList) else None
-        if bounds is None or len(bounds) != 2 or not all(_is_number(b) for b in bounds) or bounds[0] > bounds[1]:
+        if bounds is None or len(bounds) != 2 or not all(is_number(b) for b in bounds) or bounds[0] > bounds[1]:
             self.error(
                 "bad-value",
                 f"'range' must be [low, high], two numbers with low <= high, got {value!r}",
@@ -148,7 +139,7 @@ class _Shape:
         outputs = tuple(self.parameters(data, "outputs", name, allow_default=False))
         lanes = tuple(self.lanes(data, name))
         nodes = tuple(self.nodes(data, name))
-        edges = tuple(self.flow(data, name)) + tuple(self.edges(data, name))
+        edges = tuple(self.flow(data, name) + self.edges(data, name))
         if name is None or layer is None or len(self.diagnostics) > before:
             return None  # graph checks on a half-read activity would only add noise
         return Activity(
@@ -224,36 +215,43 @@ class _Shape:
                     name=lname, concurrent=concurrent, doc=self.string(entry, "doc", lname) or "", loc=self.loc(line)
                 )
 
-    def nodes(self, data: YMap, element: str | None) -> Iterable[Node]:
+    def nodes(self, data: YMap, element: str | None) -> list[Node]:
+        """The nodes; one of text values only is built here (most of a big model), any other
+        by ``checked_node``, with every check and its message."""
         items = self.sequence(data.get("nodes"), "nodes", data.line_of("nodes"), element)
-        for index, item in enumerate(items):
+        found: list[Node] = []
+        append, locations, path = found.append, self.locations, self.path
+        for index, entry in enumerate(items):
             items[index] = None  # the tree is read once: each entry is freed as its node is built
-            entry = item if item.__class__ is YMap else self.mapping(item, "a node", items.line_of(index), element)
-            if entry is not None:
-                node = self.node(entry)
+            if entry.__class__ is not YMap:
+                entry = self.mapping(entry, "a node", items.line_of(index), element)
+                if entry is None:
+                    continue
+            get = entry.get
+            kind_text, node_id, duration = get("kind"), get("id"), get("duration")
+            texts = tuple(map(get, _TEXT_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
+            kind = _KINDS.get(kind_text) if kind_text.__class__ is str else None
+            if (
+                kind is None
+                or node_id.__class__ is not str
+                or not _PLAIN_NODE_KEYS.issuperset(entry)
+                or not _TEXT_TYPES.issuperset(map(type, texts))
+                or not _ID_MATCH(node_id)
+                or (duration is not None and duration.__class__ is not float)
+            ):
+                node = self.checked_node(entry)
                 if node is not None:
-                    yield node
-
-    def node(self, entry: YMap) -> Node | None:
-        get = entry.get
-        kind_text, node_id, duration = get("kind"), get("id"), get("duration")
-        texts = tuple(map(get, _TEXT_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
-        kind = _KINDS.get(kind_text) if kind_text.__class__ is str else None
-        if (
-            kind is None
-            or node_id.__class__ is not str
-            or not _PLAIN_NODE_KEYS.issuperset(entry)
-            or not _TEXT_TYPES.issuperset(map(type, texts))
-            or not _ID_MATCH(node_id)
-            or (duration is not None and duration.__class__ is not float)
-        ):
-            return self.checked_node(entry)  # anything but plain text: every check, with its message
-        name, lane, behavior, op, signal, decision_input, doc = texts
-        line = entry.line
-        loc = self.locations.get(line) or self.loc(line)
-        return _PLAIN_NODE(
-            node_id, kind, name or "", lane, behavior, op, {}, duration, signal, (), decision_input, doc or "", loc
-        )  # fmt: skip
+                    append(node)
+                continue
+            name, lane, behavior, op, signal, decision_input, doc = texts
+            line = entry.line
+            loc = locations.get(line)
+            if loc is None:
+                loc = locations[line] = _NEW_LOCATION(path, line)
+            append(_PLAIN_NODE(
+                node_id, kind, name or "", lane, behavior, op, {}, duration, signal, (), decision_input, doc or "", loc
+            ))  # fmt: skip
+        return found
 
     def checked_node(self, entry: YMap) -> Node | None:
         node_id = self.string(entry, "id", None, required=True, pattern=ID_PATTERN)
@@ -274,7 +272,9 @@ class _Shape:
                     )
         args = entry.get("args") or YMap()
         if not isinstance(args, dict):
-            self.error("bad-value", f"'args' must be a mapping, got {_kind(args)}", entry.line_of("args"), node_id)
+            self.error(
+                "bad-value", f"'args' must be a mapping, got {describe_kind(args)}", entry.line_of("args"), node_id
+            )
             args = {}
         duration = self.duration(entry, node_id)
         if node_id is None or kind is None:
@@ -343,10 +343,11 @@ class _Shape:
                     loc=self.loc(line),
                 )
 
-    def flow(self, data: YMap, element: str | None) -> Iterable[Edge]:
+    def flow(self, data: YMap, element: str | None) -> list[Edge]:
         items = self.sequence(data.get("flow"), "flow", data.line_of("flow"), element)
         chains = [items] if not any(isinstance(i, YList) for i in items) else items
-        locations, loc = self.locations, self.loc
+        found: list[Edge] = []
+        append, locations, path = found.append, self.locations, self.path
         for chain_index, chain in enumerate(chains):
             chain_line = items.line_of(chain_index) if chains is items else items.line
             if not isinstance(chain, YList):
@@ -354,22 +355,30 @@ class _Shape:
                     "bad-value", "'flow' must be a list of node ids, or a list of such lists", chain_line, element
                 )
                 continue
+            lines = chain.item_lines  # YList.line_of, without a call per edge
+            known = len(lines)
             for index in range(len(chain) - 1):
                 source, target = chain[index], chain[index + 1]
-                line = chain.line_of(index)
+                line = lines[index] if index < known else chain.line
                 if not isinstance(source, str) or not isinstance(target, str):
                     self.error("bad-value", "'flow' entries must be node ids", line, element)
                     continue
-                yield _PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", locations.get(line) or loc(line))
+                loc = locations.get(line)
+                if loc is None:
+                    loc = locations[line] = _NEW_LOCATION(path, line)
+                append(_PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
+        return found
 
-    def edges(self, data: YMap, element: str | None) -> Iterable[Edge]:
+    def edges(self, data: YMap, element: str | None) -> list[Edge]:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
-        locations, loc = self.locations, self.loc
-        for index, item in enumerate(items):
+        found: list[Edge] = []
+        append, locations, path = found.append, self.locations, self.path
+        for index, entry in enumerate(items):
             items[index] = None  # freed as its edge is built
-            entry = item if item.__class__ is YMap else self.mapping(item, "an edge", items.line_of(index), element)
-            if entry is None:
-                continue
+            if entry.__class__ is not YMap:
+                entry = self.mapping(entry, "an edge", items.line_of(index), element)
+                if entry is None:
+                    continue
             source, target = entry.get("from"), entry.get("to")
             if (
                 len(entry) == 2
@@ -381,56 +390,47 @@ class _Shape:
                 and "$" not in source
                 and "." not in target
                 and "$" not in target
-            ):  # the common edge, node to node: what the checks below would find
+            ):  # the common edge, node to node: what checked_edge would find
                 line = entry.line
-                yield _PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", locations.get(line) or loc(line))
+                loc = locations.get(line)
+                if loc is None:
+                    loc = locations[line] = _NEW_LOCATION(path, line)
+                append(_PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
                 continue
-            if not _EDGE_KEY_SET.issuperset(entry):
-                self.keys(entry, EDGE_KEYS, "edge", element)
-            source = self.string(entry, "from", element, required=True)
-            target = self.string(entry, "to", element, required=True)
-            guard = entry.get("guard")
-            if guard is not None and not isinstance(guard, (str, bool, int, float)):
-                self.error("bad-value", "'guard' must be an expression string", entry.line_of("guard"), element)
-                guard = None
-            weight = entry.get("weight", 1)
-            if weight.__class__ is not int or weight < 1:
-                self.error(
-                    "bad-value", "'weight' must be a whole number of at least 1", entry.line_of("weight"), element
-                )
-                weight = 1
-            if source is None or target is None:
-                continue
-            source_node, source_pin = _endpoint(source)
-            target_node, target_pin = _endpoint(target)
-            is_object = bool(source_pin or target_pin or source_node.startswith("$") or target_node.startswith("$"))
-            yield Edge(
-                source_node,
-                target_node,
-                source_pin,
-                target_pin,
-                _guard_text(guard),
-                weight,
-                EdgeKind.OBJECT if is_object else EdgeKind.CONTROL,
-                self.text(entry, "name", element) or "",
-                self.loc(entry.line),
-            )
+            edge = self.checked_edge(entry, element)
+            if edge is not None:
+                append(edge)
+        return found
 
-
-def _endpoint(text: str) -> tuple[str, str | None]:
-    """``node.pin`` splits into node and pin; ``$name`` and plain ids stay whole."""
-    if text.startswith("$") or "." not in text:
-        return text, None
-    node, pin = text.split(".", 1)
-    return node, pin
-
-
-def _guard_text(guard: Any) -> str | None:
-    if guard is None:
-        return None
-    if isinstance(guard, bool):
-        return "true" if guard else "false"
-    return str(guard)
+    def checked_edge(self, entry: YMap, element: str | None) -> Edge | None:
+        if not _EDGE_KEY_SET.issuperset(entry):
+            self.keys(entry, EDGE_KEYS, "edge", element)
+        source = self.string(entry, "from", element, required=True)
+        target = self.string(entry, "to", element, required=True)
+        guard = entry.get("guard")
+        if guard is not None and not isinstance(guard, (str, bool, int, float)):
+            self.error("bad-value", "'guard' must be an expression string", entry.line_of("guard"), element)
+            guard = None
+        weight = entry.get("weight", 1)
+        if weight.__class__ is not int or weight < 1:
+            self.error("bad-value", "'weight' must be a whole number of at least 1", entry.line_of("weight"), element)
+            weight = 1
+        if source is None or target is None:
+            return None
+        source_node, source_pin = endpoint(source)
+        target_node, target_pin = endpoint(target)
+        is_object = bool(source_pin or target_pin or source_node.startswith("$") or target_node.startswith("$"))
+        return Edge(
+            source_node,
+            target_node,
+            source_pin,
+            target_pin,
+            guard_text(guard),
+            weight,
+            EdgeKind.OBJECT if is_object else EdgeKind.CONTROL,
+            self.text(entry, "name", element) or "",
+            self.loc(entry.line),
+        )
 
 
 def _single(name: str, line: int) -> YMap:
@@ -438,16 +438,6 @@ def _single(name: str, line: int) -> YMap:
     entry.line = line
     entry.key_lines = {"name": line}
     return entry
-
-
-def _kind(value: Any) -> str:
-    if value is None:
-        return "nothing"
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    return f"{type(value).__name__} {value!r}"[:80]
 
 
 def load_yaml(path: str, data: bytes) -> LoadResult:
@@ -479,10 +469,8 @@ def load_yaml(path: str, data: bytes) -> LoadResult:
             activities.append(activity)
     else:
         shape.error(
-            "bad-value", f"a model file must be a mapping with 'activity:' or 'activities:', got {_kind(tree)}", 1
+            "bad-value",
+            f"a model file must be a mapping with 'activity:' or 'activities:', got {describe_kind(tree)}",
+            1,
         )
     return LoadResult(activities=activities, diagnostics=shape.diagnostics)
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
