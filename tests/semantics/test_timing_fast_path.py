@@ -10,7 +10,7 @@ import dataclasses
 import pytest
 
 from actgen.library import Library
-from actgen.model.elements import Activity, Edge, Layer, Node, NodeKind
+from actgen.model.elements import Activity, Edge, Lane, Layer, Node, NodeKind
 from actgen.semantics import DefaultDevices, execute, sample_inputs
 
 
@@ -61,3 +61,23 @@ def test_a_duration_no_handler_may_return_fails_the_same_way(duration):
     named = asked.message.replace("_Asked", "DefaultDevices")  # the message names the handler's class
     assert (unasked.status, unasked.message, len(unasked.events)) == (asked.status, named, len(asked.events))
     assert "a/move" in unasked.message and "DefaultDevices" in unasked.message
+
+
+def test_actions_that_wait_for_their_lane_run_the_same_unasked():
+    """A fork into three actions of one sequential lane (two wait) and one of a concurrent lane."""
+    ids = ["a", "b", "c", "d"]
+    nodes = [Node("start", NodeKind.INITIAL), Node("split", NodeKind.FORK), Node("sync", NodeKind.JOIN),
+             Node("done", NodeKind.FINAL)]  # fmt: skip
+    nodes += [Node(i, NodeKind.ACTION, lane="robot" if i != "d" else "camera", op="move", duration=0.5 + k,
+                   args={"speed": k}) for k, i in enumerate(ids)]  # fmt: skip
+    edges = [Edge("start", "split"), Edge("sync", "done")]
+    edges += [Edge("split", i) for i in ids] + [Edge(i, "sync") for i in ids]
+    lanes = (Lane("robot"), Lane("camera", concurrent=True))
+    activity = Activity("a", Layer.PRIMITIVE, lanes=lanes, nodes=tuple(nodes), edges=tuple(edges))
+    library = Library.from_activities([activity])
+    assert library.ok, library.diagnostics
+    asked = _Asked()
+    expected = _snapshot(execute(library, "a", devices=asked))
+    assert _snapshot(execute(library, "a", devices=DefaultDevices())) == expected and asked.calls == 4
+    robot = [e for e in expected["events"] if e["lane"] == "robot"]
+    assert [e["start"] for e in robot] == [0.0, 0.5, 2.0] and expected["makespan"] == 4.5

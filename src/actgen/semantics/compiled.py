@@ -14,7 +14,7 @@ from types import MappingProxyType
 from typing import Any
 
 from actgen.errors import Diagnostic, ModelError
-from actgen.model.elements import ELSE_GUARD, Activity, Edge, Lane, NodeKind
+from actgen.model.elements import ELSE_GUARD, Activity, Edge, NodeKind
 from actgen.model.expr import Compiled, Expr, ExpressionError, Literal, compile_expr, parse
 from actgen.semantics.builtins import BUILTINS, Builtin
 
@@ -208,8 +208,7 @@ def _decision_input(activity: Activity, node: Any, incoming: list[CEdge]) -> tup
 
 def compile_activity(activity: Activity) -> CompiledActivity:
     """The indexed form of one activity (callees are compiled separately, when first called)."""
-    index_of = activity.index_of  # shared with the reachability checks
-    edges = _edges(activity, index_of)
+    edges = _edges(activity, activity.index_of)  # the node positions shared with the reachability checks
     incoming: list[list[CEdge]] = [[] for _ in activity.nodes]
     outgoing: list[list[int]] = [[] for _ in activity.nodes]
     for edge in edges:
@@ -217,66 +216,83 @@ def compile_activity(activity: Activity) -> CompiledActivity:
             incoming[edge.target].append(edge)
         if edge.source != NO_NODE:
             outgoing[edge.source].append(edge.index)
-    lanes: dict[str, Lane] = activity.lane_map
-    nodes: list[CNode] = []
-    for number, node in enumerate(activity.nodes):
-        decision_edge, decision_name = (None, None)
-        node_incoming = incoming[number]
-        kind = node.kind
-        if kind is NodeKind.DECISION:
-            decision_edge, decision_name = _decision_input(activity, node, node_incoming)
-            node_incoming = [e for e in node_incoming if e.index != decision_edge]
-        lane = lanes.get(node.lane) if node.lane else None
-        if node.args:
-            args = node.args
-            param_args = {k: v[1:] for k, v in args.items() if isinstance(v, str) and v.startswith("$")}
-            literal_args = {k: v for k, v in args.items() if k not in param_args}
-        else:
-            literal_args = param_args = _NO_ARGS
-        if len(node_incoming) == 1 and node_incoming[0].target_pin is None:
-            groups: tuple[InputGroup, ...] = (InputGroup(None, (node_incoming[0].index,), node_incoming[0].weight),)
-        else:
-            groups = _groups(node_incoming)
-        nodes.append(
-            CNode(
-                number,
-                node.id,
-                kind,
-                node.lane,
-                not (lane.concurrent if lane else False),
-                node.op,
-                BUILTINS.get(node.op) if kind is NodeKind.ACTION and node.op else None,
-                node.behavior,
-                node.signal,
-                literal_args,
-                param_args,
-                _duration(activity, node),
-                tuple(p.name for p in node.outputs) if node.outputs else (),
-                groups,
-                tuple(outgoing[number]),
-                decision_edge,
-                decision_name,
-                node.name or node.id,
-                kind in ANY_INPUT_KINDS if kind is not NodeKind.ACTION else False,  # (an Enum hashes in Python)
-                kind is NodeKind.ACCEPT,
-            )
-        )
-    for cnode in nodes:
-        cnode.instant = (
-            cnode.builtin is not None and cnode.duration == 0.0 and (cnode.lane is None or not cnode.sequential)
-        )
-    compiled = CompiledActivity(activity=activity, nodes=nodes, edges=edges)
+    compiled = CompiledActivity(activity=activity, nodes=[], edges=edges)
     compiled.param_edges = [e.index for e in edges if e.param is not None]
-    for cnode in nodes:
-        if cnode.kind is NodeKind.INITIAL:
+    append = compiled.nodes.append
+    for number, node in enumerate(activity.nodes):
+        append(_node(activity, number, node, incoming[number], tuple(outgoing[number])))
+    _starts(compiled)
+    return compiled
+
+
+_ACTION, _DECISION, _ACCEPT, _INITIAL = NodeKind.ACTION, NodeKind.DECISION, NodeKind.ACCEPT, NodeKind.INITIAL
+_STARTS_ALONE = (NodeKind.ACTION, NodeKind.CALL, NodeKind.SEND)  # start without a token, as fUML says
+_NUMBER = (int, float)
+
+
+def _node(activity: Activity, number: int, node: Any, node_incoming: list[CEdge], outgoing: tuple[int, ...]) -> CNode:
+    """One node's compiled form: input groups, split arguments, duration, flags."""
+    decision_edge, decision_name = (None, None)
+    kind = node.kind
+    if kind is _DECISION:
+        decision_edge, decision_name = _decision_input(activity, node, node_incoming)
+        node_incoming = [e for e in node_incoming if e.index != decision_edge]
+    lane = activity.lane_map.get(node.lane) if node.lane else None
+    sequential = not (lane.concurrent if lane else False)
+    if node.args:
+        args = node.args
+        param_args = {k: v[1:] for k, v in args.items() if isinstance(v, str) and v.startswith("$")}
+        literal_args = {k: v for k, v in args.items() if k not in param_args}
+    else:
+        literal_args = param_args = _NO_ARGS
+    if len(node_incoming) == 1 and node_incoming[0].target_pin is None:
+        groups: tuple[InputGroup, ...] = (InputGroup(None, (node_incoming[0].index,), node_incoming[0].weight),)
+    else:
+        groups = _groups(node_incoming)
+    given = node.duration
+    duration = 0.0 if given is None else float(given) if given.__class__ in _NUMBER else _duration(activity, node)
+    builtin = BUILTINS.get(node.op) if kind is _ACTION and node.op else None
+    return CNode(
+        number,
+        node.id,
+        kind,
+        node.lane,
+        sequential,
+        node.op,
+        builtin,
+        node.behavior,
+        node.signal,
+        literal_args,
+        param_args,
+        duration,
+        tuple(p.name for p in node.outputs) if node.outputs else (),
+        groups,
+        outgoing,
+        decision_edge,
+        decision_name,
+        node.name or node.id,
+        kind in ANY_INPUT_KINDS if kind is not _ACTION else False,  # (an Enum hashes in Python)
+        kind is _ACCEPT,
+        builtin is not None and duration == 0.0 and (node.lane is None or not sequential),
+    )
+
+
+def _starts(compiled: CompiledActivity) -> None:
+    """Where tokens start (initial nodes; actions, calls and sends with no input) and whether
+    the activity is a primitive's one device operation."""
+    actions = 0
+    for cnode in compiled.nodes:
+        kind = cnode.kind
+        if kind is _ACTION:
+            actions += 1
+        if kind is _INITIAL:
             compiled.roots.append(cnode.index)
         elif not cnode.groups and cnode.decision_input is None:
-            if cnode.kind is NodeKind.ACCEPT:
+            if kind is _ACCEPT:
                 compiled.root_accepts.append(cnode.index)
-            elif cnode.kind in (NodeKind.ACTION, NodeKind.CALL, NodeKind.SEND):
+            elif kind in _STARTS_ALONE:
                 compiled.roots.append(cnode.index)
-    compiled.single_action = sum(n.kind is NodeKind.ACTION for n in nodes) == 1
-    return compiled
+    compiled.single_action = actions == 1
 
 
 # Activities are immutable, so their compiled form is kept across runs. Keyed by object id; the

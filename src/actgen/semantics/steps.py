@@ -13,13 +13,15 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable
+from heapq import heappush
 from typing import TYPE_CHECKING, Any
 
 from actgen.model.elements import NodeKind
 from actgen.semantics.builtins import Builtin, BuiltinError
 from actgen.semantics.compiled import NO_NODE, CNode, CompiledActivity
+from actgen.semantics.console import CONSOLE_OPS
 from actgen.semantics.firing import block_token, guard_holds, offer_shared
-from actgen.semantics.state import Execution, RunFailure, Token
+from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token
 from actgen.semantics.trace import Event, EventKind
 
 if TYPE_CHECKING:
@@ -31,6 +33,7 @@ Step = Callable[["Run", Execution], "int | None"]
 Builder = Callable[[CompiledActivity, CNode], "Step | None"]
 Offer = Callable[["Run", Execution, Token], None]  # also a merge's or decision's firing, given its token
 _ACTION = EventKind.ACTION
+_INF = float("inf")
 
 
 def _general(node: CNode) -> Step:
@@ -89,6 +92,7 @@ def _timed_action(node: CNode) -> Step | None:
     if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not NodeKind.ACTION:
         return None
     into, index = inputs[0], node.index
+    start = _timed_start(node)
 
     def step(run: Run, execution: Execution) -> None:
         if execution.busy[index] or not execution.live[into]:
@@ -97,11 +101,58 @@ def _timed_action(node: CNode) -> Step | None:
         if run.steps > run.max_steps:
             raise _too_many(run, execution, node)
         execution.counts[index] += 1
-        run.start_action(execution, node, {}, execution.take(into).cause)
+        if start is not None and run.timing_only:
+            start(run, execution, execution.take(into).cause)
+        else:
+            run.start_action(execution, node, {}, execution.take(into).cause)
         if execution.active == 0 and not execution.done:
             run.maybe_finish(execution)
 
     return step
+
+
+def _timed_start(node: CNode) -> Callable[[Run, Execution, int | None], None] | None:
+    """``Run.start_action`` and ``Run.begin`` for a device operation of fixed duration without
+    ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer is the nominal
+    time and no outputs, so nothing is asked): the same lane, event and completion."""
+    duration = node.duration
+    if node.builtin is not None or node.op in CONSOLE_OPS or node.param_args or duration.__class__ is not float:
+        return None
+    if not 0.0 <= duration < _INF:
+        return None  # the general path fails the run, naming the node
+    index, lane_name, node_id, op, label = node.index, node.lane, node.id, node.op, node.label
+    literal = node.literal_args
+    holds_lane = lane_name is not None and node.sequential
+
+    def start(run: Run, execution: Execution, cause: int | None) -> None:
+        running = Running(execution, node, dict(literal), cause)
+        execution.busy[index] = True
+        execution.active += 1
+        execution.running[index] = running
+        events = run.events
+        after = cause
+        if holds_lane:
+            lane = run.lanes.get(lane_name)
+            if lane is None:
+                lane = run.lanes[lane_name] = LaneState()
+            if lane.holder is not None:
+                lane.waiting.append(running)
+                return
+            lane.holder = running
+            last = lane.last_event
+            if last is not None and events[last].end > (events[after].end if after is not None else -1.0):
+                after = last
+        now = run.now
+        end = now + duration
+        events.append(Event(now, end, lane_name, node_id, f"{execution.path}/{node_id}",
+                            execution.compiled.activity.name, _ACTION, execution.action_label or label, op,
+                            execution.depth, after))  # fmt: skip
+        running.event = len(events) - 1
+        running.outputs = {}
+        run.seq += 1
+        heappush(run.heap, (end, run.seq, running))
+
+    return start
 
 
 def _instant_action(compiled: CompiledActivity, node: CNode) -> Step | None:
