@@ -278,11 +278,14 @@ def _content(tree: _Tree, get: Any) -> bool:
             return False
 
 
-def parse_tree(path: str, text: str, one_line_items: bool = True) -> Any:
+def parse_tree(path: str, text: str, one_line_items: bool = True, plain_items: bool = False) -> Any:
     """The document of ``text`` as YMap/YList/scalars (None for an empty stream); PyYAML's
-    ``MarkedYAMLError`` for malformed text, ``YamlTreeError`` for what models never hold."""
+    ``MarkedYAMLError`` for malformed text, ``YamlTreeError`` for what models never hold.
+    ``plain_items``: the one-line mappings read in bulk stay plain dicts (the C decoder makes them
+    a third faster than through a hook), each at the line its list gives (``item_lines``), for a
+    reader that takes them so (the model loader, ``yaml_loader``)."""
     found = find_runs(text) if one_line_items else None
-    runs = found[1].decode(YMap, YList, _Typing) if found is not None else None
+    runs = found[1].decode(dict if plain_items else YMap, YList, _Typing) if found is not None else None
     if found is not None and runs is not None:
         try:
             tree = _Tree(path, runs)

@@ -71,8 +71,9 @@ class Runs:
         for is_map, first, count, line in self.shape:
             items = (maps if is_map else lists)[first : first + count]
             lines = list(range(line, line + count))
-            for item, number in zip(items, lines):
-                item.line = number
+            if not is_map or ymap is not dict:  # plain dicts: the line is the list's item line alone
+                for item, number in zip(items, lines):
+                    item.line = number
             if not is_map:
                 for item in items:
                     item.item_lines = [item.line] * len(item)
@@ -95,7 +96,7 @@ class Runs:
         if not _admitted(candidates):
             return None
         text, retyped = _as_json_values(text, typed.values(candidates))
-        items = json.loads(text, object_pairs_hook=ymap)
+        items = json.loads(text, object_pairs_hook=ymap) if ymap is not dict else json.loads(text)
         if sum(map(len, items)) != pairs:
             return None  # a key twice in one item: the full way names it
         if not all(_KEY.fullmatch(key) and typed.is_name(key) for key in set().union(*items)):

@@ -76,6 +76,8 @@ class _Shape:
     def mapping(self, value: Any, what: str, line: int, element: str | None = None) -> YMap | None:
         if isinstance(value, YMap):
             return value
+        if value.__class__ is dict:  # a one-line item read in bulk: every key on the item's line
+            return _located(value, line)
         self.error("bad-value", f"{what} must be a mapping, got {describe_kind(value)}", line, element)
         return None
 
@@ -220,13 +222,17 @@ class _Shape:
         by ``checked_node``, with every check and its message."""
         items = self.sequence(data.get("nodes"), "nodes", data.line_of("nodes"), element)
         found: list[Node] = []
-        append, locations, path = found.append, self.locations, self.path
+        append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):
             items[index] = None  # the tree is read once: each entry is freed as its node is built
-            if entry.__class__ is not YMap:
-                entry = self.mapping(entry, "a node", items.line_of(index), element)
-                if entry is None:
-                    continue
+            if entry.__class__ is dict:  # a one-line item read in bulk (load_tree's plain_items)
+                line = lines[index]
+            else:
+                if entry.__class__ is not YMap:
+                    entry = self.mapping(entry, "a node", items.line_of(index), element)
+                    if entry is None:
+                        continue
+                line = entry.line
             get = entry.get
             kind_text, node_id, duration = get("kind"), get("id"), get("duration")
             texts = tuple(map(get, _TEXT_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
@@ -239,12 +245,11 @@ class _Shape:
                 or not _ID_MATCH(node_id)
                 or (duration is not None and duration.__class__ is not float)
             ):
-                node = self.checked_node(entry)
+                node = self.checked_node(_located(entry, line) if entry.__class__ is dict else entry)
                 if node is not None:
                     append(node)
                 continue
             name, lane, behavior, op, signal, decision_input, doc = texts
-            line = entry.line
             loc = locations.get(line)
             if loc is None:
                 loc = locations[line] = _NEW_LOCATION(path, line)
@@ -372,13 +377,17 @@ class _Shape:
     def edges(self, data: YMap, element: str | None) -> list[Edge]:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
         found: list[Edge] = []
-        append, locations, path = found.append, self.locations, self.path
+        append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):
             items[index] = None  # freed as its edge is built
-            if entry.__class__ is not YMap:
-                entry = self.mapping(entry, "an edge", items.line_of(index), element)
-                if entry is None:
-                    continue
+            if entry.__class__ is dict:  # a one-line item read in bulk (load_tree's plain_items)
+                line = lines[index]
+            else:
+                if entry.__class__ is not YMap:
+                    entry = self.mapping(entry, "an edge", items.line_of(index), element)
+                    if entry is None:
+                        continue
+                line = entry.line
             source, target = entry.get("from"), entry.get("to")
             if (
                 len(entry) == 2
@@ -391,13 +400,12 @@ class _Shape:
                 and "." not in target
                 and "$" not in target
             ):  # the common edge, node to node: what checked_edge would find
-                line = entry.line
                 loc = locations.get(line)
                 if loc is None:
                     loc = locations[line] = _NEW_LOCATION(path, line)
                 append(_PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
                 continue
-            edge = self.checked_edge(entry, element)
+            edge = self.checked_edge(_located(entry, line) if entry.__class__ is dict else entry, element)
             if edge is not None:
                 append(edge)
         return found
@@ -433,6 +441,14 @@ class _Shape:
         )
 
 
+def _located(entry: dict, line: int) -> YMap:
+    """A one-line mapping as the event pass makes it: the mapping and each key at ``line``."""
+    located = YMap(entry)
+    located.line = line
+    located.key_lines = dict.fromkeys(entry, line)
+    return located
+
+
 def _single(name: str, line: int) -> YMap:
     entry = YMap(name=name)
     entry.line = line
@@ -443,7 +459,7 @@ def _single(name: str, line: int) -> YMap:
 def load_yaml(path: str, data: bytes) -> LoadResult:
     """Load every activity in one YAML file; all problems come back as diagnostics."""
     try:
-        tree = load_tree(path, read_text(path, data))
+        tree = load_tree(path, read_text(path, data), plain_items=True)
     except YamlTreeError as exc:
         return LoadResult(activities=[], diagnostics=[exc.diagnostic])
     shape = _Shape(path)

@@ -56,10 +56,11 @@ def read_text(path: str, data: bytes) -> str:
     return text
 
 
-def load_tree(path: str, text: str) -> Any:
-    """Parse YAML text into YMap/YList/scalars with line numbers (one pass, see yaml_events)."""
+def load_tree(path: str, text: str, plain_items: bool = False) -> Any:
+    """Parse YAML text into YMap/YList/scalars with line numbers (one pass, see yaml_events;
+    ``plain_items`` as ``parse_tree`` takes it)."""
     try:
-        root = parse_tree(path, text)
+        root = parse_tree(path, text, plain_items=plain_items)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None

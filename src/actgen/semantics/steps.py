@@ -87,12 +87,21 @@ def _action(compiled: CompiledActivity, node: CNode) -> Step | None:
 def _timed_action(node: CNode) -> Step | None:
     """A timed action whose one input is one control edge: ``Run.try_fire`` and ``fire_action``
     for that shape (ready when the edge has a token and the node is not running), then
-    ``Run.start_action``, which takes its lane or waits for it."""
+    ``Run.start_action``, which takes its lane or waits for it. A device operation of fixed
+    duration without ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer
+    is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
+    ``begin`` for that case, the same lane, event and completion."""
     inputs = _plain_inputs(node)
     if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not NodeKind.ACTION:
         return None
-    into, index = inputs[0], node.index
-    start = _timed_start(node)
+    into, index, duration = inputs[0], node.index, node.duration
+    unasked = (  # (few constants bound: a closure's cells are made for each of 100,000 nodes)
+        node.builtin is None
+        and node.op not in CONSOLE_OPS
+        and not node.param_args
+        and duration.__class__ is float
+        and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
+    )
 
     def step(run: Run, execution: Execution) -> None:
         if execution.busy[index] or not execution.live[into]:
@@ -101,58 +110,42 @@ def _timed_action(node: CNode) -> Step | None:
         if run.steps > run.max_steps:
             raise _too_many(run, execution, node)
         execution.counts[index] += 1
-        if start is not None and run.timing_only:
-            start(run, execution, execution.take(into).cause)
+        cause = execution.take(into).cause
+        if not unasked or not run.timing_only:
+            run.start_action(execution, node, {}, cause)
         else:
-            run.start_action(execution, node, {}, execution.take(into).cause)
+            running = Running(execution, node, dict(node.literal_args), cause)
+            execution.busy[index] = True
+            execution.active += 1
+            execution.running[index] = running
+            lane = None
+            lane_name = node.lane
+            if lane_name is not None and node.sequential:
+                lane = run.lanes.get(lane_name)
+                if lane is None:
+                    lane = run.lanes[lane_name] = LaneState()
+            if lane is None or lane.holder is None:
+                events = run.events
+                if lane is not None:
+                    lane.holder = running
+                    last = lane.last_event
+                    if last is not None and events[last].end > (events[cause].end if cause is not None else -1.0):
+                        cause = last
+                now = run.now
+                end = now + node.duration
+                events.append(Event(now, end, lane_name, node.id, f"{execution.path}/{node.id}",
+                                    execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
+                                    node.op, execution.depth, cause))  # fmt: skip
+                running.event = len(events) - 1
+                running.outputs = {}
+                run.seq += 1
+                heappush(run.heap, (end, run.seq, running))
+            else:
+                lane.waiting.append(running)
         if execution.active == 0 and not execution.done:
             run.maybe_finish(execution)
 
     return step
-
-
-def _timed_start(node: CNode) -> Callable[[Run, Execution, int | None], None] | None:
-    """``Run.start_action`` and ``Run.begin`` for a device operation of fixed duration without
-    ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer is the nominal
-    time and no outputs, so nothing is asked): the same lane, event and completion."""
-    duration = node.duration
-    if node.builtin is not None or node.op in CONSOLE_OPS or node.param_args or duration.__class__ is not float:
-        return None
-    if not 0.0 <= duration < _INF:
-        return None  # the general path fails the run, naming the node
-    index, lane_name, node_id, op, label = node.index, node.lane, node.id, node.op, node.label
-    literal = node.literal_args
-    holds_lane = lane_name is not None and node.sequential
-
-    def start(run: Run, execution: Execution, cause: int | None) -> None:
-        running = Running(execution, node, dict(literal), cause)
-        execution.busy[index] = True
-        execution.active += 1
-        execution.running[index] = running
-        events = run.events
-        after = cause
-        if holds_lane:
-            lane = run.lanes.get(lane_name)
-            if lane is None:
-                lane = run.lanes[lane_name] = LaneState()
-            if lane.holder is not None:
-                lane.waiting.append(running)
-                return
-            lane.holder = running
-            last = lane.last_event
-            if last is not None and events[last].end > (events[after].end if after is not None else -1.0):
-                after = last
-        now = run.now
-        end = now + duration
-        events.append(Event(now, end, lane_name, node_id, f"{execution.path}/{node_id}",
-                            execution.compiled.activity.name, _ACTION, execution.action_label or label, op,
-                            execution.depth, after))  # fmt: skip
-        running.event = len(events) - 1
-        running.outputs = {}
-        run.seq += 1
-        heappush(run.heap, (end, run.seq, running))
-
-    return start
 
 
 def _instant_action(compiled: CompiledActivity, node: CNode) -> Step | None:
