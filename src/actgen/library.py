@@ -105,7 +105,7 @@ class Library:
         if isinstance(paths, (str, Path)):
             paths = [paths]
         library = cls()
-        with paused_gc():  # a large library is hundreds of thousands of long-lived objects
+        with paused_gc(settle=True):  # a large library is hundreds of thousands of long-lived objects
             for path in paths:
                 path = Path(path)
                 if not path.exists():
