@@ -36,3 +36,26 @@ def test_an_empty_trace_is_an_empty_list():
     out = io.StringIO()
     print_json({"events": EventStream([])}, out, pretty=False)
     assert out.getvalue() == '{"events":[]}\n'
+
+
+def test_a_piece_of_finite_float_times_is_written_as_json_writes_it():
+    """The fast path of a piece (every time a finite float): big, tiny, negative zero, float
+    subclasses and ints sent the slow way, an overflowing sum too."""
+
+    class Seconds(float):
+        def __repr__(self) -> str:
+            return "Seconds(...)"  # a subclass's own repr is not what json writes
+
+    events = [
+        Event(0.0, 1e-320, "l", "a", "s/a", "s", EventKind.ACTION, "a"),
+        Event(-0.0, 123456789.125, None, "b", "s/b", "s", EventKind.CALL, "b"),
+        Event(1e308, 1e308, "l", "c", "s/c", "s", EventKind.ACTION, "c"),  # the sum overflows
+        Event(Seconds(2.5), 3, "l", "d", "s/d", "s", EventKind.ACTION, "d"),
+        Event(0.1, 0.30000000000000004, "l", "e", "s/e", "s", EventKind.ACTION, "e"),
+    ]
+    encoder = json.JSONEncoder(separators=(",", ":"))
+    for size in (1, 2, 5):
+        expected = [
+            encoder.encode([e.to_json() for e in events[k : k + size]])[1:-1] for k in range(0, len(events), size)
+        ]
+        assert list(EventStream(events).encoded(size)) == expected

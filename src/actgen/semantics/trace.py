@@ -11,6 +11,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from enum import Enum
 from json.encoder import encode_basestring_ascii
+from math import isfinite
 from typing import Any
 
 
@@ -143,19 +144,38 @@ class EventStream:
         return next(self._items)
 
     def encoded(self, size: int) -> Iterator[str]:
-        """The items as comma-separated JSON text, ``size`` events a piece."""
-        events, text = self._events, _string
+        """The items as comma-separated JSON text, ``size`` events a piece. A piece whose times
+        are all finite floats writes them as their ``repr``, as ``json`` does, without a call."""
+        events, text, string = self._events, _string, encode_basestring_ascii
         for start in range(0, len(events), size):
+            piece = events[start : start + size]
+            if _plain_times(piece):
+                yield ",".join(
+                    [
+                        f'{{"start":{e.start!r},"end":{e.end!r},"lane":{text(e.lane)},"node":{string(e.node)},'
+                        f'"path":{string(e.path)},"kind":"{e.kind._value_}"{_CANCELLED if e.cancelled else ""}}}'
+                        for e in piece
+                    ]
+                )
+                continue
             yield ",".join(
                 [
                     f'{{"start":{_number(e.start)},"end":{_number(e.end)},"lane":{text(e.lane)},"node":{text(e.node)},'
                     f'"path":{text(e.path)},"kind":"{e.kind._value_}"{_CANCELLED if e.cancelled else ""}}}'
-                    for e in events[start : start + size]
+                    for e in piece
                 ]
             )
 
 
 _CANCELLED = ',"cancelled":true'
+_FLOATS = {float}
+
+
+def _plain_times(events: list[Event]) -> bool:
+    """Whether every start and end is a finite ``float`` (their sum is finite: NaN, an infinity
+    or an overflow make it not; the slow path then decides each)."""
+    starts, ends = [e.start for e in events], [e.end for e in events]
+    return set(map(type, starts)) | set(map(type, ends)) <= _FLOATS and isfinite(sum(starts) + sum(ends))
 
 
 def _string(value: str | None) -> str:
@@ -168,7 +188,7 @@ def _number(value: float) -> str:
         return "NaN"
     if value in (_INFINITY, -_INFINITY):
         return "Infinity" if value > 0 else "-Infinity"
-    return repr(value)
+    return float.__repr__(value) if isinstance(value, float) else repr(value)  # a subclass's repr is not JSON
 
 
 _INFINITY = float("inf")
