@@ -165,7 +165,9 @@ def find_runs(text: str) -> tuple[str, Runs] | None:
         return None
     if "\r" in text:
         text = text.replace("\r\n", "\n")  # YAML reads CRLF as one line break, as "\n"
-    if _OTHER_BREAKS.search(text):
+        if "\r" in text:
+            return None
+    if not text.isascii() and _OTHER_BREAKS.search(text):  # (isascii is a flag: no scan of ASCII text)
         return None
     runs = Runs()
     pieces: list[str] = []
