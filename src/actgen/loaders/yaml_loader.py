@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
+from itertools import islice
 from typing import Any
 
 from actgen.errors import Diagnostic, SourceLocation
@@ -361,10 +362,9 @@ class _Shape:
                 )
                 continue
             lines = chain.item_lines  # YList.line_of, without a call per edge
-            known = len(lines)
-            for index in range(len(chain) - 1):
-                source, target = chain[index], chain[index + 1]
-                line = lines[index] if index < known else chain.line
+            if len(lines) < len(chain):
+                lines = [chain.line_of(index) for index in range(len(chain))]
+            for source, target, line in zip(chain, islice(chain, 1, None), lines):
                 if not isinstance(source, str) or not isinstance(target, str):
                     self.error("bad-value", "'flow' entries must be node ids", line, element)
                     continue
