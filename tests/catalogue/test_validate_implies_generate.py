@@ -80,7 +80,10 @@ def _mutate_node(activity: Activity, data, field: str) -> Activity:
 def _insert_call(activity: Activity, data) -> Activity:
     """A new call node spliced into a control edge: any activity, in any lane (the issue's case:
     wait_input called from the robot lane of a three-lane skill)."""
-    controls = [e for e in activity.edges if e.kind.value == "control" and not e.guard]
+    # (an edge whose source an earlier "id" mutation renamed names no node: nothing to copy)
+    controls = [
+        e for e in activity.edges if e.kind.value == "control" and not e.guard and e.source in activity.node_map
+    ]
     if not controls:
         return activity
     edge = data.draw(st.sampled_from(controls))
