@@ -158,7 +158,9 @@ def test_a_target_beside_the_robot_is_solved_the_short_way():
 @pytest.mark.sim
 def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
     """The whole assembly with the KRL program in its interpreter as the KR 6's controller (the
-    cell process passes the arm, so every PTP goes through the Status check)."""
+    cell process passes the arm, so every PTP goes through the Status check), at seed 8: in the
+    old layout (block_1 at x 0.40) that start jitter put the first pick's descent through A5 = 0
+    and the program stopped ("move_lin refused before any motion")."""
     import subprocess
     import sys
 
@@ -174,6 +176,8 @@ def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
             "--controller",
             "krl",
             "--json",
+            "--seed",
+            "8",
         ],
         capture_output=True,
         text=True,
@@ -273,7 +277,8 @@ def test_the_work_status_is_the_status_of_every_shipped_target_on_the_kr6():
         found = configurator.arm.solutions(pose_matrix(pose.position, pose.quaternion) @ flange_of_tcp)
         assert work_status(config_from_cell(KR6)) in {kuka_status(chain, q) for q in found}, pose
     nearest = [configurator.posture(pose) for pose in poses]
-    # and it is the posture nearest the work posture, except where the wrist is within a few degrees
-    # of its singularity (A5 near 0: low picks close to the base), where both wrist sides are as near
-    assert all(kuka_status(chain, q) == 2 or abs(math.degrees(q[4])) < 5.0 for q in nearest)
+    # and it is the posture nearest the work posture: the layout keeps every target's wrist at least
+    # 10 degrees from its singularity (A5 = 0, where both wrist sides would be as near)
+    assert min(abs(math.degrees(q[4])) for q in nearest) >= 10.0
+    assert all(kuka_status(chain, q) == 2 for q in nearest)
     assert len({kuka_turn(q) for q in nearest}) > 1
