@@ -40,11 +40,13 @@ def scan_arguments(speed: float = SCAN_SPEED) -> list[ua.Variant]:
 
 
 async def wait_on_path(client: Client, motions_before: int) -> list[float]:
-    """Until the path motion (the second motion of the scan) has moved the TCP along x."""
+    """Until the path motion (the second motion of the scan) has moved the TCP along x, on the path
+    (z 0.1): a pose from before the scan (the pick's depart above block_1 at x 0.62) does not count."""
     motions, tcp = await robot_variable(client, "MotionCount"), await robot_variable(client, "TcpPose")
     for _ in range(3000):
         where = await tcp.read_value()
-        if await motions.read_value() >= motions_before + 2 and where and where[0] > PATH_X[0] + 0.05:
+        on_path = where and abs(where[2] - 0.1) < 0.01 and where[0] > PATH_X[0] + 0.05
+        if await motions.read_value() >= motions_before + 2 and on_path:
             return where
         await asyncio.sleep(0.01)
     raise AssertionError("the scan never got onto its path")

@@ -187,8 +187,10 @@ class Cell(CellBase):
         return GuardedBackend(self.backend, control, self._count_motion, Throttle(POSE_UPDATE_S, self._read_pose))
 
     def _count_motion(self, request: OpRequest) -> None:
+        """A motion is about to start: the count and a fresh pose (the throttled reads during a
+        motion may have missed a short one before it, and a client would see where it began)."""
         self.motions += 1
-        self.on_pose()
+        self._read_pose()
 
     def _read_pose(self) -> None:
         """The TCP pose in the robot base frame: measured in the pybullet cell, the last
