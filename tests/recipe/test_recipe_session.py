@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from tests.cad.cad_helpers import batch
+from tests.cad.cad_helpers import cli as cad_cli
 
 from actgen.cell import load_cell
 from actgen.cli import main
@@ -236,8 +238,6 @@ skills:
 
 @pytest.mark.cad
 def test_step_geometry_gives_the_same_poses_as_the_inline_geometry(tmp_path, assembly):
-    import subprocess
-    import sys
 
     session = tmp_path / "step.yaml"
     session.write_text(STEP_SESSION.format(cell=MODELS / "cells" / "iiwa_cell.yaml"))
@@ -297,8 +297,6 @@ skills:
 def test_the_annotated_step_route_and_the_authoring_session_agree(tmp_path, assembly):
     """Two independent derivations of the demo recipe (actgen.cad's rules on the annotated STEP
     file, this package's session on inline geometry) must give the same poses."""
-    import subprocess
-    import sys
 
     step, session = MODELS / "cad" / "assembly.annotated.step", MODELS / "cad" / "assembly.session.yaml"
     if not (step.exists() and session.exists()):
@@ -338,33 +336,31 @@ def test_the_on_key_names_the_part_and_is_not_read_as_a_boolean(tmp_path, librar
     assert grips[0].position[2] == pytest.approx(top_of_block_2, abs=1e-6)
 
 
-def _actgen(*args: object) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "actgen", *map(str, args)], capture_output=True, text=True, timeout=300
-    )
-
-
 @pytest.mark.cad
 def test_recipe_make_takes_either_session_kind_first_and_the_old_spelling_with_a_note(tmp_path):
     """One interface: SESSION.yaml first; the file says whether it is a CAD or an authoring
     session; a CAD session's own 'step:' is the default STEP file; '--session' still works."""
     cad_session, step = MODELS / "cad" / "assembly.session.yaml", MODELS / "cad" / "assembly.annotated.step"
     outs = [tmp_path / f"{name}.json" for name in ("default_step", "explicit_step", "old")]
-    for done in (
-        _actgen("recipe", "make", cad_session, "--out", outs[0]),
-        _actgen("recipe", "make", cad_session, "--step", step, "--out", outs[1]),
-    ):
-        assert done.returncode == 0 and "deprecated" not in done.stderr, done.stderr
-    old = _actgen("recipe", "make", "--step", step, "--session", cad_session, "--out", outs[2])
+    x_json = tmp_path / "x.json"
+    default, explicit, old, twice, none = batch(  # one interpreter: OpenCascade starts once, not five times
+        [
+            cad_cli("recipe", "make", cad_session, "--out", outs[0]),
+            cad_cli("recipe", "make", cad_session, "--step", step, "--out", outs[1]),
+            cad_cli("recipe", "make", "--step", step, "--session", cad_session, "--out", outs[2]),
+            cad_cli(
+                "recipe", "make", SESSIONS / "assembly.yaml", "--session", cad_session, "--out", tmp_path / "x.json"
+            ),
+            cad_cli("recipe", "make", "--out", x_json),
+        ]
+    )
+    for done in (default, explicit):
+        assert done.returncode == 0 and "deprecated" not in done.stderr, done.stderr + done.error
     assert old.returncode == 0 and "'recipe make --session FILE' is deprecated" in old.stderr
     assert outs[0].read_bytes() == outs[1].read_bytes() == outs[2].read_bytes()
-    twice = _actgen(
-        "recipe", "make", SESSIONS / "assembly.yaml", "--session", cad_session, "--out", tmp_path / "x.json"
-    )
     assert twice.returncode == 2 and "give the session file once" in twice.stderr
-    none = _actgen("recipe", "make", "--out", tmp_path / "x.json")
     assert none.returncode == 2 and "needs a session file" in none.stderr
-    assert not (tmp_path / "x.json").exists()
+    assert not x_json.exists()
 
 
 def _session_with(tmp_path: Path, extra: str) -> Path:

@@ -64,8 +64,12 @@ def _cannot(reason: str) -> None:
     pytest.skip(f"browser tests not run: {reason}")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def browser():
+    """One Chromium per test module, not per session: Playwright's sync API keeps its asyncio loop
+    marked running in this thread while it is open, so an in-process ``asyncio.run`` in any later
+    test (``actgen serve opcua`` refusing bad options, tests/opcua) would fail with "cannot be
+    called from a running event loop". Module scope closes it before another module's tests run."""
     path = chromium_path()
     try:
         from playwright.sync_api import sync_playwright

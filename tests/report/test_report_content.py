@@ -4,6 +4,7 @@ generated code, and bad input refused before anything is written."""
 
 from __future__ import annotations
 
+import asyncio
 import json
 import re
 
@@ -35,6 +36,18 @@ edges:
   - {from: choose, to: done, guard: "price > 2"}
   - {from: choose, to: other, guard: else}
 """
+
+
+def test_no_event_loop_is_left_running_by_the_browser_tests():
+    """The browser tests (test_report_browser.py, run before this module) close Playwright's loop
+    with their module: a session-wide browser left it marked running, and every later in-process
+    ``asyncio.run`` (tests/opcua's CLI refusals) failed with "cannot be called from a running event loop"."""
+
+    async def answer() -> int:
+        await asyncio.sleep(0)
+        return 42
+
+    assert asyncio.run(answer()) == 42
 
 
 def test_the_report_is_one_offline_file(tmp_path):

@@ -245,7 +245,7 @@ def _poses(value):
 RECIPES = ("assembly.json", "assembly_tasks.json", "scan_tracked.json")
 
 
-def test_the_work_status_is_the_status_of_every_shipped_target_on_the_kr6():
+def test_the_work_status_is_the_status_of_every_shipped_target_on_the_kr6(monkeypatch):
     """KRL programs one Status, the work posture's, for every PTP (RAPID gets its configuration per
     target). That is right when the posture the arm takes for each target (the solution nearest the
     work posture, which the PC would send per target) has that Status: checked for every robot pose
@@ -253,6 +253,13 @@ def test_the_work_status_is_the_status_of_every_shipped_target_on_the_kr6():
     extremes. Turn does change across them (A1 and A6 change sign), so it stays unprogrammed."""
     configurator = config_from_cell(KR6).arm.configurator()
     chain = configurator.arm.chain
+    solve, solved = type(configurator.arm).solutions, {}
+
+    def solutions(arm, flange):  # each pose solved once: posture() below asks for the same flange target again
+        key = (id(arm), flange.tobytes())
+        return solved[key] if key in solved else solved.setdefault(key, solve(arm, flange))
+
+    monkeypatch.setattr(type(configurator.arm), "solutions", solutions)
     world, local = [], []
     for name in RECIPES:
         for skill in json.loads((MODELS / "recipes" / name).read_text())["skills"]:
@@ -269,9 +276,10 @@ def test_the_work_status_is_the_status_of_every_shipped_target_on_the_kr6():
             poses.extend(frame * pose for pose in local)
     assert len(world) > 10 and len(local) > 10
     flange_of_tcp = np.linalg.inv(pose_matrix(KR6.tool.tcp.position, KR6.tool.tcp.quaternion))
+    status = work_status(config_from_cell(KR6))
     for pose in poses:  # the programmed Status is reachable: the interpreter (and KSS) take that posture
         found = configurator.arm.solutions(pose_matrix(pose.position, pose.quaternion) @ flange_of_tcp)
-        assert work_status(config_from_cell(KR6)) in {kuka_status(chain, q) for q in found}, pose
+        assert status in {kuka_status(chain, q) for q in found}, pose
     nearest = [configurator.posture(pose) for pose in poses]
     # and it is the posture nearest the work posture, except where the wrist is within a few degrees
     # of its singularity (A5 near 0: low picks close to the base), where both wrist sides are as near
