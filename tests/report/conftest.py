@@ -7,10 +7,10 @@ that Playwright downloads. Without one, the browser tests are skipped with one l
 from __future__ import annotations
 
 import os
-import shutil
 from pathlib import Path
 
 import pytest
+from tests.conftest import chromium_path, missing  # the root conftest: pytest-xdist's controller loads it
 
 from actgen.cli import main
 
@@ -27,34 +27,12 @@ ARGS = [
 ]
 
 
-def chromium_path() -> str | None:
-    found = os.environ.get("ACTGEN_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
-    return found if found and os.access(found, os.X_OK) else None
-
-
-def missing() -> str | None:
-    """Why the browser tests cannot run here, or None."""
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        return "the playwright package is not installed (pip install -e '.[test]')"
-    if chromium_path() is None:
-        return "no Chromium found (apt-get install chromium, or set ACTGEN_CHROMIUM)"
-    return None
-
-
 def pytest_ignore_collect(collection_path, config):
     """Without a Chromium the browser tests are not collected (one summary line says so), unless
     one is required: then they run and fail."""
     if collection_path.name == "test_report_browser.py" and not os.environ.get("ACTGEN_REQUIRE_CHROMIUM") and missing():
         return True
     return None
-
-
-def pytest_terminal_summary(terminalreporter):
-    reason = missing()
-    if reason and not os.environ.get("ACTGEN_REQUIRE_CHROMIUM"):
-        terminalreporter.write_line(f"browser tests (tests/report/test_report_browser.py) not run: {reason}")
 
 
 def _cannot(reason: str) -> None:
