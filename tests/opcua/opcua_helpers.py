@@ -169,9 +169,24 @@ class StateLog:
         return self.states
 
 
+async def subscribe(client: Client, handler: Any) -> Any:
+    """A subscription that notifies at once (10 ms publishing interval) and whose keep-alive (10 s)
+    outlasts a busy server. With interval 0, asyncua's stale-subscription watchdog gave up after
+    1 s without a publish (a pybullet server on a loaded machine) and recreated it, and the new
+    subscription sent the current state again: a duplicate in the recorded state sequence."""
+    params = ua.CreateSubscriptionParameters()
+    params.RequestedPublishingInterval = 10
+    params.RequestedMaxKeepAliveCount = 1000
+    params.RequestedLifetimeCount = 10000
+    params.MaxNotificationsPerPublish = 10000
+    params.PublishingEnabled = True
+    params.Priority = 0
+    return await client.create_subscription(params, handler)
+
+
 async def watch_state(client: Client, node: Node) -> StateLog:
     handler = StateLog()
-    subscription = await client.create_subscription(0, handler)
+    subscription = await subscribe(client, handler)
     await subscription.subscribe_data_change(await node.get_child("0:CurrentState"), queuesize=50)
     return handler
 

@@ -18,6 +18,7 @@ from opcua_helpers import (
     robot_variable,
     run,
     state,
+    subscribe,
     wait_state,
     watch_state,
 )
@@ -316,7 +317,7 @@ def test_transitions_are_announced_as_program_transition_events(dry_server):
             if await state(place) == "Halted":
                 await place.call_method("0:Reset")
             handler = Events()
-            subscription = await client.create_subscription(0, handler)
+            subscription = await subscribe(client, handler)
             event_type = client.get_node(ua.ObjectIds.ProgramTransitionEventType)
             await subscription.subscribe_events(place, event_type)
             await place.call_method("0:Start", pose(0.6, 0.25, 0.15), pose(0.6, 0.25, 0.061), pose(0.6, 0.25, 0.2))
