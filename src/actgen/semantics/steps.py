@@ -13,13 +13,15 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable
+from heapq import heappush
 from typing import TYPE_CHECKING, Any
 
 from actgen.model.elements import NodeKind
 from actgen.semantics.builtins import Builtin, BuiltinError
 from actgen.semantics.compiled import NO_NODE, CNode, CompiledActivity
+from actgen.semantics.console import CONSOLE_OPS
 from actgen.semantics.firing import block_token, guard_holds, offer_shared
-from actgen.semantics.state import Execution, RunFailure, Token
+from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token
 from actgen.semantics.trace import Event, EventKind
 
 if TYPE_CHECKING:
@@ -31,6 +33,7 @@ Step = Callable[["Run", Execution], "int | None"]
 Builder = Callable[[CompiledActivity, CNode], "Step | None"]
 Offer = Callable[["Run", Execution, Token], None]  # also a merge's or decision's firing, given its token
 _ACTION = EventKind.ACTION
+_INF = float("inf")
 
 
 def _general(node: CNode) -> Step:
@@ -84,11 +87,21 @@ def _action(compiled: CompiledActivity, node: CNode) -> Step | None:
 def _timed_action(node: CNode) -> Step | None:
     """A timed action whose one input is one control edge: ``Run.try_fire`` and ``fire_action``
     for that shape (ready when the edge has a token and the node is not running), then
-    ``Run.start_action``, which takes its lane or waits for it."""
+    ``Run.start_action``, which takes its lane or waits for it. A device operation of fixed
+    duration without ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer
+    is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
+    ``begin`` for that case, the same lane, event and completion."""
     inputs = _plain_inputs(node)
     if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not NodeKind.ACTION:
         return None
-    into, index = inputs[0], node.index
+    into, index, duration = inputs[0], node.index, node.duration
+    unasked = (  # (few constants bound: a closure's cells are made for each of 100,000 nodes)
+        node.builtin is None
+        and node.op not in CONSOLE_OPS
+        and not node.param_args
+        and duration.__class__ is float
+        and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
+    )
 
     def step(run: Run, execution: Execution) -> None:
         if execution.busy[index] or not execution.live[into]:
@@ -97,7 +110,38 @@ def _timed_action(node: CNode) -> Step | None:
         if run.steps > run.max_steps:
             raise _too_many(run, execution, node)
         execution.counts[index] += 1
-        run.start_action(execution, node, {}, execution.take(into).cause)
+        cause = execution.take(into).cause
+        if not unasked or not run.timing_only:
+            run.start_action(execution, node, {}, cause)
+        else:
+            running = Running(execution, node, dict(node.literal_args), cause)
+            execution.busy[index] = True
+            execution.active += 1
+            execution.running[index] = running
+            lane = None
+            lane_name = node.lane
+            if lane_name is not None and node.sequential:
+                lane = run.lanes.get(lane_name)
+                if lane is None:
+                    lane = run.lanes[lane_name] = LaneState()
+            if lane is None or lane.holder is None:
+                events = run.events
+                if lane is not None:
+                    lane.holder = running
+                    last = lane.last_event
+                    if last is not None and events[last].end > (events[cause].end if cause is not None else -1.0):
+                        cause = last
+                now = run.now
+                end = now + node.duration
+                events.append(Event(now, end, lane_name, node.id, f"{execution.path}/{node.id}",
+                                    execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
+                                    node.op, execution.depth, cause))  # fmt: skip
+                running.event = len(events) - 1
+                running.outputs = {}
+                run.seq += 1
+                heappush(run.heap, (end, run.seq, running))
+            else:
+                lane.waiting.append(running)
         if execution.active == 0 and not execution.done:
             run.maybe_finish(execution)
 
