@@ -40,32 +40,6 @@ def shipped_library() -> Library:
     return library
 
 
-def _shared_group(item: pytest.Item) -> str | None:
-    """Where the widest fixture ``item`` shares with other tests lives (a module or folder), if that
-    fixture outlives one test and is not the root's: the tests sharing it are one xdist group."""
-    widest: tuple[int, str] | None = None
-    for definitions in item._fixtureinfo.name2fixturedefs.values():  # noqa: SLF001 - pytest has no public view
-        for definition in definitions:
-            rank = _SCOPES.get(definition.scope, 0)
-            if rank and definition.baseid not in _EVERYWHERE and (widest is None or rank > widest[0]):
-                widest = (rank, definition.baseid)
-    return widest[1] if widest else None
-
-
-_SCOPES = {"module": 1, "package": 2, "session": 3}
-_EVERYWHERE = ("", "tests")  # this file's fixtures (and plugins'): every test has them, each worker makes them
-
-
-def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Under ``-n 2 --dist loadgroup`` (pyproject's pytest options) the tests that share a module- or
-    folder-wide fixture (one pybullet run, one server process, one Chromium, one CAD batch) run on
-    one worker, so each such fixture is made once, as in a serial run; all other tests are spread."""
-    for item in items:
-        group = _shared_group(item)
-        if group is not None:
-            item.add_marker(pytest.mark.xdist_group(group))
-
-
 def chromium_path() -> str | None:
     """The Chromium of the report's browser tests (tests/report): $ACTGEN_CHROMIUM, else the PATH's."""
     found = os.environ.get("ACTGEN_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
@@ -85,7 +59,7 @@ def missing() -> str | None:
 
 def pytest_terminal_summary(terminalreporter):
     """One line when the browser tests (tests/report) could not run. Here, not in tests/report's
-    conftest: under pytest-xdist the controller, which writes the summary, collects nothing."""
+    conftest: the root conftest's summary is written once per run, whichever tests were collected."""
     reason = missing()
     if reason and not os.environ.get("ACTGEN_REQUIRE_CHROMIUM"):
         terminalreporter.write_line(f"browser tests (tests/report/test_report_browser.py) not run: {reason}")

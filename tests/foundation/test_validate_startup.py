@@ -169,3 +169,22 @@ def test_an_install_misses_and_a_new_file_in_the_working_folder_does_not(monkeyp
     (site / "plugin-1.0.dist-info").mkdir()
     os.utime(site, ns=(2, 2))
     assert verdicts.code_fingerprint(package) != before
+
+
+def test_a_dry_run_does_not_import_the_recipe_cell_checks():
+    """``recipe validate --cell`` samples motions on the cell's arm (kinematics, scipy): 0.35 s of
+    imports that a run, and every recipe command without a cell, once paid in every process."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ACTGEN_CACHE")}
+    env.update(PYTHONPATH=os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")]), ACTGEN_CACHE="off")
+    recipe = ROOT / "activity_models" / "recipes" / "assembly.json"
+    done = subprocess.run(
+        [sys.executable, "-c", PROBE, "run", str(recipe), "--cell", "dry"],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    marker = [line for line in done.stderr.splitlines() if line.startswith("MODULES ")]
+    assert marker and "scipy" not in json.loads(marker[-1].removeprefix("MODULES "))

@@ -10,7 +10,7 @@ import os
 from pathlib import Path
 
 import pytest
-from tests.conftest import chromium_path, missing  # the root conftest: pytest-xdist's controller loads it
+from tests.conftest import chromium_path, missing  # the root conftest (it also writes the summary line)
 
 from actgen.cli import main
 

@@ -29,7 +29,6 @@ from actgen.recipe.source import Findings, LineIndex, PathParts, read_json_docum
 from actgen.recipe.tree import FORMAT_V2
 from actgen.recipe.tree_check import check_task_tree
 from actgen.recipe.values import check_pose, check_pose_list, check_value, is_output_ref
-from actgen.recipe.wrist_check import check_wrist
 
 MAX_CALL_DEPTH = 32
 
@@ -98,6 +97,10 @@ def check_recipe(
     check_task_tree(library, findings, data, skills)
     _check_tolerances(library, data.get("tolerances"), skills, findings)
     if cell is not None and not findings.has_errors:  # the motions of a well-formed recipe, on the cell's arm
+        from actgen.recipe.wrist_check import (
+            check_wrist,
+        )  # with a cell only: kinematics and scipy cost 0.35 s to import
+
         check_wrist(library, findings, data, cell)
     if findings.has_errors:
         return RecipeCheck(None, findings.diagnostics)
