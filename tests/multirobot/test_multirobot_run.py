@@ -2,18 +2,19 @@
 on the UR5e, KRL on the KR 6) over two TCP links; against the one-robot run; and the variant
 without the interlock, whose zone conflict verify reports, run anyway: the robots touch.
 
-Three pybullet runs in two ``actgen`` processes (the command as users run it).
+Three pybullet runs in two ``actgen`` processes (forked from the test process, ``forked_cli``).
 """
 
 from __future__ import annotations
 
 import json
 import os
-import subprocess
 import sys
 
 import pytest
 from multirobot_helpers import CELL, MODELS, TASKS
+
+import forked_cli
 
 SPEEDUP = 1.5  # issue 17; measured 1.61 in this cell (docs/multirobot.md, "Makespan")
 
@@ -21,9 +22,6 @@ SPEEDUP = 1.5  # issue 17; measured 1.61 in this cell (docs/multirobot.md, "Make
 def _run(*extra: str) -> tuple[int, dict]:
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     command = [
-        sys.executable,
-        "-m",
-        "actgen",
         "multirobot",
         "run",
         str(MODELS),
@@ -33,7 +31,7 @@ def _run(*extra: str) -> tuple[int, dict]:
         "--json",
         *extra,
     ]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=600, env=env)
+    done = forked_cli.run(command, timeout=600, env=env)
     assert done.stdout, done.stderr
     return done.returncode, json.loads(done.stdout)
 

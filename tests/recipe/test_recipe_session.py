@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +11,7 @@ import yaml
 from tests.cad.cad_helpers import batch
 from tests.cad.cad_helpers import cli as cad_cli
 
+import forked_cli
 from actgen.cell import load_cell
 from actgen.cli import main
 from actgen.errors import ModelError
@@ -243,9 +242,6 @@ def test_step_geometry_gives_the_same_poses_as_the_inline_geometry(tmp_path, ass
     session.write_text(STEP_SESSION.format(cell=MODELS / "cells" / "iiwa_cell.yaml"))
     out = tmp_path / "step.json"
     command = [
-        sys.executable,
-        "-m",
-        "actgen",
         "recipe",
         "make",
         str(session),
@@ -256,7 +252,7 @@ def test_step_geometry_gives_the_same_poses_as_the_inline_geometry(tmp_path, ass
         "--step",
         str(MODELS / "cad" / "assembly.step"),
     ]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    done = forked_cli.run(command, timeout=300)
     assert done.returncode == 0, done.stderr
     pick, place = json.loads(out.read_text())["skills"]
     start = spec_pose(PARTS["block_1"].start)
@@ -302,8 +298,8 @@ def test_the_annotated_step_route_and_the_authoring_session_agree(tmp_path, asse
     if not (step.exists() and session.exists()):
         pytest.fail("the shipped CAD files are missing")
     out = tmp_path / "cad.json"
-    command = [sys.executable, "-m", "actgen", "recipe", "make", str(session), "--step", str(step), "--out", str(out)]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    command = ["recipe", "make", str(session), "--step", str(step), "--out", str(out)]
+    done = forked_cli.run(command, timeout=300)
     assert done.returncode == 0, done.stderr
     derived = json.loads(out.read_text())["skills"]
     assert [s["type"] for s in derived] == [s["type"] for s in assembly["skills"]]

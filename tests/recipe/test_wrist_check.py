@@ -7,12 +7,11 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+import forked_cli
 from actgen.cell import load_cell
 from actgen.recipe import check_recipe, load_recipe
 from actgen.recipe.motion_trace import Motion, skill_motions
@@ -107,13 +106,11 @@ def test_the_cli_exits_2_naming_file_and_line_and_notes_an_unchecked_arm(library
     recipe = MODELS / "recipes" / "assembly.json"
     old = cell_with_block(tmp_path, "kr6_cell.yaml", "block_1", 0.40)
     line = next(d.location.line for d in load_recipe(recipe, library, load_cell(old)).diagnostics)
-    cli = [sys.executable, "-m", "actgen", "recipe", "validate", str(recipe)]
-    done = subprocess.run([*cli, "--cell", str(old)], capture_output=True, text=True, cwd=ROOT)
+    cli = ["recipe", "validate", str(recipe)]
+    done = forked_cli.run([*cli, "--cell", str(old)], cwd=ROOT)
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert f'{recipe}:{line}: element "$.skills[0].parameters.grip": move_lin' in done.stderr, done.stderr
-    report = subprocess.run([*cli, "--cell", str(old), "--json"], capture_output=True, text=True, cwd=ROOT)
+    report = forked_cli.run([*cli, "--cell", str(old), "--json"], cwd=ROOT)
     assert {d["code"] for d in json.loads(report.stdout)["diagnostics"]} == {"wrist-singularity"}
-    iiwa = subprocess.run(
-        [*cli, "--cell", str(MODELS / "cells" / "iiwa_cell.yaml")], capture_output=True, text=True, cwd=ROOT
-    )
+    iiwa = forked_cli.run([*cli, "--cell", str(MODELS / "cells" / "iiwa_cell.yaml")], cwd=ROOT)
     assert iiwa.returncode == 0 and "not a 6-axis arm, linear motions not checked" in iiwa.stdout

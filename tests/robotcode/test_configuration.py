@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from robotcode_helpers import PcServer, RecordingCell
 
+import forked_cli
 from actgen.cell import IoSpec, load_cell
 from actgen.codegen.generator import config_from_cell
 from actgen.geometry import Pose
@@ -161,14 +162,9 @@ def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
     cell process passes the arm, so every PTP goes through the Status check), at seed 8: in the
     old layout (block_1 at x 0.40) that start jitter put the first pick's descent through A5 = 0
     and the program stopped ("move_lin refused before any motion")."""
-    import subprocess
-    import sys
 
-    done = subprocess.run(
+    done = forked_cli.run(
         [
-            sys.executable,
-            "-m",
-            "actgen",
             "run",
             str(MODELS / "recipes" / "assembly.json"),
             "--cell",
@@ -179,10 +175,8 @@ def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
             "--seed",
             "8",
         ],
-        capture_output=True,
-        text=True,
-        timeout=600,
         cwd=ROOT,
+        timeout=600,
     )
     report = json.loads(done.stdout)
     assert done.returncode == 0, (report.get("failure"), report.get("robot_connections"), done.stderr[-2000:])

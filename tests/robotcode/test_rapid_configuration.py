@@ -8,14 +8,13 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from robotcode_helpers import PcServer, RecordingCell, pc_pack
 
+import forked_cli
 from actgen.cell import IoSpec, load_cell
 from actgen.codegen.generator import config_from_cell
 from actgen.geometry import Pose
@@ -167,13 +166,11 @@ def test_an_axis_on_a_quadrant_boundary_is_in_both_quadrants_and_no_further():
 
 @pytest.mark.sim
 def test_the_demo_assembly_runs_on_the_irb1200_with_every_movej_under_confj_on():
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", "run", str(MODELS / "recipes" / "assembly.json"), "--cell", str(IRB_PATH)]
+    done = forked_cli.run(
+        ["run", str(MODELS / "recipes" / "assembly.json"), "--cell", str(IRB_PATH)]
         + ["--controller", "rapid", "--json"],
-        capture_output=True,
-        text=True,
-        timeout=600,
         cwd=ROOT,
+        timeout=600,
     )
     report = json.loads(done.stdout)
     assert done.returncode == 0, (report.get("robot_connections"), done.stderr[-2000:])

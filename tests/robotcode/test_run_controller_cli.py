@@ -4,8 +4,9 @@ combinations are refused with exit code 2 and a message naming the program's fil
 from __future__ import annotations
 
 import subprocess
-import sys
 from pathlib import Path
+
+import forked_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 RECIPE = str(ROOT / "activity_models" / "recipes" / "assembly.json")
@@ -13,18 +14,13 @@ CELL = str(ROOT / "activity_models" / "cells" / "iiwa_cell.yaml")
 
 
 def _actgen(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "actgen", "run", RECIPE, *args], capture_output=True, text=True, timeout=120, cwd=ROOT
-    )
+    return forked_cli.run(["run", RECIPE, *args], cwd=ROOT, timeout=120)
 
 
 def test_a_misspelt_instruction_in_the_deployed_program_is_refused_with_its_line(tmp_path):
     folder = tmp_path / "generated"
-    made = subprocess.run(
+    made = forked_cli.run(
         [
-            sys.executable,
-            "-m",
-            "actgen",
             "generate",
             str(ROOT / "activity_models"),
             "--target",
@@ -36,8 +32,7 @@ def test_a_misspelt_instruction_in_the_deployed_program_is_refused_with_its_line
             "--out",
             str(folder),
         ],
-        capture_output=True,
-        text=True,
+        cwd=ROOT,
         timeout=120,
     )
     assert made.returncode == 0, made.stderr

@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 from lxml import etree
 
+import forked_cli
 from actgen.cell import load_cell
 from actgen.runtime.backends.robotprogram import OWN_ROBOT_CELLS, own_robot_cells
 
@@ -68,21 +67,10 @@ def test_every_language_has_its_own_vendors_robot_cell_with_the_same_tool():
 @pytest.mark.sim
 @pytest.mark.parametrize("cell", ["kr6_cell.yaml", "irb1200_cell.yaml"])
 def test_the_assembly_runs_on_the_vendor_robot(cell):
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "actgen",
-            "run",
-            str(ROOT / "activity_models" / "recipes" / "assembly.json"),
-            "--cell",
-            str(CELLS / cell),
-            "--json",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
+    done = forked_cli.run(
+        ["run", str(ROOT / "activity_models" / "recipes" / "assembly.json"), "--cell", str(CELLS / cell), "--json"],
         cwd=ROOT,
+        timeout=300,
     )
     report = json.loads(done.stdout)
     assert done.returncode == 0, (report.get("message"), done.stderr[-2000:])

@@ -1,14 +1,15 @@
 """Paths and the scenario runner of the pybullet cell tests (a uniquely named module: in
 rootdir mode every folder's ``conftest`` is the same module name). Every pybullet scenario runs
-in its own interpreter (``run_isolated``), so a crash in the C library fails one test only."""
+in its own process (``run_isolated``: a fork of the test process, ``forked_cli``), so a crash in
+the C library fails one test only."""
 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 import textwrap
 from pathlib import Path
+
+import forked_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 CELL = ROOT / "activity_models" / "cells" / "iiwa_cell.yaml"
@@ -25,9 +26,9 @@ def emit(value):
 
 
 def run_isolated(code: str, timeout: float = 120.0) -> object:
-    """Run ``code`` in a fresh Python; it reports through ``emit(value)``; return that value."""
+    """Run ``code`` in a process of its own; it reports through ``emit(value)``; return that value."""
     script = PRELUDE + textwrap.dedent(code)
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    done = forked_cli.run_script(script, cwd=ROOT, timeout=timeout)
     lines = [line for line in done.stdout.splitlines() if line.startswith("RESULT ")]
     if done.returncode != 0 or not lines:
         raise AssertionError(

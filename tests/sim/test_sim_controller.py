@@ -15,6 +15,7 @@ import sys
 import pytest
 from sim_helpers import CELL, MODELS, ROOT
 
+import forked_cli
 from actgen.codegen.lowering import lower
 from actgen.library import Library
 from actgen.linktoken import CELL_TOKEN_ENV
@@ -222,11 +223,8 @@ def test_tcp_cell_runs_the_recipe_against_a_separately_started_controller(tmp_pa
     )
     try:
         service = json.loads(cell.stdout.readline())["service_port"]
-        done = subprocess.run(
+        done = forked_cli.run(
             [
-                sys.executable,
-                "-m",
-                "actgen",
                 "run",
                 str(MODELS / "recipes" / "assembly.json"),
                 "--cell",
@@ -235,10 +233,8 @@ def test_tcp_cell_runs_the_recipe_against_a_separately_started_controller(tmp_pa
                 f"127.0.0.1:{service}",
                 "--json",
             ],
-            capture_output=True,
-            text=True,
-            timeout=120,
             cwd=ROOT,
+            timeout=120,
             env={**os.environ, CELL_TOKEN_ENV: SERVICE_TOKEN},
         )
         report = json.loads(done.stdout)

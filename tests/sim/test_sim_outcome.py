@@ -1,7 +1,8 @@
 """``actgen run`` judges the outcome in the pybullet cell: placed parts against their tolerances,
 the skill that placed each, exit 1 when one is off; a plate localised in the convention frame;
 skill lines printed as each skill finishes; ``summary.json`` of controller runs; ``tcp://`` says
-where it listens. One ``actgen run`` process per scenario."""
+where it listens. One ``actgen`` process per scenario (forked, ``forked_cli``; the ``tcp://`` test
+starts ``python -m actgen``)."""
 
 from __future__ import annotations
 
@@ -17,15 +18,17 @@ from pathlib import Path
 import pytest
 from sim_helpers import CELL, MODELS, ROOT
 
+import forked_cli
+from actgen.runtime.report import print_report
+
 pytestmark = pytest.mark.sim
 RECIPE = MODELS / "recipes" / "assembly.json"
 PLATE_YAW = [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]
 
 
 def actgen(*argv: object, timeout: float = 120) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "actgen", *map(str, argv)], capture_output=True, text=True, timeout=timeout, cwd=ROOT
-    )
+    """``actgen ARGV`` in a process of its own (forked: the real entry point is the tcp:// test's)."""
+    return forked_cli.run(argv, cwd=ROOT, timeout=timeout)
 
 
 def off_recipe(tmp_path: Path, shift: float = 0.01, tolerances: dict | None = None) -> Path:
@@ -41,7 +44,7 @@ def off_recipe(tmp_path: Path, shift: float = 0.01, tolerances: dict | None = No
     return path
 
 
-def test_a_recipe_that_places_a_block_off_target_fails_with_exit_1_naming_part_and_skill(tmp_path):
+def test_a_recipe_that_places_a_block_off_target_fails_with_exit_1_naming_part_and_skill(tmp_path, capsys):
     done = actgen("run", off_recipe(tmp_path), "--cell", CELL, "--library", MODELS, "--json")
     assert done.returncode == 1, done.stderr
     report = json.loads(done.stdout)
@@ -55,12 +58,11 @@ def test_a_recipe_that_places_a_block_off_target_fails_with_exit_1_naming_part_a
         "part block_1 (placed by skill 2, place) ended" in report["failure"]
         and "tolerance 2 mm, 2 deg" in report["failure"]
     )
-    text = actgen("run", off_recipe(tmp_path), "--cell", CELL, "--library", MODELS)
-    assert text.returncode == 1
-    assert re.search(r"part block_1 \(placed by skill 2 place\): \d+\.\d+ mm, .*OUTSIDE tolerance", text.stdout), (
-        text.stdout
-    )
-    assert text.stdout.strip().splitlines()[-1].startswith("failed: 6/6 skill(s) succeeded")
+    # without --json, run prints this same report with print_report (the skill-line test runs the text mode)
+    print_report(report)
+    text = capsys.readouterr().out
+    assert re.search(r"part block_1 \(placed by skill 2 place\): \d+\.\d+ mm, .*OUTSIDE tolerance", text), text
+    assert text.strip().splitlines()[-1].startswith("failed: 6/6 skill(s) succeeded")
 
 
 def test_a_recipe_tolerance_accepts_the_same_placement(tmp_path):
@@ -248,13 +250,7 @@ def test_recipe_make_refuses_localised_geometry_with_x_shorter_than_y(tmp_path):
 @pytest.mark.parametrize("route", [[], ["--via-controller"], ["--controller", "krl"]])
 def test_each_skill_line_is_printed_as_the_skill_finishes(route, tmp_path):
     record = tmp_path / "rec"
-    process = subprocess.Popen(
-        [sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL), *route, "--record", str(record)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=ROOT,
-    )
+    process = forked_cli.popen(["run", RECIPE, "--cell", CELL, *route, "--record", record], cwd=ROOT)
     lines, arrived = [], []
     try:
         for line in process.stdout:
@@ -262,9 +258,9 @@ def test_each_skill_line_is_printed_as_the_skill_finishes(route, tmp_path):
             arrived.append(time.monotonic())
         process.wait(timeout=180)
     finally:
-        if process.poll() is None:
-            process.kill()
-        err = process.stderr.read()
+        process.kill()
+        err = process.stderr_text()
+        process.close()
     assert process.returncode == 0, err
     assert [int(line.split()[0]) for line in lines[:6]] == [1, 2, 3, 4, 5, 6], lines
     assert re.match(r"\s+1\s+pick_localized\s+succeeded", lines[0])

@@ -1,14 +1,14 @@
-"""The assembly recipe in the pybullet cell, end to end through ``actgen run`` (one process each)."""
+"""The assembly recipe in the pybullet cell, end to end through ``actgen run`` (one process each:
+forked from the test process, ``forked_cli``)."""
 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 from sim_helpers import CELL, MODELS, ROOT
 
+import forked_cli
 from actgen.cell import load_cell
 
 pytestmark = pytest.mark.sim
@@ -16,13 +16,7 @@ RECIPE = MODELS / "recipes" / "assembly.json"
 
 
 def actgen_run(*extra: str) -> tuple[int, dict]:
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", "run", str(RECIPE), "--cell", str(CELL), "--json", *extra],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=ROOT,
-    )
+    done = forked_cli.run(["run", RECIPE, "--cell", CELL, "--json", *extra], cwd=ROOT)
     assert done.stdout.strip(), done.stderr
     return done.returncode, json.loads(done.stdout)
 
@@ -139,11 +133,8 @@ def test_an_unreachable_place_is_refused_before_the_robot_moves(tmp_path):
     bad = tmp_path / "recipes" / "unreachable.json"
     bad.parent.mkdir()
     bad.write_text(json.dumps(recipe))
-    done = subprocess.run(
+    done = forked_cli.run(
         [
-            sys.executable,
-            "-m",
-            "actgen",
             "run",
             str(bad),
             "--cell",
@@ -154,9 +145,6 @@ def test_an_unreachable_place_is_refused_before_the_robot_moves(tmp_path):
             "--record",
             str(tmp_path / "rec"),
         ],
-        capture_output=True,
-        text=True,
-        timeout=120,
         cwd=ROOT,
     )
     assert done.returncode == 1, done.stderr
@@ -170,11 +158,8 @@ def test_an_unreachable_place_is_refused_before_the_robot_moves(tmp_path):
 
 
 def test_the_six_axis_ur5e_cell_runs_the_same_recipe_through_its_urscript_controller():
-    done = subprocess.run(
+    done = forked_cli.run(
         [
-            sys.executable,
-            "-m",
-            "actgen",
             "run",
             str(RECIPE),
             "--cell",
@@ -186,9 +171,6 @@ def test_the_six_axis_ur5e_cell_runs_the_same_recipe_through_its_urscript_contro
             "1",
             "--via-controller",
         ],
-        capture_output=True,
-        text=True,
-        timeout=120,
         cwd=ROOT,
     )
     report = json.loads(done.stdout)
@@ -200,13 +182,7 @@ def test_the_six_axis_ur5e_cell_runs_the_same_recipe_through_its_urscript_contro
 
 def test_the_scan_recipe_follows_its_tracked_path_in_the_cell(tmp_path):
     recipe = MODELS / "recipes" / "scan_tracked.json"
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", "run", str(recipe), "--cell", str(CELL), "--json", "--record", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=ROOT,
-    )
+    done = forked_cli.run(["run", str(recipe), "--cell", str(CELL), "--json", "--record", str(tmp_path)], cwd=ROOT)
     report = json.loads(done.stdout)
     assert done.returncode == 0, report
     assert (

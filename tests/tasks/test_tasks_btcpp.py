@@ -4,13 +4,12 @@ element and line."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 from lxml import etree
 from tasks_paths import ROOT, TASKS_RECIPE
 
+import forked_cli
 from actgen.errors import ModelError
 from actgen.exporters.btcpp import write_btcpp
 from actgen.loaders.btcpp import parse_btcpp
@@ -70,15 +69,12 @@ def test_export_then_import_gives_the_same_recipe(library, tasks, tmp_path):
 
 def test_the_cli_round_trip(tmp_path):
     xml, back = tmp_path / "tree.xml", tmp_path / "back.json"
-    cli = [sys.executable, "-m", "actgen"]
-    out = subprocess.run(
-        [*cli, "export", "--format", "btcpp", str(TASKS_RECIPE), "--out", str(xml)],
-        capture_output=True,
-        text=True,
+    out = forked_cli.run(
+        ["export", "--format", "btcpp", str(TASKS_RECIPE), "--out", str(xml)],
         cwd=ROOT,
     )
     assert out.returncode == 0, out.stderr
-    inp = subprocess.run([*cli, "import", str(xml), "--out", str(back)], capture_output=True, text=True, cwd=ROOT)
+    inp = forked_cli.run(["import", str(xml), "--out", str(back)], cwd=ROOT)
     assert inp.returncode == 0, inp.stderr
     assert json.loads(back.read_text()) == json.loads(TASKS_RECIPE.read_text())
 
@@ -173,9 +169,7 @@ def test_an_if_node_cannot_be_exported(library, tasks):
 def test_import_cli_refuses_an_invalid_recipe_and_writes_nothing(tmp_path):
     xml = write(tmp_path, '<place order="1" part="block/block_1|assembly" targets="block/block_1|assembly"/>')
     out = tmp_path / "r.json"
-    proc = subprocess.run(
-        [sys.executable, "-m", "actgen", "import", xml, "--out", str(out)], capture_output=True, text=True, cwd=ROOT
-    )
+    proc = forked_cli.run(["import", xml, "--out", str(out)], cwd=ROOT)
     assert proc.returncode == 2 and not out.exists()
     assert "missing required parameter" in proc.stderr and "Traceback" not in proc.stderr
 
@@ -208,20 +202,16 @@ flow:
 
 
 def test_a_series_parallel_task_exports_and_a_crossing_one_is_refused_naming_its_nodes(tmp_path):
-    cli = [sys.executable, "-m", "actgen", "export", "--format", "btcpp"]
+    cli = ["export", "--format", "btcpp"]
     xml = tmp_path / "assembly.xml"
-    done = subprocess.run(
-        [*cli, "activity_models", "--activity", "assembly", "--out", str(xml)], capture_output=True, text=True, cwd=ROOT
-    )
+    done = forked_cli.run([*cli, "activity_models", "--activity", "assembly", "--out", str(xml)], cwd=ROOT)
     assert done.returncode == 0, done.stderr
     tree = etree.fromstring(xml.read_bytes()).find("BehaviorTree/Sequence")
     assert [c.tag for c in tree] == ["pick_localized", "place"] * 3 and tree[0].get("grip") == "{grip}"
     task = tmp_path / "crossing.yaml"
     task.write_text(NOT_SERIES_PARALLEL)
-    refused = subprocess.run(
+    refused = forked_cli.run(
         [*cli, "activity_models", str(task), "--activity", "crossing", "--out", str(tmp_path / "x.xml")],
-        capture_output=True,
-        text=True,
         cwd=ROOT,
     )
     assert refused.returncode == 2 and not (tmp_path / "x.xml").exists()

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 from tasks_paths import ROOT, TASKS_RECIPE
 
+import forked_cli
 from actgen.library import Library
 from actgen.model.elements import NodeKind
 from actgen.recipe import check_recipe
@@ -98,22 +96,16 @@ def test_parallel_branches_on_one_lane_are_a_lane_conflict_for_the_verifier(libr
 
 def test_recipe_compile_writes_a_task_that_simulate_and_verify_read(tmp_path):
     task = tmp_path / "assembly_tree.yaml"
-    cli = [sys.executable, "-m", "actgen"]
-    made = subprocess.run(
-        [*cli, "recipe", "compile", str(TASKS_RECIPE), "--out", str(task)], capture_output=True, text=True, cwd=ROOT
-    )
+    made = forked_cli.run(["recipe", "compile", str(TASKS_RECIPE), "--out", str(task)], cwd=ROOT)
     assert made.returncode == 0, made.stderr
-    verified = subprocess.run(
-        [*cli, "verify", "activity_models", str(task), "--activity", "assembly_tree"],
-        capture_output=True,
-        text=True,
+    verified = forked_cli.run(
+        ["verify", "activity_models", str(task), "--activity", "assembly_tree"],
         cwd=ROOT,
     )
     assert verified.returncode == 0 and "assembly_tree: sound" in verified.stdout, verified.stdout + verified.stderr
     gantt = tmp_path / "g.svg"
-    simulated = subprocess.run(
+    simulated = forked_cli.run(
         [
-            *cli,
             "simulate",
             "activity_models",
             str(task),
@@ -124,8 +116,6 @@ def test_recipe_compile_writes_a_task_that_simulate_and_verify_read(tmp_path):
             "--gantt",
             str(gantt),
         ],
-        capture_output=True,
-        text=True,
         cwd=ROOT,
     )
     assert simulated.returncode == 0 and "output ok = true" in simulated.stdout, simulated.stderr

@@ -5,21 +5,18 @@ from another waiting pose); every part still ends within its tolerance."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 from tasks_paths import MODELS, ROOT, TASKS_RECIPE
+
+import forked_cli
 
 pytestmark = pytest.mark.sim
 
 
 def test_the_task_tree_recovers_from_a_grip_miss_and_a_failed_localisation_in_the_pybullet_cell():
-    proc = subprocess.run(
+    proc = forked_cli.run(
         [
-            sys.executable,
-            "-m",
-            "actgen",
             "run",
             str(TASKS_RECIPE),
             "--cell",
@@ -30,8 +27,6 @@ def test_the_task_tree_recovers_from_a_grip_miss_and_a_failed_localisation_in_th
             "--fault",
             "6:localization_failure",
         ],
-        capture_output=True,
-        text=True,
         cwd=ROOT,
         timeout=600,
     )
@@ -56,8 +51,8 @@ def test_the_task_tree_recovers_from_a_grip_miss_and_a_failed_localisation_in_th
 
 def test_the_task_tree_runs_through_the_generated_controller_and_the_virtual_robot_controller():
     cell = str(MODELS / "cells" / "iiwa_cell.yaml")
-    command = [sys.executable, "-m", "actgen", "run", str(TASKS_RECIPE), "--cell", cell, "--via-controller", "--json"]
-    proc = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, timeout=600)
+    command = ["run", str(TASKS_RECIPE), "--cell", cell, "--via-controller", "--json"]
+    proc = forked_cli.run(command, cwd=ROOT, timeout=600)
     assert proc.returncode == 0, proc.stderr[-2000:]
     report = json.loads(proc.stdout)
     assert report["route"] == "controller"

@@ -4,12 +4,11 @@ for_each, with injected faults (``run --fault SKILL:KIND[:TIMES]``)."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 from tasks_paths import ROOT, TASKS_RECIPE
 
+import forked_cli
 from actgen.errors import InputError
 from actgen.recipe import check_recipe
 from actgen.runtime import open_backend
@@ -165,12 +164,12 @@ def test_fault_specs_are_checked():
 
 
 def test_run_cli_with_faults_reports_attempts_and_refuses_unknown_skills():
-    base = [sys.executable, "-m", "actgen", "run", str(TASKS_RECIPE), "--cell", "dry"]
-    proc = subprocess.run([*base, "--json", "--fault", "4:grip_miss"], capture_output=True, text=True, cwd=ROOT)
+    base = ["run", str(TASKS_RECIPE), "--cell", "dry"]
+    proc = forked_cli.run([*base, "--json", "--fault", "4:grip_miss"], cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
     skills = json.loads(proc.stdout)["skills"]
     assert [(s["order"], s["attempt"], s["status"]) for s in skills][3:5] == [(4, 1, "failed"), (4, 2, "succeeded")]
-    bad = subprocess.run([*base, "--fault", "99:grip_miss"], capture_output=True, text=True, cwd=ROOT)
+    bad = forked_cli.run([*base, "--fault", "99:grip_miss"], cwd=ROOT)
     assert bad.returncode == 2 and "no skill with order 99" in bad.stderr and "Traceback" not in bad.stderr
 
 
@@ -189,9 +188,6 @@ def test_run_recipe_follows_the_tree_so_sweeps_and_opcua_do_too(library, tasks):
 def test_faults_are_refused_on_routes_whose_skills_run_elsewhere():
     cell = "activity_models/cells/iiwa_cell.yaml"
     command = [
-        sys.executable,
-        "-m",
-        "actgen",
         "run",
         str(TASKS_RECIPE),
         "--cell",
@@ -200,6 +196,6 @@ def test_faults_are_refused_on_routes_whose_skills_run_elsewhere():
         "--fault",
         "4:grip_miss",
     ]
-    proc = subprocess.run(command, capture_output=True, text=True, cwd=ROOT)
+    proc = forked_cli.run(command, cwd=ROOT)
     assert proc.returncode == 2 and "--fault works with --cell dry or a cell file" in proc.stderr
     assert "Traceback" not in proc.stderr

@@ -1,0 +1,219 @@
+"""actgen commands in a forked child of the test process, for tests about what a command does
+rather than about its entry point (one test per command family still runs ``python -m actgen``).
+
+The child is a process of its own, as with ``python -m actgen``: its own exit code, stdout and
+stderr on its own file descriptors (so the cell processes it starts write there too), its own
+``actgen.cli.main`` globals, and a crash in pybullet or OpenCascade fails that one test only. What
+it does not pay again is the interpreter's start and actgen's imports (about 1 s CPU a command on
+the reference machine; a pybullet demo run costs 1.5 s more): they are made once, in this process,
+before the first fork. With another thread running here a fork could inherit a held lock, so then
+the command runs as ``python -m actgen`` instead (same result, only slower).
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import select
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import traceback
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import IO
+
+ROOT = Path(__file__).resolve().parents[1]
+# What the commands the tests run import lazily (the run routes, pybullet, the recorder's PNG writer).
+PRELOAD = (
+    "actgen.cli",
+    "actgen.cli.run",
+    "actgen.cli.recipe",
+    "actgen.runtime.backends.pybullet",
+    "actgen.runtime.backends.controller",
+    "actgen.sim.scene",
+    "actgen.sim.record",
+    "pybullet",
+    "matplotlib.image",
+    "numpy.random",
+)
+_loaded = False
+
+
+def _preload() -> None:
+    global _loaded
+    if not _loaded:
+        for name in PRELOAD:
+            importlib.import_module(name)
+        _loaded = True
+
+
+class Forked:
+    """A running command: ``stdout`` streams (a pipe), ``stderr`` is read when it has ended."""
+
+    def __init__(
+        self,
+        args: list[str],
+        target: Callable[[], int],
+        cwd: Path,
+        env: Mapping[str, str] | None,
+        stdin: str | None,
+    ):
+        _preload()
+        self.args = args
+        self.returncode: int | None = None
+        self._err = tempfile.TemporaryFile()
+        self._in = tempfile.TemporaryFile()
+        self._in.write((stdin or "").encode())
+        self._in.seek(0)
+        out_r, out_w = os.pipe()
+        self._done_r, done_w = os.pipe()  # closed (EOF here) when the child exits
+        self.pid = os.fork()
+        if self.pid == 0:  # pragma: no cover - the child
+            os.close(out_r)
+            os.close(self._done_r)
+            _child(target, self.args, cwd, env, (self._in.fileno(), out_w, self._err.fileno()))
+        os.close(out_w)
+        os.close(done_w)
+        self.stdout: IO[str] = os.fdopen(out_r, "r", encoding="utf-8")
+
+    def wait(self, timeout: float | None = None) -> int:
+        """Wait for the exit (``subprocess.TimeoutExpired`` after ``timeout`` s, the child still running)."""
+        if self.returncode is None:
+            readable, _, _ = select.select([self._done_r], [], [], timeout)
+            if not readable:
+                raise subprocess.TimeoutExpired(self.args, timeout or 0.0)
+            _, status = os.waitpid(self.pid, 0)
+            os.close(self._done_r)
+            self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def read_all(self, deadline: float) -> str:
+        """All of stdout: until every process holding the pipe closed it (or ``deadline``)."""
+        chunks, fd = [], self.stdout.fileno()
+        while True:
+            readable, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
+            if not readable:
+                raise subprocess.TimeoutExpired(self.args, 0.0)
+            chunk = os.read(fd, 65536)
+            if not chunk:
+                return b"".join(chunks).decode("utf-8", errors="replace")
+            chunks.append(chunk)
+
+    def poll(self) -> int | None:
+        try:
+            return self.wait(0.0)
+        except subprocess.TimeoutExpired:
+            return None
+
+    def kill(self) -> None:
+        """Kill a child still running, and reap it."""
+        if self.returncode is None:
+            os.kill(self.pid, signal.SIGKILL)
+            self.wait()
+
+    def stderr_text(self) -> str:
+        self._err.seek(0)
+        return self._err.read().decode("utf-8", errors="replace")
+
+    def close(self) -> None:
+        self.stdout.close()
+        self._err.close()
+        self._in.close()
+
+
+def _child(
+    target: Callable[[], int], args: list[str], cwd: Path, env: Mapping[str, str] | None, fds: tuple[int, int, int]
+) -> None:
+    """Become the command: cwd, environment, fds 0-2, then ``target``; never returns."""
+    code = 1
+    try:
+        os.chdir(cwd)
+        if env is not None:
+            os.environ.clear()
+            os.environ.update(env)
+        for fd, number in zip(fds, (0, 1, 2)):
+            os.dup2(fd, number)
+        sys.stdin = open(0, encoding="utf-8", closefd=False)
+        sys.stdout = open(1, "w", encoding="utf-8", closefd=False)
+        sys.stderr = open(2, "w", encoding="utf-8", closefd=False)
+        sys.argv = list(args)
+        code = target()
+    except SystemExit as exc:
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    except BaseException:
+        traceback.print_exc()
+    finally:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except Exception:
+                pass
+        os._exit(code)
+
+
+def _actgen(argv: Sequence[object]) -> tuple[list[str], Callable[[], int]]:
+    args = ["actgen", *map(str, argv)]
+
+    def target() -> int:
+        from actgen.cli import main
+
+        return main(args[1:])
+
+    return args, target
+
+
+def _script(code: str) -> tuple[list[str], Callable[[], int]]:
+    def target() -> int:
+        exec(compile(code, "<scenario>", "exec"), {"__name__": "__main__"})
+        return 0
+
+    return ["python", "-c", code], target
+
+
+def popen(argv: Sequence[object], cwd: Path = ROOT, env: Mapping[str, str] | None = None) -> Forked:
+    """``actgen ARGV`` started in a forked child (see the module docstring)."""
+    if threading.active_count() > 1:
+        raise RuntimeError("popen needs a single-threaded test process; use run() or subprocess")
+    return Forked(*_actgen(argv), cwd, env, None)
+
+
+def run(
+    argv: Sequence[object],
+    cwd: Path = ROOT,
+    env: Mapping[str, str] | None = None,
+    timeout: float = 120.0,
+    input: str | None = None,
+) -> subprocess.CompletedProcess:
+    """``actgen ARGV`` to its end, like ``subprocess.run([python, -m, actgen, ...], capture_output=True,
+    text=True)``: in a forked child when this process is single-threaded, else in a new interpreter."""
+    return _complete(_actgen(argv), [sys.executable, "-m", "actgen", *map(str, argv)], cwd, env, timeout, input)
+
+
+def run_script(code: str, cwd: Path = ROOT, timeout: float = 120.0) -> subprocess.CompletedProcess:
+    """Python ``code`` to its end, like ``subprocess.run([python, -c, code], ...)`` (see ``run``)."""
+    return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, None)
+
+
+def _complete(
+    command: tuple[list[str], Callable[[], int]],
+    fallback: list[str],
+    cwd: Path,
+    env: Mapping[str, str] | None,
+    timeout: float,
+    input: str | None,
+) -> subprocess.CompletedProcess:
+    if threading.active_count() > 1:
+        return subprocess.run(fallback, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env, input=input)
+    child = Forked(*command, cwd, env, input)
+    deadline = time.monotonic() + timeout
+    try:
+        out = child.read_all(deadline)
+        code = child.wait(max(0.0, deadline - time.monotonic()))
+        return subprocess.CompletedProcess(child.args, code, out, child.stderr_text())
+    finally:
+        child.kill()
+        child.close()
