@@ -38,8 +38,9 @@ def test_segment_box_distance_agrees_with_a_bounded_least_squares_solve():
         low = RNG.uniform(-0.5, 0.2, 3)
         high = low + RNG.uniform(0.05, 0.5, 3)
         ours = float(segment_box_distance(a[None], b[None], low, high)[0])
-        assert ours == pytest.approx(_box_distance_scipy(a, b, low, high), abs=2e-6)
-        assert ours <= _box_distance_scipy(a, b, low, high) + 1e-9  # a lower bound: never misses a hit
+        reference = _box_distance_scipy(a, b, low, high)
+        assert ours == pytest.approx(reference, abs=2e-6)
+        assert ours <= reference + 1e-9  # a lower bound: never misses a hit
 
 
 def test_segment_closest_points_agree_with_a_bounded_least_squares_solve():

@@ -147,10 +147,12 @@ def test_the_pc_refuses_a_target_the_arm_cannot_reach_before_sending():
 
     link = Link()
     far = _pose(0.85, 0.85, 0.1)  # inside the workspace box, 1.2 m from axis 1: beyond the 0.9 m reach
-    with pytest.raises(RunError, match=r"move_ptp: not sent, target: the arm reaches TCP pose \[0.85, 0.85, 0.1\]"):
+    with pytest.raises(
+        RunError, match=r"move_ptp: not sent, target: the arm reaches TCP pose \[0.85, 0.85, 0.1\]"
+    ) as refused:
         Context({}, link).robot(move.id, {"target": far, "speed": 0.5})
-    with pytest.raises(Unreachable):
-        ARM.configurator().confdata(Pose.coerce(far))
+    # the arm's own configuration solve refused it (its search of an unreachable pose takes seconds: done once)
+    assert isinstance(refused.value.__context__, Unreachable)
     assert link.sent == []
 
 
