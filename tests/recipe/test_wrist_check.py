@@ -112,7 +112,7 @@ def test_the_cli_exits_2_naming_file_and_line_and_notes_an_unchecked_arm(library
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert f'{recipe}:{line}: element "$.skills[0].parameters.grip": move_lin' in done.stderr, done.stderr
     report = subprocess.run([*cli, "--cell", str(old), "--json"], capture_output=True, text=True, cwd=ROOT)
-    assert {d["code"] for d in json.loads(report.stdout)["diagnostics"]} == {"wrist-singularity"}
+    assert {d["code"] for d in json.loads(report.stdout)["diagnostics"]} == {"wrist-singularity", "nominal-pose"}
     iiwa = subprocess.run(
         [*cli, "--cell", str(MODELS / "cells" / "iiwa_cell.yaml")], capture_output=True, text=True, cwd=ROOT
     )

@@ -118,7 +118,7 @@ def _validate(args: argparse.Namespace) -> int:
 def _motions_note(cell: Cell | None, diagnostics: list[Diagnostic]) -> str:
     """What ``--cell`` checked: the linear motions on a 6-axis arm, nothing on other arms (the
     warnings printed above say where a motion comes close)."""
-    if cell is None or any(d.code.startswith("wrist-") for d in diagnostics):
+    if cell is None or any(d.code.startswith("wrist-") or d.code == "unreachable-pose" for d in diagnostics):
         return ""
     from actgen.recipe.wrist_check import MARGIN_DEG, cell_configurator
 

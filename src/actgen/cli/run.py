@@ -1,6 +1,7 @@
 """``actgen run RECIPE --cell dry|CELL.yaml|tcp://HOST:PORT [--json]``: execute a control recipe.
 
-The recipe is validated first (an invalid one never starts); the backend is chosen from the
+The recipe is validated first, in the cell its route goes to (``actgen.runtime.early``: what
+``recipe validate --cell`` reports; an invalid one never starts, exit 2); the backend is chosen from the
 ``--cell`` value (and ``--via-controller`` / ``--controller``) by ``actgen.runtime.route_kind``,
 and the run is one call (``actgen.runtime.route.run_route``). Each skill's line is printed as it finishes;
 then the parts the recipe placed, against their tolerances. Exit 0 when every skill succeeded
@@ -18,8 +19,9 @@ from actgen.cli.output import print_diagnostics, print_json
 from actgen.cli.recipe import load_library
 from actgen.cli.report import add_html_option, check_html_option, pictures_of, write_html_option
 from actgen.errors import InputError
-from actgen.recipe import default_library_path, load_recipe
+from actgen.recipe import default_library_path
 from actgen.runtime import backend_kind
+from actgen.runtime.early import checked_recipe
 from actgen.runtime.faults import parse_fault
 from actgen.runtime.report import print_report, print_skill
 from actgen.runtime.route import run_route
@@ -127,12 +129,16 @@ def run(args: argparse.Namespace) -> int:
     _refuse_ignored_options(args)
     check_html_option(args)
     library = load_library(args.library, args.recipe)
-    check = load_recipe(args.recipe, library)
-    recipe = check.raise_for_errors()
+    kind = backend_kind(args.cell)
+    models = args.library or default_library_path(args.recipe)
+    cell = load_cell(args.cell) if kind == "sim" else None  # parsed once, passed to the route
+    # what the cell would refuse is refused here, as by 'recipe validate --cell' (docs/runtime.md)
+    check, checked_in = checked_recipe(args.recipe, library, kind, cell, models)
+    recipe = check.recipe
+    if kind == "tcp":
+        cell = checked_in  # the recipe's cell file, found once: it also configures the generated code
     if not args.json:
         print_diagnostics(check.warnings, show_source=False)
-    kind = backend_kind(args.cell)
-    cell = load_cell(args.cell) if kind == "sim" else None  # parsed once, passed to the route
     options = {
         "stuck_inputs": _stuck_inputs(args.stuck_input),
         "seed": args.seed,
@@ -141,7 +147,7 @@ def run(args: argparse.Namespace) -> int:
         "controller": args.controller,
         "generated": args.generated,
         "camera": args.camera,
-        "library_paths": [str(args.library or default_library_path(args.recipe))],
+        "library_paths": [str(models)],
         "notify": _notice,
         "skill_faults": [parse_fault(text) for text in args.fault],
     }

@@ -5,8 +5,9 @@ skills, unique order numbers, each skill's parameters (known names, required one
 declared types, and the types every activity the value is passed down to expects: what the
 composite skills' parts need), feature sets that belong to the skill's part or targets, output
 references to earlier skills, and, when the recipe's task is in the library, that the skill
-sequence is the task's. Non-unit quaternions are normalised with a warning. With a cell, the
-linear motions on the cell's arm: none may cross its wrist singularity (``wrist_check``).
+sequence is the task's. Non-unit quaternions are normalised with a warning. With a cell, what the
+cell would refuse or contradict (``cell_checks``): the feature sets' nominal poses against the
+parts' starts, and the linear motions on the cell's arm (wrist singularity, points out of reach).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from actgen.errors import Diagnostic, ModelError, Severity, has_errors
 from actgen.library import Library
 from actgen.model.elements import Activity, EdgeKind, Layer, NodeKind
 from actgen.model.types import ValueType, parse_type
+from actgen.recipe.cell_checks import check_on_cell
 from actgen.recipe.model import OutputRef, Recipe, RecipeHeader, RecipeSkill
 from actgen.recipe.placement import placing_skills
 from actgen.recipe.source import Findings, LineIndex, PathParts, read_json_document
@@ -96,12 +98,8 @@ def check_recipe(
         _check_task_sequence(library, data["task"], skills, findings)
     check_task_tree(library, findings, data, skills)
     _check_tolerances(library, data.get("tolerances"), skills, findings)
-    if cell is not None and not findings.has_errors:  # the motions of a well-formed recipe, on the cell's arm
-        from actgen.recipe.wrist_check import (
-            check_wrist,
-        )  # with a cell only: kinematics and scipy cost 0.35 s to import
-
-        check_wrist(library, findings, data, cell)
+    if cell is not None and not findings.has_errors:  # a well-formed recipe in the cell: poses, motions on its arm
+        check_on_cell(library, findings, data, cell)
     if findings.has_errors:
         return RecipeCheck(None, findings.diagnostics)
     return RecipeCheck(Recipe.model_validate(data), findings.diagnostics)

@@ -37,6 +37,8 @@ MARGIN_DEG = 10.0  # closer than this: works on paper, no margin for a part off 
 STEP_M = 0.02  # the line is sampled at least this densely
 STEP_DEG = 5.0  # and at least every this many degrees of tool rotation
 HINT = "move the part farther from the base, lower the robot, or use an angled tool"
+REACH_HINT = "move the part (or the pose) within the arm's reach, or move the robot base"
+EXTREMES = ((-1, -1, -1), (1, 1, 1), (1, -1, 1), (-1, 1, -1))  # start jitter corners: signs of x, y, turn
 
 
 @dataclass
@@ -47,11 +49,15 @@ class _Sweep:
     high: float = -math.inf
     unreachable: int = 0
     samples: int = 0
+    first_out: Pose | None = None  # the first sample out of reach (robot base frame)
+    placement: int = 0  # where its part was then: 0 at its start, 1..4 a start jitter extreme
 
-    def add(self, degrees: float | None) -> None:
+    def add(self, degrees: float | None, pose: Pose, placement: int) -> None:
         self.samples += 1
         if degrees is None:
             self.unreachable += 1
+            if self.first_out is None:
+                self.first_out, self.placement = pose, placement
         else:
             self.low, self.high = min(self.low, degrees), max(self.high, degrees)
 
@@ -123,14 +129,16 @@ class _WristCheck:
         self.base_inverse = Pose(base.position, base.quaternion).inverse()
         self.jitter, self.turn = cell.sim.start_jitter_m, cell.sim.start_jitter_deg
         self.known: dict[tuple[float, ...], np.ndarray | None] = {}
+        self.shoulder, self.reach = _shoulder_and_reach(self.arm.chain)
         self.carried: dict[int, np.ndarray | None] = {}  # per placement of the part: the arm's last posture
 
     def frames(self, nominal: Pose) -> list[Pose]:
         """The part at its nominal pose and at its start jitter's extremes (world frame)."""
         j, turn, (x, y, z) = self.jitter, self.turn, nominal.position
         out = [nominal]
-        for dx, dy, angle in ((-j, -j, -turn), (j, j, turn), (j, -j, turn), (-j, j, -turn)):
-            out.append(Pose((x + dx, y + dy, z), nominal.quaternion) * Pose.from_euler_deg([0.0, 0.0, angle]))
+        for sx, sy, sa in EXTREMES:
+            shifted = Pose((x + sx * j, y + sy * j, z), nominal.quaternion)
+            out.append(shifted * Pose.from_euler_deg([0.0, 0.0, sa * turn]))
         return out
 
     def variants(self, placed: _Placed) -> list[list[Pose]]:
@@ -141,7 +149,8 @@ class _WristCheck:
 
     def motion(self, before: _Placed | None, here: _Placed) -> _Sweep:
         """Sample the legs ``before -> poses[0] -> ... -> poses[-1]`` for every placement of the part,
-        each sample solved from the one before (the arm moves continuously along a line)."""
+        each sample solved from the one before (the arm moves continuously along a line). The first
+        sample out of reach ends the motion's check: the controller refuses the whole motion."""
         sweep = _Sweep()
         targets, starts = self.variants(here), self.variants(before) if before is not None else [[]]
         for k in range(max(len(targets), len(starts))):
@@ -150,9 +159,23 @@ class _WristCheck:
             for a, b in zip(points, points[1:]) if len(points) > 1 else [(points[0], points[0])]:
                 for sample in _line(a, b):
                     q = self.follow(sample, q)
-                    sweep.add(None if q is None else math.degrees(wrist_clearance(self.arm.chain, q)))
+                    sweep.add(None if q is None else math.degrees(wrist_clearance(self.arm.chain, q)), sample, k)
+                    if q is None:
+                        self.carried.clear()  # the next motion starts where the controller puts the arm
+                        return sweep
             self.carried[k] = q
         return sweep
+
+    def beyond_reach(self, pose: Pose) -> bool:
+        """True when the flange would be farther from every place axis 2 can be than the links
+        after it reach (a bound by the triangle inequality: no solve needed, as an IK search that
+        cannot converge costs seconds)."""
+        if self.shoulder is None:
+            return False
+        radius, height = self.shoulder
+        flange = (pose_matrix(pose.position, pose.quaternion) @ self.flange_of_tcp)[:3, 3]
+        gap = math.hypot(math.hypot(flange[0], flange[1]) - radius, flange[2] - height)
+        return gap > self.reach + 1e-6
 
     def follow(self, pose: Pose, seed: np.ndarray | None) -> np.ndarray | None:
         """The posture at ``pose``: from ``seed`` when there is one, else (or when that does not
@@ -163,12 +186,26 @@ class _WristCheck:
             if q is not None:
                 return q
         key = tuple(round(float(v), 6) for v in (*pose.position, *pose.quaternion))
+        if key not in self.known and self.beyond_reach(pose):
+            self.known[key] = None
         if key not in self.known:
             try:
                 self.known[key] = self.configurator.posture(pose)
             except GeometryError:
                 self.known[key] = None
         return self.known[key]
+
+
+def _shoulder_and_reach(chain: Any) -> tuple[tuple[float, float] | None, float]:
+    """Where axis 2's origin circles about axis 1 (its radius and height, robot base frame) and
+    the most the links after it can reach; no circle (None) when axis 1 is not the base's z."""
+    first = chain.joints[0]
+    if first.origin[:2, 3].any() or abs(abs(float((first.origin[:3, :3] @ first.axis)[2])) - 1.0) > 1e-9:
+        return None, math.inf
+    shoulder = first.origin @ chain.joints[1].origin
+    reach = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[2:])
+    reach += float(np.linalg.norm(chain.flange[:3, 3]))
+    return (float(np.hypot(*shoulder[:2, 3])), float(shoulder[2, 3])), reach
 
 
 def _line(a: Pose, b: Pose) -> list[Pose]:
@@ -226,11 +263,13 @@ def _report(
     cell: Cell,
     frame: Pose | None,
 ) -> None:
-    if sweep.unreachable == sweep.samples or sweep.low >= MARGIN_DEG:
+    what = f"{motion.primitive} of skill {skill.get('order')} ({skill.get('type')}, part {skill.get('part')})"
+    if sweep.first_out is not None:
+        findings.error(path, "unreachable-pose", _unreachable(what, sweep, cell, frame is not None))
+    if sweep.low >= MARGIN_DEG:  # also when no sample was reachable: low stays infinite
         return
     where = (
-        f"{motion.primitive} of skill {skill.get('order')} ({skill.get('type')}, part {skill.get('part')}) "
-        f"comes within {sweep.low:.1f} deg of the wrist singularity of the arm of cell {cell.cell!r} (A5, the "
+        f"{what} comes within {sweep.low:.1f} deg of the wrist singularity of the arm of cell {cell.cell!r} (A5, the "
         f"angle between axes 4 and 6, from {sweep.low:.1f} to {sweep.high:.1f} deg along the line"
     )
     jitter = cell.sim.start_jitter_m * 1000, cell.sim.start_jitter_deg
@@ -240,3 +279,22 @@ def _report(
         findings.error(path, "wrist-singularity", f"{where}: the controller stops there or the wrist whips; {HINT}")
     else:
         findings.warning(path, "wrist-margin", f"{where}, less than {MARGIN_DEG:g} deg of margin; {HINT}")
+
+
+def _unreachable(what: str, sweep: _Sweep, cell: Cell, framed: bool) -> str:
+    """The message of a line with sample points no posture within the joint limits reaches."""
+    assert sweep.first_out is not None
+    position = ", ".join(f"{v:.3f}" for v in sweep.first_out.position)
+    turn = ", ".join(f"{v:.4g}" for v in sweep.first_out.quaternion)
+    placed = ""
+    if framed:
+        placed = ", the part at its start in the cell"
+        if sweep.placement:
+            sx, sy, sa = EXTREMES[sweep.placement - 1]
+            j, angle = cell.sim.start_jitter_m * 1000, cell.sim.start_jitter_deg
+            placed += f" shifted {sx * j:+g} mm in x, {sy * j:+g} mm in y and turned {sa * angle:+g} deg (its jitter)"
+    return (
+        f"{what}: {sweep.unreachable} of {sweep.samples} sample point(s) along the line are out of reach of the arm "
+        f"of cell {cell.cell!r} (no posture within its joint limits), the first at TCP [{position}] m, quaternion "
+        f"[{turn}] (robot base frame{placed}): the controller refuses the motion; {REACH_HINT}"
+    )

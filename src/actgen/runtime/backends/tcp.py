@@ -9,7 +9,6 @@ The generated code is configured from the recipe's cell file (``find_cell``).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from pathlib import Path
 from typing import Any
 
 from actgen.cell import Cell, load_cell
@@ -19,6 +18,7 @@ from actgen.library import Library
 from actgen.recipe.model import Recipe
 from actgen.runtime.backends import BackendRequest
 from actgen.runtime.backends.controller import PcSide
+from actgen.runtime.early import find_cell
 from actgen.semantics.devices import DeviceError
 from actgen.sim.localisation import check_localised_parts
 from actgen.sim.remote import CellClient
@@ -88,17 +88,6 @@ def run_on_robot(
     options = {"generated": generated, "camera": camera, "accept_timeout": accept_timeout, "notify": notify}
     return run_route(
         address, recipe, library, options, on_skill=on_skill, cell=cell if isinstance(cell, Cell) else load_cell(cell)
-    )
-
-
-def find_cell(models: str, name: str) -> Cell:
-    """The cell file under ``models/cells`` whose ``cell:`` is ``name`` (the recipe's cell), parsed."""
-    for path in sorted(Path(models, "cells").glob("*.y*ml")):
-        cell = load_cell(path)
-        if cell.cell == name:
-            return cell
-    raise InputError(
-        f"no cell file for cell {name!r} in {Path(models, 'cells')} (the generated code is configured from it)"
     )
 
 
