@@ -94,13 +94,13 @@ def test_a_dry_run_checks_the_recipes_own_cell_and_a_place_out_of_reach_is_refus
     code, out, err, _ = actgen("run", str(recipe), "--cell", "dry", "--library", str(MODELS))
     assert code == 2 and out == "" and "Traceback" not in err
     assert f"{recipe}:" in err and 'element "$.skills[1].parameters.place": move_lin of skill 2 (place' in err
-    assert "out of reach of the arm of cell 'kr6_suction_cell'" in err and "or move the robot base" in err
+    assert "leaves the reach of the arm of cell 'kr6_suction_cell'" in err and "or move the robot base" in err
 
 
 def test_a_tcp_run_is_refused_before_it_listens_for_the_robot(tmp_path):
     recipe = kr6_recipe(tmp_path, place_x=1.2)
     code, _, err, _ = actgen("run", str(recipe), "--cell", "tcp://127.0.0.1:0", "--library", str(MODELS))
-    assert code == 2 and "out of reach" in err and "listening on" not in err
+    assert code == 2 and "leaves the reach" in err and "listening on" not in err
 
 
 def test_warnings_are_printed_once_and_a_second_run_takes_the_motion_check_from_the_cache(tmp_path):
@@ -116,7 +116,7 @@ def test_warnings_are_printed_once_and_a_second_run_takes_the_motion_check_from_
     assert list((cache / "cellcheck").glob("*.json"))
     moved = kr6_recipe(tmp_path, name="moved.json", place_x=1.2)  # other content: checked afresh
     third = actgen("run", str(moved), "--cell", "dry", "--library", str(MODELS), cache=cache)
-    assert third[0] == 2 and "out of reach" in third[2] and "scipy" in third[3]
+    assert third[0] == 2 and "leaves the reach" in third[2] and "scipy" in third[3]
 
 
 def test_a_damaged_cache_entry_is_ignored(tmp_path):
@@ -142,7 +142,10 @@ def test_a_place_out_of_reach_names_path_line_skill_part_point_and_hint(library,
     place = next(d for d in found if d.element.endswith("place"))
     assert place.location.line is not None and place.location.file == str(recipe)
     assert "move_lin of skill 2 (place, part block/block_1|assembly)" in place.message
-    assert "the first at TCP [1.200, 0.250, 0.140] m, quaternion [0, 1, 0, 0] (robot base frame)" in place.message
+    assert (
+        "leaves the reach of the arm of cell 'kr6_suction_cell' (no posture within its joint limits)" in place.message
+    )
+    assert "at TCP [1.200, 0.250, 0.140] m, quaternion [0, 1, 0, 0] (robot base frame; 0 sample" in place.message
     assert "move the part (or the pose) within the arm's reach, or move the robot base" in place.message
     assert check_recipe(json.loads(recipe.read_text()), library).ok  # no cell: no arm to reach with
 
@@ -154,7 +157,7 @@ def test_a_pick_of_a_part_laid_out_beyond_the_arm_is_refused_at_its_start(librar
     check = load_recipe(ASSEMBLY, library, load_cell(cell))
     grip = next(d for d in check.diagnostics if d.code == "unreachable-pose")
     assert grip.element == "$.skills[0].parameters.grip"
-    assert "(robot base frame, the part at its start in the cell): the controller refuses" in grip.message
+    assert "(robot base frame, the part at its start in the cell; 0 sample point(s) before it reached)" in grip.message
 
 
 def test_a_nominal_pose_far_from_the_parts_start_is_warned_with_both_poses(library, tmp_path):

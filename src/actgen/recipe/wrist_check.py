@@ -8,8 +8,9 @@ to the base fails at run time, only for some part positions. This check finds it
 on the cell's own arm (its URDF, work posture and tool): each line is sampled, every sample
 solved for the posture the arm takes (the one nearest the work posture, ``Configurator``), and
 the angle between axes 4 and 6 measured. Poses in a localised part's frame are checked with the
-part where the cell lays it out and at the extremes of the cell's start jitter. Arms that are not 6-axis
-(the iiwa's seven axes) are skipped with no claim.
+part where the cell lays it out and at the extremes of the cell's start jitter. A sample the arm
+reaches in no posture within its joint limits is an error too: the controller refuses the whole
+motion. Arms that are not 6-axis (the iiwa's seven axes) are skipped with no claim.
 """
 
 from __future__ import annotations
@@ -47,7 +48,6 @@ class _Sweep:
 
     low: float = math.inf
     high: float = -math.inf
-    unreachable: int = 0
     samples: int = 0
     first_out: Pose | None = None  # the first sample out of reach (robot base frame)
     placement: int = 0  # where its part was then: 0 at its start, 1..4 a start jitter extreme
@@ -55,7 +55,6 @@ class _Sweep:
     def add(self, degrees: float | None, pose: Pose, placement: int) -> None:
         self.samples += 1
         if degrees is None:
-            self.unreachable += 1
             if self.first_out is None:
                 self.first_out, self.placement = pose, placement
         else:
@@ -294,7 +293,7 @@ def _unreachable(what: str, sweep: _Sweep, cell: Cell, framed: bool) -> str:
             j, angle = cell.sim.start_jitter_m * 1000, cell.sim.start_jitter_deg
             placed += f" shifted {sx * j:+g} mm in x, {sy * j:+g} mm in y and turned {sa * angle:+g} deg (its jitter)"
     return (
-        f"{what}: {sweep.unreachable} of {sweep.samples} sample point(s) along the line are out of reach of the arm "
-        f"of cell {cell.cell!r} (no posture within its joint limits), the first at TCP [{position}] m, quaternion "
-        f"[{turn}] (robot base frame{placed}): the controller refuses the motion; {REACH_HINT}"
+        f"{what} leaves the reach of the arm of cell {cell.cell!r} (no posture within its joint limits) at TCP "
+        f"[{position}] m, quaternion [{turn}] (robot base frame{placed}; {sweep.samples - 1} sample point(s) before it "
+        f"reached): the controller refuses the motion; {REACH_HINT}"
     )
