@@ -186,3 +186,39 @@ def test_a_nominal_pose_within_the_jitter_or_half_turned_is_not_warned(library, 
     nominal["quaternion"] = [0.7071068, 0.0, 0.0, 0.7071068]  # a quarter turn: the long side across
     (warned,) = [d for d in check_recipe(assembly, library, cell=cell).diagnostics if d.code == "nominal-pose"]
     assert "and 90.0 deg from its start" in warned.message
+
+
+def far_bar_grip(tmp_path: Path) -> Path:
+    """The shipped multi-robot models with the KR 6's bar grip moved 1.5 m out of its base."""
+    folder = tmp_path / "multirobot"
+    folder.mkdir()
+    for source in (MODELS / "multirobot").glob("*.yaml"):
+        (folder / source.name).write_text(source.read_text())
+    task = folder / "two_robot_assembly.yaml"
+    text = task.read_text()
+    head, _, rest = text.partition("- name: bar_grip_grip\n")
+    moved = rest.replace("    - 0.4\n    - 0.43\n    - 0.03\n", "    - 1.5\n    - 0.43\n    - 0.03\n", 1)
+    assert moved != rest
+    task.write_text(head + "- name: bar_grip_grip\n" + moved)
+    return folder
+
+
+def test_a_two_robot_run_checks_each_robots_lines_on_its_own_arm(tmp_path, capsys):
+    from actgen.cli import main
+    from actgen.library import Library
+    from actgen.multicell import load_multi_cell
+    from actgen.runtime.early import task_motion_findings
+
+    cell = MODELS / "cells" / "two_robot_cell.yaml"
+    shipped = Library.load([MODELS, MODELS / "multirobot"])
+    assert task_motion_findings(shipped, "two_robot_assembly", load_multi_cell(cell)) == []
+    folder = far_bar_grip(tmp_path)
+    library = Library.load([MODELS / "primitives", MODELS / "skills", folder])
+    found = task_motion_findings(library, "two_robot_assembly", load_multi_cell(cell))
+    grip = next(d for d in found if d.code == "unreachable-pose")
+    assert grip.element == "two_robot_assembly/pick_bar.grip"
+    assert grip.location.file.endswith("two_robot_assembly.yaml") and grip.location.line is not None
+    assert "move_lin of step pick_bar (pick) of robot kr6 leaves the reach of the arm of cell" in grip.message
+    args = ["multirobot", "run", str(MODELS / "primitives"), str(MODELS / "skills"), str(folder)]
+    assert main([*args, "--task", "two_robot_assembly", "--cell", str(cell)]) == 2  # before any world is built
+    assert "pick_bar.grip" in capsys.readouterr().err

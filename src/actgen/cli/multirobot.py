@@ -149,6 +149,7 @@ def _run(args: argparse.Namespace, library: Library, cell: MultiCell) -> int:
                 f"  {row['lane']:<6} {row['step']:<22} {row['start']:7.2f} - {row['end']:7.2f} s  {state}", flush=True
             )
 
+    _check_motions(args, library, cell)
     report = run_task(library, args.task, cell, seed=args.seed, on_step=progress)
     reports = [report]
     if args.compare:
@@ -170,6 +171,20 @@ def _run(args: argparse.Namespace, library: Library, cell: MultiCell) -> int:
                 f"{_speedup(reports):.2f} times shorter"
             )
     return 0 if all(r["status"] == "completed" for r in reports) else 1
+
+
+def _check_motions(args: argparse.Namespace, library: Library, cell: MultiCell) -> None:
+    """What each robot's controller would refuse (a line through its wrist singularity, a pose out
+    of its reach) stops the run before anything moves, exit 2; warnings are printed once."""
+    from actgen.cli.output import print_diagnostics
+    from actgen.errors import ModelError, has_errors
+    from actgen.runtime.early import task_motion_findings
+
+    found = [d for task in (args.task, args.compare) if task for d in task_motion_findings(library, task, cell)]
+    if has_errors(found):
+        raise ModelError(found)
+    if found and not args.json:
+        print_diagnostics(found, show_source=False)
 
 
 def _speedup(reports: list[dict[str, Any]]) -> float:

@@ -56,19 +56,26 @@ def check_on_cell(library: Library, findings: Findings, data: dict[str, Any], ce
 
 
 def _check_motions(library: Library, findings: Findings, data: dict[str, Any], cell: Cell) -> None:
-    """``wrist_check`` on the cell's arm, its findings from the cache when they are there."""
+    for parts, code, message, severity in motion_records(library, data, cell, findings):
+        findings.add(parts, code, message, Severity(severity))
+
+
+def motion_records(
+    library: Library, data: dict[str, Any], cell: Cell, findings: Findings | None = None
+) -> list[Record]:
+    """``wrist_check`` of the skills of ``data`` on ``cell``'s arm, from the cache when it is there:
+    each finding's JSON path parts (``skills[i].parameters.NAME``), code, message, severity."""
     key = motion_key(library, data, cell)
     records = _read(key) if key else None
     if records is None:
         from actgen.recipe.wrist_check import check_wrist  # kinematics and scipy cost 0.35 s to import
 
-        recorder = _Recorder(findings.source, findings.lines)
+        recorder = _Recorder(findings.source if findings else "<recipe>", findings.lines if findings else None)
         check_wrist(library, recorder, data, cell)
         records = recorder.records
         if key:
             _write(key, records)
-    for parts, code, message, severity in records:
-        findings.add(parts, code, message, Severity(severity))
+    return records
 
 
 def motion_key(library: Library, data: dict[str, Any], cell: Cell) -> str | None:

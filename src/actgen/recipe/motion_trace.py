@@ -38,6 +38,9 @@ def skill_motions(library: Library, activity: Activity, depth: int = 0) -> list[
     found: list[Motion] = []
     if depth > MAX_DEPTH:
         return found
+    if depth == 0 and activity.name in MOTIONS:  # a motion primitive called directly (a multi-robot step)
+        kind, pin = MOTIONS[activity.name]
+        return [Motion(kind, activity.name, pin, False)]
     for node in _control_order(activity):
         callee = library.callee(node)
         if callee is None:

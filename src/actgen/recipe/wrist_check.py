@@ -262,7 +262,8 @@ def _report(
     cell: Cell,
     frame: Pose | None,
 ) -> None:
-    what = f"{motion.primitive} of skill {skill.get('order')} ({skill.get('type')}, part {skill.get('part')})"
+    label = skill.get("label") or f"skill {skill.get('order')} ({skill.get('type')}, part {skill.get('part')})"
+    what = f"{motion.primitive} of {label}"
     if sweep.first_out is not None:
         findings.error(path, "unreachable-pose", _unreachable(what, sweep, cell, frame is not None))
     if sweep.low >= MARGIN_DEG:  # also when no sample was reachable: low stays infinite

@@ -6,6 +6,8 @@ of ``--cell CELL.yaml`` (in process, ``--via-controller``, ``--controller LANG``
 ``--cell tcp://`` and ``--cell dry`` the recipe's own cell (its ``cell`` name) from the model
 tree's ``cells/`` folder, the file the generated code is configured from. A dry run whose recipe
 names a cell the model tree does not have is checked without a cell, as before.
+``actgen multirobot run`` has no recipe: its task's robot lanes are checked per robot
+(``task_motion_findings``), each call's poses on that robot's arm.
 """
 
 from __future__ import annotations
@@ -14,8 +16,10 @@ import re
 from pathlib import Path
 
 from actgen.cell import Cell, load_cell
-from actgen.errors import InputError, ModelError
+from actgen.errors import Diagnostic, InputError, ModelError, Severity, SourceLocation
 from actgen.library import Library
+from actgen.multicell import MultiCell
+from actgen.recipe.cell_checks import motion_records
 from actgen.recipe.validate import RecipeCheck, load_recipe
 
 _NAME = re.compile(r"^cell:\s*['\"]?([A-Za-z0-9_.-]+)['\"]?\s*(#.*)?$", re.MULTILINE)
@@ -72,3 +76,32 @@ def _refused(check: RecipeCheck) -> RecipeCheck:
     if not check.ok or check.recipe is None:
         raise ModelError(check.diagnostics)
     return check
+
+
+def task_motion_findings(library: Library, task: str, cell: MultiCell) -> list[Diagnostic]:
+    """The wrist check of a multi-robot task, per robot: each robot lane's calls in order, their
+    resolved poses (the robot's base frame) on that robot's arm; each finding at its call's file
+    and line, the element the task's node path and the argument (``task/node/inner.grip``)."""
+    from actgen.multirobot.plan import read_plan  # only a multi-robot run needs it
+
+    plan = read_plan(library, task)
+    found: list[Diagnostic] = []
+    for branch in plan.branches:
+        entry = cell.robot_of_lane(branch.lane)
+        if entry is None:
+            continue
+        steps = [s for s in branch.steps if s.kind == "call" and s.behavior in library.activities]
+        skills = [
+            {
+                "order": index + 1,
+                "type": step.behavior,
+                "label": f"step {'/'.join(step.path)} ({step.behavior}) of robot {entry.name}",
+                "parameters": dict(step.args),
+            }
+            for index, step in enumerate(steps)
+        ]
+        for parts, code, message, severity in motion_records(library, {"skills": skills}, cell.robot_cell(entry.name)):
+            step = steps[int(parts[1])]
+            element = f"{task}/{'/'.join(step.path)}.{'.'.join(str(p) for p in parts[3:])}"
+            found.append(Diagnostic(code, message, SourceLocation(step.file, step.line), element, Severity(severity)))
+    return found
