@@ -18,7 +18,6 @@ bit i is 1 when axis i+1 is negative. ABB ``cfx`` (RAPID reference, confdata, se
 
 from __future__ import annotations
 
-import importlib.util
 import itertools
 import math
 from collections.abc import Sequence
@@ -29,6 +28,7 @@ import numpy as np
 from lxml import etree
 
 from actgen.errors import InputError
+from actgen.geometry.urdf_path import resolve_urdf  # noqa: F401  (re-exported: cells, backends, tests)
 
 _PARSER = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False)
 # vendor URDFs carry extension elements with undeclared prefixes (airo_models' UR5e: drake:...)
@@ -99,23 +99,6 @@ def pose_matrix(position: Sequence[float], quaternion: Sequence[float]) -> np.nd
     ]
     out[:3, 3] = [float(v) for v in position]
     return out
-
-
-def resolve_urdf(text: str) -> Path:
-    """``package://MODULE/path`` inside an installed package, a path relative to pybullet_data, or
-    an absolute path (as the pybullet cell resolves a cell's ``robot.urdf``)."""
-    if text.startswith("package://"):
-        module, _, inner = text.removeprefix("package://").partition("/")
-        spec = importlib.util.find_spec(module) if module.isidentifier() else None
-        if spec is None or not spec.submodule_search_locations:
-            raise InputError(f"robot.urdf {text!r}: Python package {module!r} is not installed")
-        return Path(list(spec.submodule_search_locations)[0]) / inner
-    path = Path(text)
-    if path.is_absolute():
-        return path
-    import pybullet_data
-
-    return Path(pybullet_data.getDataPath()) / path
 
 
 def urdf_root(path: Path, lenient: bool = False) -> etree._Element:

@@ -23,6 +23,7 @@ from typing import Any
 from actgen import __version__
 from actgen.cell import Cell
 from actgen.errors import InputError, Severity
+from actgen.geometry.urdf_path import resolve_urdf
 from actgen.library import Library
 from actgen.loaders import CACHEABLE, cache
 from actgen.recipe.nominal_check import check_nominal_poses
@@ -85,8 +86,6 @@ def motion_key(library: Library, data: dict[str, Any], cell: Cell) -> str | None
         return None
     if not all(Path(path).suffix.lower() in CACHEABLE for path in library.files):
         return None
-    from actgen.geometry.kinematics import resolve_urdf  # numpy and lxml, not scipy
-
     digest = hashlib.blake2b(f"{__version__}\0{FORMAT}\0{_code_stamp()}\0".encode(), digest_size=20)
     try:
         digest.update(json.dumps(data, sort_keys=True, default=str).encode())
