@@ -42,11 +42,15 @@ def cell_file(models: str | Path, name: str) -> Path | None:
 def find_cell(models: str | Path, name: str) -> Cell:
     """The recipe's cell ``name`` from ``models/cells``, parsed; an input error when there is none."""
     path = cell_file(models, name)
-    if path is None:
-        raise InputError(
-            f"no cell file for cell {name!r} in {Path(models, 'cells')} (the generated code is configured from it)"
-        )
-    return load_cell(path)
+    if path is not None:
+        return load_cell(path)
+    for other in sorted(Path(models, "cells").glob("*.y*ml")):  # a ``cell:`` the line search misses (flow style)
+        cell = load_cell(other)
+        if cell.cell == name:
+            return cell
+    raise InputError(
+        f"no cell file for cell {name!r} in {Path(models, 'cells')} (the generated code is configured from it)"
+    )
 
 
 def checked_recipe(
