@@ -1,13 +1,21 @@
 """Control recipes: the pydantic model and JSON Schema, validation against a library, and
 authoring from session files (``actgen recipe make``)."""
 
+from __future__ import annotations
+
+import importlib
 from pathlib import Path
+from typing import Any
 
 from actgen.errors import InputError
 from actgen.library import Library
-from actgen.recipe.model import FORMAT, FeatureSet, PoseValue, Recipe, RecipeSkill, recipe_json_schema
-from actgen.recipe.validate import RecipeCheck, check_recipe, load_recipe
 
+# name -> the module that defines it, imported on first use: code generation reads the skills'
+# roles (recipe.conditions) and never pays for the recipe model (pydantic, geometry, numpy)
+_EXPORTS = {
+    **dict.fromkeys(("FORMAT", "FeatureSet", "PoseValue", "Recipe", "RecipeSkill", "recipe_json_schema"), "model"),
+    **dict.fromkeys(("RecipeCheck", "check_recipe", "load_recipe"), "validate"),
+}
 SHIPPED_MODELS = "activity_models"
 
 
@@ -46,3 +54,11 @@ __all__ = [
     "load_recipe",
     "recipe_json_schema",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+    globals()[name] = value
+    return value

@@ -14,8 +14,27 @@ errors with file:line (``errors``).
 the robot controller in the pybullet cell (``actgen run RECIPE --cell CELL --controller krl``).
 """
 
-from actgen.robotcode.device import RobotBridge
-from actgen.robotcode.errors import ProgramError, ProgramRefused, ProgramStopped
-from actgen.robotcode.program import ProgramRun, load_program
+from __future__ import annotations
 
-__all__ = ["ProgramError", "ProgramRefused", "ProgramRun", "ProgramStopped", "RobotBridge", "load_program"]
+import importlib
+from typing import Any
+
+# name -> the module that defines it, imported on first use: the parse check of generated code
+# reads only the syntax tree and the checks, and never pays for the device bridge (numpy, geometry)
+_EXPORTS = {
+    "ProgramError": "errors",
+    "ProgramRefused": "errors",
+    "ProgramStopped": "errors",
+    "RobotBridge": "device",
+    "ProgramRun": "program",
+    "load_program": "program",
+}
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+    globals()[name] = value
+    return value

@@ -104,8 +104,9 @@ class Interpretation:
 def _lark(path: Path, positions: bool, callbacks: Any = None) -> Any:
     """The interpreter's parser (lark's own tokens and trees), or with ``callbacks`` the check's:
     lark-cython's compiled LALR loop and lexer over the same grammar and tables (its tokens are
-    not ``str``: builders test them with ``robotcode.parsing.is_token``). The tables come from the
-    user cache when an earlier process built them (``wire.lark_tables``)."""
+    not ``str``: builders test them with ``robotcode.parsing.is_token``), its reductions streamlined
+    (``wire.lark_reduce``). The tables come from the user cache when an earlier process built them
+    (``wire.lark_tables``)."""
     from actgen.wire.lark_tables import parser  # the parser library only when a program is parsed
 
     plugins = {}
@@ -115,4 +116,9 @@ def _lark(path: Path, positions: bool, callbacks: Any = None) -> Any:
         except ImportError:  # a platform without its wheel: lark's own loop, the same results
             lark_cython = None
         plugins = lark_cython.plugins if lark_cython is not None else {}
-    return parser(path, propagate_positions=positions, transformer=callbacks, _plugins=plugins)
+    built = parser(path, propagate_positions=positions, transformer=callbacks, _plugins=plugins)
+    if callbacks is not None:  # the check's parser: reductions without lark's Python layers
+        from actgen.wire.lark_reduce import streamline
+
+        streamline(built)
+    return built

@@ -1,0 +1,85 @@
+"""The generated-code check's parser without lark's Python layers on its hottest path: reduce.
+
+An LALR parse of a big selector reduces about five times per token (most of them unit steps such
+as ``postfix -> unary -> arith -> comparison -> expr``), and for every reduction lark looks the
+rule's callback up by the ``Rule`` object, whose ``__hash__`` and ``__eq__`` are Python methods
+(the tables loaded from the cache hold other ``Rule`` objects than the callback table), then calls
+a chain of Python wrappers: ``ExpandSingleChild`` for a ``?rule``, a child filter, the builder.
+For 45,000 tokens that is some 250,000 lookups and 150,000 unit calls per file.
+
+``streamline(parser)`` rewrites a loaded parser in place, keeping its grammar, tables and results:
+
+- a rule whose callback can only ever hand back one child (a ``?rule`` alternative that keeps one
+  symbol after lark's child filter, which ``ExpandSingleChild`` then returns unwrapped) gets
+  ``operator.itemgetter(i)`` of that child, a C call;
+- the parse table's reduce entries name a stand-in per rule that hashes and compares by identity
+  (C) and carries what the LALR loop reads of a rule: its ``expansion`` and ``origin``.
+
+Only the check's parser (built with callbacks, see ``wire.language``) is rewritten; the
+interpreter's keeps lark's own. A parser of another shape (another lark version) is left as it is:
+``streamline`` returns how many rules it shortened and how many entries it re-pointed, which the
+tests read.
+"""
+
+from __future__ import annotations
+
+import operator
+from typing import Any
+
+
+class RuleKey:
+    """A rule as the LALR loop sees it: hashed by identity, its expansion and origin kept."""
+
+    __slots__ = ("expansion", "origin", "rule")
+
+    def __init__(self, rule: Any):
+        self.expansion, self.origin, self.rule = rule.expansion, rule.origin, rule
+
+    def __repr__(self) -> str:
+        return f"RuleKey({self.rule!r})"
+
+
+def streamline(parser: Any) -> tuple[int, int]:
+    """Rewrite ``parser`` (a loaded ``lark.Lark`` with a transformer) in place; returns (rules
+    whose callback became one C call, parse-table entries re-pointed to identity keys)."""
+    try:
+        callbacks: dict[Any, Any] = parser._callbacks
+        states: dict[int, dict[str, tuple[Any, Any]]] = parser.parser.parser._parse_table.states
+    except AttributeError:
+        return 0, 0
+    if any(isinstance(key, RuleKey) for key in callbacks):
+        return 0, 0  # streamlined already
+    keys: dict[Any, RuleKey] = {}
+    shortened = 0
+    for rule, callback in list(callbacks.items()):
+        if isinstance(rule, str) or not hasattr(rule, "expansion"):
+            continue  # a terminal's callback (token -> value)
+        single = _single_child(rule, callback)
+        shortened += single is not None
+        keys[rule] = RuleKey(rule)
+        callbacks[keys[rule]] = single or callback  # the rule's own key stays: both lookups work
+    repointed = 0
+    for actions in states.values():
+        for token, (action, argument) in actions.items():
+            key = keys.get(argument) if not isinstance(argument, int) else None
+            if key is not None:
+                actions[token] = (action, key)
+                repointed += 1
+    return shortened, repointed
+
+
+def _single_child(rule: Any, callback: Any) -> Any:
+    """``itemgetter(i)`` when ``callback`` always returns its ``i``-th child unwrapped, else None."""
+    from lark.parse_tree_builder import ChildFilter, ChildFilterLALR_NoPlaceholders, ExpandSingleChild
+
+    if type(callback) is ExpandSingleChild:  # no filter: every child is kept
+        return operator.itemgetter(0) if len(rule.expansion) == 1 else None
+    if not isinstance(callback, (ChildFilter, ChildFilterLALR_NoPlaceholders)):
+        return None
+    if type(callback.node_builder) is not ExpandSingleChild:
+        return None
+    kept = [(entry[0], entry[1], entry[2] if len(entry) > 2 else 0) for entry in callback.to_include]
+    nones = sum(n for _, _, n in kept) + (getattr(callback, "append_none", 0) or 0)
+    if len(kept) != 1 or nones or kept[0][1]:  # more than one child, a placeholder, or an inlined rule
+        return None
+    return operator.itemgetter(kept[0][0])
