@@ -1,6 +1,7 @@
 """The check's parser reduces without lark's Python layers (``wire.lark_reduce.streamline``): a
-unit step is one C call, the parse table names identity-hashed rule keys, and what it builds and
-refuses is what the same grammar builds and refuses without the rewrite."""
+unit step is one C call, a child filter that only picks children is one closure, the parse table
+names identity-hashed rule keys, and what it builds and refuses is what the same grammar builds
+and refuses without the rewrite."""
 
 from __future__ import annotations
 
@@ -96,7 +97,11 @@ def test_a_rule_that_can_return_more_than_one_child_keeps_its_wrappers(tmp_path,
     streamline(parser)
     quick = {key.rule.origin.name for key, cb in parser._callbacks.items() if isinstance(cb, operator.itemgetter)}
     assert {"expr", "term", "atom", "stmt"} <= quick
-    assert "start" not in quick and "args" not in quick  # several children: lark's own callbacks stay
+    assert "start" not in quick and "args" not in quick  # several children: not a single child
+    keyed = [(key.rule, cb) for key, cb in parser._callbacks.items() if isinstance(key, RuleKey)]
+    filters = {rule.alias or rule.origin.name: type(cb).__name__ for rule, cb in keyed}
+    assert filters["let"] == filters["add"] == "function"  # children picked by one closure, then built
+    assert filters["call"] == filters["box"] == "ChildFilterLALR"  # a placeholder: lark's own filter
     assert parser.parse("(7);") == ("start", ("number", "7"))  # the kept child, not the parenthesis
 
 

@@ -57,8 +57,8 @@ def _switch_cases(units: list) -> dict[int, tuple[A.Stmt, ...]]:
 
 def _chain_cases(units: list, shape: CaseShape, fold: Any) -> dict[int, tuple[A.Stmt, ...]]:
     found: dict[int, tuple[A.Stmt, ...]] = {}
-    inside: set[int] = set()  # as in _switch_cases: case bodies are not entered
-    for routine in walk(units):
+    inside: set[int] = set()  # as in _switch_cases: case bodies are not entered, by either walk
+    for routine in walk(units, inside):
         if not isinstance(routine, A.Routine) or fold(routine.name) != fold(shape.routine or ""):
             continue
         for node in walk(routine.body, inside):

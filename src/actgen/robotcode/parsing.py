@@ -276,7 +276,7 @@ class Builder(Transformer):
 
     def number(self, meta, ch):
         text = str(ch[0])
-        return A.Lit(float(text) if any(c in text for c in ".eE") else int(text), meta_line(meta))
+        return A.Lit(float(text) if "." in text or "e" in text or "E" in text else int(text), meta_line(meta))
 
     def boolean(self, meta, ch):
         return A.Lit(str(ch[0]).upper() == "TRUE", meta_line(meta))

@@ -12,6 +12,8 @@ For 45,000 tokens that is some 250,000 lookups and 150,000 unit calls per file.
 - a rule whose callback can only ever hand back one child (a ``?rule`` alternative that keeps one
   symbol after lark's child filter, which ``ExpandSingleChild`` then returns unwrapped) gets
   ``operator.itemgetter(i)`` of that child, a C call;
+- a child filter that keeps some children in place (drops the rule's tokens, adds no placeholder
+  and inlines no ``_rule``) is one closure over ``operator.itemgetter`` in front of the builder;
 - the parse table's reduce entries name a stand-in per rule that hashes and compares by identity
   (C) and carries what the LALR loop reads of a rule: its ``expansion`` and ``origin``.
 
@@ -57,7 +59,7 @@ def streamline(parser: Any) -> tuple[int, int]:
         single = _single_child(rule, callback)
         shortened += single is not None
         keys[rule] = RuleKey(rule)
-        callbacks[keys[rule]] = single or callback  # the rule's own key stays: both lookups work
+        callbacks[keys[rule]] = single or _filtered(callback)  # the rule's own key stays: both lookups work
     repointed = 0
     for actions in states.values():
         for token, (action, argument) in actions.items():
@@ -83,3 +85,23 @@ def _single_child(rule: Any, callback: Any) -> Any:
     if len(kept) != 1 or nones or kept[0][1]:  # more than one child, a placeholder, or an inlined rule
         return None
     return operator.itemgetter(kept[0][0])
+
+
+def _filtered(callback: Any) -> Any:
+    """``callback`` (lark's child filter in front of a builder) as one closure over an
+    ``itemgetter`` when the filter only picks children; any other callback as it is."""
+    from lark.parse_tree_builder import ChildFilter, ChildFilterLALR_NoPlaceholders
+
+    if not isinstance(callback, (ChildFilter, ChildFilterLALR_NoPlaceholders)):
+        return callback
+    entries = callback.to_include
+    if any(entry[1] or (len(entry) > 2 and entry[2]) for entry in entries) or getattr(callback, "append_none", 0):
+        return callback  # an inlined rule or a placeholder: lark's own loop
+    build, picked = callback.node_builder, [entry[0] for entry in entries]
+    if not picked:
+        return lambda children: build([])
+    if len(picked) == 1:
+        pick = picked[0]
+        return lambda children: build([children[pick]])
+    getter = operator.itemgetter(*picked)
+    return lambda children: build(list(getter(children)))
