@@ -7,7 +7,9 @@ four targets through the CLI, the parse check included, < 3 s wall on a quiet 2-
 robot targets are checked side by side in forked workers, ``codegen.fanout``, so the command's
 CPU seconds, its workers' included and printed beside, exceed its wall time). Its floor, measured
 the same way in the same run, is ``actgen validate`` of the same files: the loading every command
-pays. On a shared machine under load the wall figures grow with the load average printed.
+pays. A second line reports the command's CPU seconds (its workers' included) against the floor's:
+the forks shorten the wall time, not the work a loaded CI machine does. On a shared machine under
+load the wall figures grow with the load average printed.
 """
 
 from __future__ import annotations
@@ -132,6 +134,9 @@ def cli_goal(folder: Path, activities: int) -> None:
           + ", ".join(f"{w:.2f} s, {c:.2f} s" for w, c in runs))
     goal(f"codegen of 500 skills ({activities} activities) through the CLI, all targets, parse check, wall",
          f"{wall:.2f} s ({cpu:.2f} s CPU)", f"{floor[0]:.2f} s (actgen validate)", wall / floor[0], "< 3 s", wall < 3.0)
+    cpus = min(c for _, c in runs)  # forks shorten the wall time, not the work: what a loaded CI machine pays
+    goal("codegen of 500 skills through the CLI, CPU seconds (workers included), least of the runs",
+         f"{cpus:.2f} s", f"{floor[1]:.2f} s CPU (actgen validate)", cpus / floor[1], "reported", None)
 
 
 def main() -> None:

@@ -6,6 +6,8 @@ and refuses without the rewrite."""
 from __future__ import annotations
 
 import operator
+import subprocess
+import sys
 from pathlib import Path
 
 import lark
@@ -21,6 +23,8 @@ from actgen.languages.urscript import parser as urscript
 from actgen.robotcode.parsing import _inline_parser
 from actgen.wire import lark_tables
 from actgen.wire.lark_reduce import RuleKey, streamline
+
+ROOT = Path(__file__).resolve().parents[2]
 
 # every shape the rewrite reads: a ?rule of one symbol, of one kept symbol among tokens, of several
 # children; an aliased ?rule alternative; an inlined _rule; [optional] placeholders; a plain rule
@@ -123,3 +127,22 @@ def test_the_checks_parser_of_every_language_is_streamlined(language, module):
         cb for key, cb in parser._callbacks.items() if isinstance(key, RuleKey) and type(cb) is operator.itemgetter
     ]
     assert len(quick) >= 8  # the expression tiers' unit steps among them
+
+
+def test_lowering_and_the_check_import_neither_the_device_bridge_nor_the_recipe_model():
+    """Code generation reads the skills' roles and parses robot code: the interpreter's device
+    bridge (numpy, geometry) and the recipe model (pydantic) are left to the commands that use them."""
+    code = (
+        "import sys\n"
+        "from actgen.library import Library\n"
+        "from actgen.codegen.lowering import lower\n"
+        "from actgen.languages.krl import LANGUAGE, parser\n"
+        f"library = Library.load([{str(ROOT / 'activity_models')!r}])\n"
+        "program = lower(library, 'robot', {})\n"
+        f"parser.parse_units_fast(open({str(ROOT / 'generated/krl/actgen_selector.src')!r}).read(), 'x.src')\n"
+        "assert program.cases and program.functions\n"
+        "print(sorted(m for m in ('actgen.robotcode.device', 'actgen.recipe.model', 'numpy') if m in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
