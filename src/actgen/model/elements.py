@@ -17,12 +17,14 @@ import dataclasses
 from dataclasses import dataclass, field
 from enum import Enum
 from functools import cached_property
+from operator import attrgetter
 from typing import Any, ClassVar
 
 from actgen.errors import SourceLocation
 from actgen.model.records import fast_builder
 
 _NOWHERE = SourceLocation()
+_SOURCE, _TARGET = attrgetter("source"), attrgetter("target")
 
 ELSE_GUARD = "else"
 
@@ -232,6 +234,14 @@ class Activity(_Frozen):
         """Each node id's position in ``nodes`` (of the last node with that id, as ``node_map``):
         the integer graphs of the reachability checks and of the executor's compiled form."""
         return {n.id: number for number, n in enumerate(self.nodes)}
+
+    @cached_property
+    def edge_ends(self) -> tuple[list[int | None], list[int | None]]:
+        """Each edge's source and target position in ``nodes`` (``index_of``; None for a
+        ``$name`` or an unknown id), made in C: the integer graph the single-activity checks walk
+        and the executor compiles, read once for both."""
+        where = self.index_of.get
+        return list(map(where, map(_SOURCE, self.edges))), list(map(where, map(_TARGET, self.edges)))
 
     @cached_property
     def lane_map(self) -> dict[str, Lane]:

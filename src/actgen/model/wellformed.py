@@ -28,7 +28,7 @@ def _diag(code: str, message: str, loc, element: str | None, severity: Severity 
 
 def check_duplicate_ids(activity: Activity) -> Iterator[Diagnostic]:
     seen: dict[str, int | None] = {}
-    for node in activity.nodes if len(activity.node_map) < len(activity.nodes) else ():
+    for node in activity.nodes if len(activity.index_of) < len(activity.nodes) else ():
         if node.id in seen:
             first = seen[node.id]
             where = f" (first defined at line {first})" if first else ""
@@ -79,10 +79,15 @@ def check_defaults(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_edges(activity: Activity) -> Iterator[Diagnostic]:
-    nodes = activity.node_map
-    for edge in activity.edges:
-        source, target = edge.source, edge.target
-        if source in nodes and target in nodes and edge.source_pin is None and source[0] != "$" and target[0] != "$":
+    nodes = activity.index_of  # the ids of node_map, without building it
+    for edge, source, target in zip(activity.edges, *activity.edge_ends):
+        if (
+            source is not None
+            and target is not None
+            and edge.source_pin is None
+            and edge.source[0] != "$"
+            and edge.target[0] != "$"
+        ):
             continue  # node to node, no pin: nothing below can be wrong
         for end, pin, role in ((edge.source, edge.source_pin, "source"), (edge.target, edge.target_pin, "target")):
             if is_boundary_ref(end):
@@ -95,7 +100,7 @@ def check_edges(activity: Activity) -> Iterator[Diagnostic]:
                     end,
                 )
             elif pin and role == "source":
-                node = nodes[end]
+                node = activity.node_map[end]
                 if node.kind is NodeKind.ACTION and pin not in {p.name for p in node.outputs}:
                     known = ", ".join(p.name for p in node.outputs) or "none"
                     yield _diag(
@@ -192,9 +197,19 @@ def _signal_links(activity: Activity, index_of: dict[str, int]) -> tuple[dict[in
             accepts.setdefault(node.signal, []).append(index_of[node.id])
         elif kind is send and node.signal:
             sends.setdefault(node.signal, []).append(index_of[node.id])
-    forward = {send: accepts[signal] for signal, ids in sends.items() if signal in accepts for send in ids}
-    backward = {accept: sends[signal] for signal, ids in accepts.items() if signal in sends for accept in ids}
-    return forward, backward
+    return _links(sends, accepts), _links(accepts, sends)
+
+
+def _links(sources: dict[str, list[int]], targets: dict[str, list[int]]) -> dict[int, list[int]]:
+    """Each source node's targets over every signal it has: a repeated id is one node (the last),
+    which may send or accept several signals (one link per signal lost all but the last)."""
+    links: dict[int, list[int]] = {}
+    for signal, ids in sources.items():
+        found = targets.get(signal)
+        if found:
+            for node in ids:
+                links.setdefault(node, []).extend(found)
+    return links
 
 
 def _reach(start: Iterable[int], following: list[list[int]], links: dict[int, list[int]]) -> bytearray:
@@ -220,14 +235,12 @@ def _reach(start: Iterable[int], following: list[list[int]], links: dict[int, li
     return seen
 
 
-def _neighbours(activity: Activity, index_of: dict[str, int]) -> tuple[list[list[int]], list[list[int]]]:
+def _neighbours(activity: Activity) -> tuple[list[list[int]], list[list[int]]]:
     """Successors and predecessors by node index, over the edges between two nodes (an edge to a
     $parameter or an unknown id leads nowhere a walk could go on from)."""
     successors: list[list[int]] = [[] for _ in activity.nodes]
     predecessors: list[list[int]] = [[] for _ in activity.nodes]
-    where = index_of.get
-    for edge in activity.edges:
-        source, target = where(edge.source), where(edge.target)
+    for source, target in zip(*activity.edge_ends):
         if source is not None and target is not None:
             successors[source].append(target)
             predecessors[target].append(source)
@@ -240,7 +253,7 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
     if not roots:
         return
     forward, backward = _signal_links(activity, index_of)
-    successors, predecessors = _neighbours(activity, index_of)
+    successors, predecessors = _neighbours(activity)
     reached = _reach(roots, successors, forward)
     if reached.count(1) < len(activity.nodes):
         for node in activity.nodes:

@@ -79,6 +79,7 @@ class CNode:
     is_accept: bool = False
     instant: bool = False  # a built-in with no duration outside any sequential lane: no timing needed
     fire: Any = None  # the firing rule, filled in by the executor on first use
+    finish: tuple[int, int, int, str | None] | None = None  # a plain timed action's ends (steps.finish_plain)
 
 
 @dataclass
@@ -124,11 +125,12 @@ def _duration(activity: Activity, node: Any) -> float | Expr:
     return float(expr.value) if isinstance(expr, Literal) and isinstance(expr.value, (int, float)) else expr
 
 
-def _edges(activity: Activity, index_of: dict[str, int]) -> list[CEdge]:
+def _edges(activity: Activity) -> list[CEdge]:
     edges = []
     append = edges.append
+    sources, targets = activity.edge_ends  # the node positions shared with the reachability checks
     for number, edge in enumerate(activity.edges):
-        source, target = index_of.get(edge.source), index_of.get(edge.target)
+        source, target = sources[number], targets[number]
         if (
             source is not None
             and target is not None
@@ -208,7 +210,7 @@ def _decision_input(activity: Activity, node: Any, incoming: list[CEdge]) -> tup
 
 def compile_activity(activity: Activity) -> CompiledActivity:
     """The indexed form of one activity (callees are compiled separately, when first called)."""
-    edges = _edges(activity, activity.index_of)  # the node positions shared with the reachability checks
+    edges = _edges(activity)
     incoming: list[list[CEdge]] = [[] for _ in activity.nodes]
     outgoing: list[list[int]] = [[] for _ in activity.nodes]
     for edge in edges:
@@ -219,8 +221,30 @@ def compile_activity(activity: Activity) -> CompiledActivity:
     compiled = CompiledActivity(activity=activity, nodes=[], edges=edges)
     compiled.param_edges = [e.index for e in edges if e.param is not None]
     append = compiled.nodes.append
+    sequential_of = {lane.name: not lane.concurrent for lane in activity.lanes}  # as lane_map: the last of a name
     for number, node in enumerate(activity.nodes):
-        append(_node(activity, number, node, incoming[number], tuple(outgoing[number])))
+        into = incoming[number]
+        kind, given = node.kind, node.duration
+        if (  # the common node: one control edge in, no arguments or pins, a number of seconds or none
+            len(into) != 1
+            or into[0].target_pin is not None
+            or kind is _DECISION
+            or node.args
+            or node.outputs
+            or (given is not None and given.__class__ is not float)
+        ):
+            append(_node(activity, number, node, into, tuple(outgoing[number])))
+            continue
+        lane = node.lane
+        sequential = sequential_of.get(lane, True) if lane else True
+        duration = 0.0 if given is None else given
+        builtin = BUILTINS.get(node.op) if kind is _ACTION and node.op else None
+        append(CNode(
+            number, node.id, kind, lane, sequential, node.op, builtin, node.behavior, node.signal, _NO_ARGS, _NO_ARGS,
+            duration, (), (InputGroup(None, (into[0].index,), into[0].weight),), tuple(outgoing[number]), None, None,
+            node.name or node.id, kind in ANY_INPUT_KINDS if kind is not _ACTION else False, kind is _ACCEPT,
+            builtin is not None and duration == 0.0 and (lane is None or not sequential),
+        ))  # fmt: skip
     _starts(compiled)
     return compiled
 

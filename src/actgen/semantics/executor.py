@@ -28,7 +28,7 @@ from actgen.semantics.firing import FIRE, block_token, guard_holds
 from actgen.semantics.inputs import bind_inputs
 from actgen.semantics.report import build_result, leftovers
 from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token, check_duration
-from actgen.semantics.steps import steps_of
+from actgen.semantics.steps import finish_plain, steps_of
 from actgen.semantics.trace import Event, EventKind, ExecutionResult, Status, StuckToken
 
 DEFAULT_MAX_STEPS = 1_000_000
@@ -180,7 +180,16 @@ class Run:
                 time, _seq, running = heapq.heappop(heap)
                 if running.alive:
                     self.now = time
-                    self.complete_action(running)
+                    ends = running.node.finish
+                    if ends is None:
+                        self.complete_action(running)
+                        continue
+                    node = finish_plain(self, running, ends)
+                    if node is not None:  # the node it alone made ready (steps.Step), run now
+                        execution = running.execution
+                        step = execution.step
+                        while node is not None:
+                            node = step[node](self, execution)
             else:
                 return
 

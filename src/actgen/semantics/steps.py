@@ -81,10 +81,10 @@ def _no_outputs(builtin: Builtin) -> dict[str, Any] | None:
 
 def _action(compiled: CompiledActivity, node: CNode) -> Step | None:
     """An action: instant built-ins end as they fire; timed ones with one control edge in start."""
-    return _instant_action(compiled, node) if node.instant else _timed_action(node)
+    return _instant_action(compiled, node) if node.instant else _timed_action(compiled, node)
 
 
-def _timed_action(node: CNode) -> Step | None:
+def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     """A timed action whose one input is one control edge: ``Run.try_fire`` and ``fire_action``
     for that shape (ready when the edge has a token and the node is not running), then
     ``Run.start_action``, which takes its lane or waits for it. A device operation of fixed
@@ -145,7 +145,57 @@ def _timed_action(node: CNode) -> Step | None:
         if execution.active == 0 and not execution.done:
             run.maybe_finish(execution)
 
+    node.finish = _finish(compiled, node, into)
     return step
+
+
+def _finish(compiled: CompiledActivity, node: CNode, into: int) -> tuple[int, int, int, str | None] | None:
+    """What ``finish_plain`` needs of a timed action with one control edge in (``into``), no
+    output pins and one unguarded edge out to a node; None for any other shape."""
+    edge = compiled.edges[node.outgoing[0]] if len(node.outgoing) == 1 else None
+    if node.pins or edge is None or edge.guard is not None or edge.source_pin is not None or edge.target == NO_NODE:
+        return None
+    return into, edge.index, edge.target, node.lane if node.sequential else None  # release_lane's lanes only
+
+
+def finish_plain(run: Run, running: Running, ends: tuple[int, int, int, str | None]) -> int | None:
+    """``Run.complete_action`` for the shape ``_finish`` accepts (its ``ends``): the lane released
+    (the next waiting action begins), one control token put on the edge out, the target and the
+    node itself queued in that order. Like a step, it may hand back the target to run next. One
+    function with the node's numbers, not a closure per node (a closure costs 1 us to make)."""
+    into, out, target, lane_name = ends
+    execution = running.execution
+    index = running.node.index
+    running.alive = False
+    execution.busy[index] = False
+    del execution.running[index]
+    event = execution.last_cause = running.event
+    if lane_name is not None:
+        lane = run.lanes[lane_name]
+        if lane.holder is running:
+            lane.last_event = event
+            lane.holder = None
+            if lane.waiting:
+                lane.holder = run.pick(lane.waiting, run.rng)
+                run.begin(lane.holder)
+    queues = execution.queues
+    queue = queues[out]
+    if queue is None:
+        queue = queues[out] = deque()
+    queue.append(Token(None, False, event))
+    live, ready = execution.live, run.ready
+    live[out] += 1
+    # the running action ended, one token was put on an edge into a node: ``active`` is unchanged
+    if not live[into] and not ready and run.chaining:
+        return target  # it would be the only node in the queue, popped next: run it now
+    queued = execution.queued
+    if not queued[target]:
+        queued[target] = True
+        ready.append((execution, target))
+    if live[into] and not queued[index]:
+        queued[index] = True
+        ready.append((execution, index))
+    return None
 
 
 def _instant_action(compiled: CompiledActivity, node: CNode) -> Step | None:
