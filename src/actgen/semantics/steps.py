@@ -95,7 +95,7 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not NodeKind.ACTION:
         return None
     into, index, duration = inputs[0], node.index, node.duration
-    unasked = (  # (few constants bound: a closure's cells are made for each of 100,000 nodes)
+    unasked = (
         node.builtin is None
         and node.op not in CONSOLE_OPS
         and not node.param_args
@@ -103,20 +103,36 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
         and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
     )
 
-    def step(run: Run, execution: Execution) -> None:
-        if execution.busy[index] or not execution.live[into]:
+    # the constants are defaults, not a closure's cells (made for each of 100,000 nodes: half the
+    # memory and time of making the step); a step is only ever called with (run, execution)
+    def step(run: Run, execution: Execution, node=node, index=index, into=into, unasked=unasked) -> None:
+        live = execution.live
+        if execution.busy[index] or not live[into]:
             return
         run.steps += 1
         if run.steps > run.max_steps:
             raise _too_many(run, execution, node)
         execution.counts[index] += 1
-        cause = execution.take(into).cause
+        queues = execution.queues
+        token = queues[into].popleft()
+        if token.alive and token.edges is None:  # Execution.take, its common case inlined
+            token.alive = False
+            live[into] -= 1
+            if not queues[into]:
+                queues[into] = None
+            # the token taken and the action started: ``active`` is unchanged
+        else:
+            queues[into].appendleft(token)
+            token = execution.take(into)
+            execution.active += 1  # take counted it off; the running action counts it back
+        cause = token.cause
         if not unasked or not run.timing_only:
+            execution.active -= 1  # start_action counts the running action itself
             run.start_action(execution, node, {}, cause)
         else:
-            running = Running(execution, node, dict(node.literal_args), cause)
+            literal = node.literal_args
+            running = Running(execution, node, dict(literal) if literal else {}, cause)  # (its outputs: {})
             execution.busy[index] = True
-            execution.active += 1
             execution.running[index] = running
             lane = None
             lane_name = node.lane
@@ -137,7 +153,6 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
                                     execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
                                     node.op, execution.depth, cause))  # fmt: skip
                 running.event = len(events) - 1
-                running.outputs = {}
                 run.seq += 1
                 heappush(run.heap, (end, run.seq, running))
             else:
