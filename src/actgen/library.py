@@ -263,24 +263,20 @@ def _text(path: str) -> str:
 def check_calls(library: Library, activity: Activity) -> Iterator[Diagnostic]:
     """Calls name known activities of an allowed layer with arguments their callee accepts."""
     fed_by_flow: dict[str, set[str]] = {}
+    object_flow, action, call = EdgeKind.OBJECT, NodeKind.ACTION, NodeKind.CALL  # looked up once, not per element
     for edge in activity.edges:
-        if edge.kind is EdgeKind.OBJECT and edge.target_pin and not is_boundary_ref(edge.target):
+        if edge.kind is object_flow and edge.target_pin and not is_boundary_ref(edge.target):
             fed_by_flow.setdefault(edge.target, set()).add(edge.target_pin)
     # in a primitive only call nodes can be wrong here: walk those alone (same findings, same order)
     for node in activity.nodes if activity.layer is not Layer.PRIMITIVE else activity.calls():
-        if (
-            node.kind is NodeKind.ACTION
-            and node.op
-            and node.op not in PURE_OPS
-            and activity.layer is not Layer.PRIMITIVE
-        ):
+        if node.kind is action and node.op and node.op not in PURE_OPS and activity.layer is not Layer.PRIMITIVE:
             yield _diag(
                 "layer-violation",
                 f"device operation {node.op!r} in a {activity.layer.value}: only primitives drive devices (call a "
                 "primitive instead)",
                 node,
             )
-        if node.kind is not NodeKind.CALL or not node.behavior:
+        if node.kind is not call or not node.behavior:
             continue
         callee = library.callee(node)
         if callee is None:

@@ -9,10 +9,9 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
-from operator import attrgetter
 
 from actgen.errors import Diagnostic, Severity
-from actgen.model.elements import FINAL_KINDS, Activity, Edge, Node, NodeKind, is_boundary_ref
+from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
 from actgen.model.expr import Expr, ExpressionError, evaluate, free_names, parse
 from actgen.model.types import known_type_names, parse_type, value_matches
 from actgen.suggest import did_you_mean
@@ -281,18 +280,21 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_arity(activity: Activity) -> Iterator[Diagnostic]:
-    outgoing_of = Counter(map(attrgetter("source"), activity.edges)).get  # counts, made in C
-    incoming_of = Counter(map(attrgetter("target"), activity.edges)).get
+    # edges by the position of the node an end names (Activity.edge_ends: the last node of an id,
+    # so a node's count is that of its id); counts of integers, made in C
+    sources, targets = activity.edge_ends
+    outgoing_of, incoming_of, index_of = Counter(sources).get, Counter(targets).get, activity.index_of
     fork, join, initial = NodeKind.FORK, NodeKind.JOIN, NodeKind.INITIAL
+    final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL
     for node in activity.nodes:
         kind = node.kind
-        if kind is fork and (outgoing := outgoing_of(node.id, 0)) < 2:
+        if kind is fork and (outgoing := outgoing_of(index_of[node.id], 0)) < 2:
             yield _diag("fork-arity", f"a fork needs at least two outgoing edges, it has {outgoing}", node.loc, node.id)
-        elif kind is join and (incoming := incoming_of(node.id, 0)) < 2:
+        elif kind is join and (incoming := incoming_of(index_of[node.id], 0)) < 2:
             yield _diag("join-arity", f"a join needs at least two incoming edges, it has {incoming}", node.loc, node.id)
-        elif kind is initial and incoming_of(node.id):
+        elif kind is initial and incoming_of(index_of[node.id]):
             yield _diag("initial-incoming", "an initial node cannot have incoming edges", node.loc, node.id)
-        elif kind in FINAL_KINDS and outgoing_of(node.id):
+        elif (kind is final or kind is flow_final) and outgoing_of(index_of[node.id]):
             yield _diag("final-outgoing", "a final node cannot have outgoing edges", node.loc, node.id)
 
 
@@ -304,8 +306,9 @@ def check_guards(activity: Activity) -> Iterator[Diagnostic]:
             parse(edge.guard)
         except ExpressionError as exc:
             yield _diag("guard-syntax", f"guard of edge {edge.describe()}: {exc}", edge.loc, edge.source)
+    decision = NodeKind.DECISION  # looked up once, not per node
     for node in activity.nodes:
-        if node.kind is not NodeKind.DECISION:
+        if node.kind is not decision:
             continue
         branches = activity.outgoing(node.id)
         unguarded = [e for e in branches if e.guard is None]

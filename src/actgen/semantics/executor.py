@@ -229,9 +229,12 @@ class Run:
         template = self.env_templates.get(compiled_activity.name)
         if template is None:
             template = {}
+            call = NodeKind.CALL  # (an enum member looked up once, not per node)
             for node in compiled_activity.nodes:
+                if not node.pins and node.kind is not call:
+                    continue  # most nodes: nothing a guard could read
                 pins = list(node.pins)
-                callee = self.activities.get(node.behavior) if node.kind is NodeKind.CALL else None
+                callee = self.activities.get(node.behavior) if node.kind is call else None
                 if callee is not None:
                     pins += [p.name for p in callee.outputs]
                 for pin in pins:
@@ -254,8 +257,9 @@ class Run:
             execution.active += 1
             self.enqueue(execution, node)
         execution.unfired_accepts = len(compiled_activity.root_accepts)
+        accept = NodeKind.ACCEPT
         for node in compiled_activity.nodes:
-            if node.kind is NodeKind.ACCEPT:
+            if node.kind is accept:
                 self.accepts.setdefault(node.signal, []).append((execution, node.index))
         self.maybe_finish(execution)
 

@@ -33,6 +33,7 @@ Step = Callable[["Run", Execution], "int | None"]
 Builder = Callable[[CompiledActivity, CNode], "Step | None"]
 Offer = Callable[["Run", Execution, Token], None]  # also a merge's or decision's firing, given its token
 _ACTION = EventKind.ACTION
+_ACTION_NODE = NodeKind.ACTION  # (an enum member's lookup costs 0.2 us: once, not per node)
 _INF = float("inf")
 
 
@@ -92,7 +93,7 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
     ``begin`` for that case, the same lane, event and completion."""
     inputs = _plain_inputs(node)
-    if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not NodeKind.ACTION:
+    if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not _ACTION_NODE:
         return None
     into, index, duration = inputs[0], node.index, node.duration
     unasked = (
