@@ -24,7 +24,7 @@ from actgen.errors import SourceLocation
 from actgen.model.records import fast_builder
 
 _NOWHERE = SourceLocation()
-_SOURCE, _TARGET = attrgetter("source"), attrgetter("target")
+_ID, _SOURCE, _TARGET = attrgetter("id"), attrgetter("source"), attrgetter("target")
 
 ELSE_GUARD = "else"
 
@@ -227,13 +227,13 @@ class Activity(_Frozen):
 
     @cached_property
     def node_map(self) -> dict[str, Node]:
-        return {n.id: n for n in self.nodes}
+        return dict(zip(map(_ID, self.nodes), self.nodes))  # (the last node of an id; made in C)
 
     @cached_property
     def index_of(self) -> dict[str, int]:
         """Each node id's position in ``nodes`` (of the last node with that id, as ``node_map``):
         the integer graphs of the reachability checks and of the executor's compiled form."""
-        return {n.id: number for number, n in enumerate(self.nodes)}
+        return dict(zip(map(_ID, self.nodes), range(len(self.nodes))))  # (made in C)
 
     @cached_property
     def edge_ends(self) -> tuple[list[int | None], list[int | None]]:

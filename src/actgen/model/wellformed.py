@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
+from itertools import compress, repeat
+from operator import attrgetter, is_
 
 from actgen.errors import Diagnostic, Severity
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
@@ -16,6 +18,7 @@ from actgen.model.expr import Expr, ExpressionError, evaluate, free_names, parse
 from actgen.model.types import known_type_names, parse_type, value_matches
 from actgen.suggest import did_you_mean
 
+_KIND = attrgetter("kind")
 MAX_DURATION_S = 1e6  # about 11.6 days: a node's nominal time; NaN, Inf and 1e400 are refused
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
@@ -176,25 +179,29 @@ def check_initial(activity: Activity) -> Iterator[Diagnostic]:
         yield _diag("no-initial", "the activity has no initial node", activity.loc, activity.name)
 
 
-def _roots(activity: Activity) -> list[str]:
+def _of_kind(nodes: tuple[Node, ...], kinds: list[NodeKind], kind: NodeKind) -> list[Node]:
+    """The nodes of one kind, in node order, picked in C (an identity test of each node's kind,
+    ``kinds`` the nodes' kinds in order) instead of a Python test per node."""
+    return list(compress(nodes, map(is_, kinds, repeat(kind))))
+
+
+def _roots(activity: Activity, initials: list[Node], accepts: list[Node]) -> list[str]:
     """Where tokens start: initial nodes, and accept nodes with no incoming edge (fUML)."""
-    initial, accept = NodeKind.INITIAL, NodeKind.ACCEPT
-    return [n.id for n in activity.nodes if n.kind is initial or (n.kind is accept and not activity.incoming(n.id))]
+    return [n.id for n in initials] + [n.id for n in accepts if not activity.incoming(n.id)]
 
 
-def _signal_links(activity: Activity, index_of: dict[str, int]) -> tuple[dict[int, list[int]], dict[int, list[int]]]:
+def _signal_links(
+    index_of: dict[str, int], accept_nodes: list[Node], send_nodes: list[Node]
+) -> tuple[dict[int, list[int]], dict[int, list[int]]]:
     """A send enables the accepts of its signal in other lanes: send -> accepts, accept -> sends
     (by node index, ``index_of``: the last node of an id, as ``node_map``)."""
     accepts: dict[str, list[int]] = {}
     sends: dict[str, list[int]] = {}
-    accept, send = NodeKind.ACCEPT, NodeKind.SEND
-    for node in activity.nodes:
-        kind = node.kind
-        if kind is not accept and kind is not send:
-            continue
-        if kind is accept and node.signal:
+    for node in accept_nodes:
+        if node.signal:
             accepts.setdefault(node.signal, []).append(index_of[node.id])
-        elif kind is send and node.signal:
+    for node in send_nodes:
+        if node.signal:
             sends.setdefault(node.signal, []).append(index_of[node.id])
     return _links(sends, accepts), _links(accepts, sends)
 
@@ -247,11 +254,13 @@ def _neighbours(activity: Activity) -> tuple[list[list[int]], list[list[int]]]:
 
 
 def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
-    index_of = activity.index_of
-    roots = [index_of[i] for i in _roots(activity)]
+    index_of, nodes = activity.index_of, activity.nodes
+    kinds = list(map(_KIND, nodes))
+    accepts = _of_kind(nodes, kinds, NodeKind.ACCEPT)
+    roots = [index_of[i] for i in _roots(activity, _of_kind(nodes, kinds, NodeKind.INITIAL), accepts)]
     if not roots:
         return
-    forward, backward = _signal_links(activity, index_of)
+    forward, backward = _signal_links(index_of, accepts, _of_kind(nodes, kinds, NodeKind.SEND))
     successors, predecessors = _neighbours(activity)
     reached = _reach(roots, successors, forward)
     if reached.count(1) < len(activity.nodes):
@@ -260,8 +269,8 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
                 yield _diag(
                     "unreachable", f"{node.kind.value} node cannot be reached from an initial node", node.loc, node.id
                 )
-    final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL  # identity: an Enum hashes in Python
-    finals = [index_of[n.id] for n in activity.nodes if n.kind is final or n.kind is flow_final]
+    ends = _of_kind(nodes, kinds, NodeKind.FINAL) + _of_kind(nodes, kinds, NodeKind.FLOW_FINAL)  # (walk: any order)
+    finals = [index_of[n.id] for n in ends]
     if not finals:
         yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
         return

@@ -125,7 +125,9 @@ def _duration(activity: Activity, node: Any) -> float | Expr:
     return float(expr.value) if isinstance(expr, Literal) and isinstance(expr.value, (int, float)) else expr
 
 
-def _edges(activity: Activity) -> list[CEdge]:
+def _edges(activity: Activity, incoming: list[list[CEdge]], outgoing: list[list[int]]) -> list[CEdge]:
+    """The compiled edges, each also put into its target's ``incoming`` and its source's
+    ``outgoing`` (edge numbers) lists, in model order."""
     edges = []
     append = edges.append
     sources, targets = activity.edge_ends  # the node positions shared with the reachability checks
@@ -139,7 +141,10 @@ def _edges(activity: Activity) -> list[CEdge]:
             and edge.source[0] != "$"
             and edge.target[0] != "$"
         ):
-            append(CEdge(number, source, target, None, edge.target_pin, None, False, edge.weight, None, None, edge))
+            cedge = CEdge(number, source, target, None, edge.target_pin, None, False, edge.weight, None, None, edge)
+            append(cedge)
+            incoming[target].append(cedge)
+            outgoing[source].append(number)
             continue  # the common flow, node to node, unguarded
         source = NO_NODE if edge.source.startswith("$") else source
         target = NO_NODE if edge.target.startswith("$") else target
@@ -149,22 +154,25 @@ def _edges(activity: Activity) -> list[CEdge]:
                 activity, "unknown-node", f"edge {edge.describe()} names unknown node {missing!r}", edge.loc, missing
             )
         guard = _guard(activity, edge)
-        append(
-            CEdge(
-                index=number,
-                source=source,
-                target=target,
-                source_pin=edge.source_pin,
-                target_pin=edge.target_pin,
-                guard=guard,
-                is_else=edge.guard is not None and edge.guard.strip() == ELSE_GUARD,
-                weight=edge.weight,
-                param=edge.source[1:] if source == NO_NODE else None,
-                output=edge.target[1:] if target == NO_NODE else None,
-                edge=edge,
-                test=compile_expr(guard) if guard is not None else None,
-            )
+        cedge = CEdge(
+            index=number,
+            source=source,
+            target=target,
+            source_pin=edge.source_pin,
+            target_pin=edge.target_pin,
+            guard=guard,
+            is_else=edge.guard is not None and edge.guard.strip() == ELSE_GUARD,
+            weight=edge.weight,
+            param=edge.source[1:] if source == NO_NODE else None,
+            output=edge.target[1:] if target == NO_NODE else None,
+            edge=edge,
+            test=compile_expr(guard) if guard is not None else None,
         )
+        append(cedge)
+        if target != NO_NODE:
+            incoming[target].append(cedge)
+        if source != NO_NODE:
+            outgoing[source].append(number)
     return edges
 
 
@@ -210,14 +218,9 @@ def _decision_input(activity: Activity, node: Any, incoming: list[CEdge]) -> tup
 
 def compile_activity(activity: Activity) -> CompiledActivity:
     """The indexed form of one activity (callees are compiled separately, when first called)."""
-    edges = _edges(activity)
     incoming: list[list[CEdge]] = [[] for _ in activity.nodes]
     outgoing: list[list[int]] = [[] for _ in activity.nodes]
-    for edge in edges:
-        if edge.target != NO_NODE:
-            incoming[edge.target].append(edge)
-        if edge.source != NO_NODE:
-            outgoing[edge.source].append(edge.index)
+    edges = _edges(activity, incoming, outgoing)
     compiled = CompiledActivity(activity=activity, nodes=[], edges=edges)
     compiled.param_edges = [e.index for e in edges if e.param is not None]
     append = compiled.nodes.append
