@@ -185,6 +185,59 @@ def bench_simulate(tmp: Path, env: dict) -> None:
     _wall, cpu, peak, done = actgen("simulate", str(model), "--json", env=env)
     assert done.returncode == 0, done.stderr[-2000:]
     line("simulate --json, second run (cache, CPU)", f"{cpu:.2f} s", f"{f_cpu:.2f} s", cpu / f_cpu, f"< {GOAL_SIMULATE_S} s", cpu < GOAL_SIMULATE_S)
+    phases(model)
+
+
+def phases(model: Path) -> None:
+    """Where the CPU of ``simulate --json`` goes, phase by phase, in this process (least of 3;
+    reported, no goal): the first place to look when the end-to-end line moves."""
+    import gc
+
+    from actgen.gcpause import paused_gc
+
+    best: dict[str, float] = {}
+    for _ in range(3):
+        with paused_gc(freeze=True):  # as the command runs
+            for label, seconds in _phase_round(model).items():
+                best[label] = min(best.get(label, float("inf")), seconds)
+        gc.collect()
+    best["build nodes and edges"] = best.pop("read + build") - best["read YAML (bulk read, events)"]
+    print("where the time goes (CPU, in process, least of 3): " + ", ".join(f"{k} {v:.3f} s" for k, v in best.items()))
+
+
+def _phase_round(model: Path) -> dict[str, float]:
+    """One pass of the command's phases, each timed alone (CPU seconds)."""
+    import io
+
+    from actgen.cli.output import print_json
+    from actgen.cli.simulate import judge
+    from actgen.library import Library
+    from actgen.loaders.yaml_loader import load_yaml
+    from actgen.loaders.yaml_tree import load_tree, read_text
+    from actgen.model.wellformed import check_activity
+    from actgen.semantics import DefaultDevices, compiled, execute
+    from actgen.semantics.steps import steps_of
+
+    data, path, spent = model.read_bytes(), str(model), {}
+
+    def timed(label: str, work, *args, **options):
+        start = time.process_time()
+        value = work(*args, **options)
+        spent[label] = time.process_time() - start
+        return value
+
+    timed("read YAML (bulk read, events)", load_tree, path, read_text(path, data), plain_items=True)
+    result = timed("read + build", load_yaml, path, data)
+    activity = result.activities[0]
+    timed("single-activity checks", check_activity, activity)
+    library = Library.from_activities(result.activities)
+    timed("step closures", steps_of, timed("compile", compiled.compile_activity, activity))
+    compiled._COMPILED.clear()  # noqa: SLF001 - the run compiles afresh, as a fresh command does
+    run = timed("run (compile and steps included)", execute, library, activity.name, devices=DefaultDevices())
+    payload = {**run.to_json(lazy_events=True), **judge(library, run, "timing")}
+    timed("JSON output", print_json, payload, io.StringIO())
+    compiled._COMPILED.clear()  # noqa: SLF001
+    return spent
 
 
 def bench_big_json(tmp: Path, env: dict) -> None:

@@ -180,16 +180,11 @@ class Run:
                 time, _seq, running = heapq.heappop(heap)
                 if running.alive:
                     self.now = time
-                    ends = running.node.finish
+                    ends = running.node.finish  # a plain timed action's (steps.finish_plain)
                     if ends is None:
                         self.complete_action(running)
-                        continue
-                    node = finish_plain(self, running, ends)
-                    if node is not None:  # the node it alone made ready (steps.Step), run now
-                        execution = running.execution
-                        step = execution.step
-                        while node is not None:
-                            node = step[node](self, execution)
+                    else:
+                        finish_plain(self, running, ends)
             else:
                 return
 

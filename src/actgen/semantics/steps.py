@@ -174,11 +174,12 @@ def _finish(compiled: CompiledActivity, node: CNode, into: int) -> tuple[int, in
     return into, edge.index, edge.target, node.lane if node.sequential else None  # release_lane's lanes only
 
 
-def finish_plain(run: Run, running: Running, ends: tuple[int, int, int, str | None]) -> int | None:
+def finish_plain(run: Run, running: Running, ends: tuple[int, int, int, str | None]) -> None:
     """``Run.complete_action`` for the shape ``_finish`` accepts (its ``ends``): the lane released
     (the next waiting action begins), one control token put on the edge out, the target and the
-    node itself queued in that order. Like a step, it may hand back the target to run next. One
-    function with the node's numbers, not a closure per node (a closure costs 1 us to make)."""
+    node itself queued in that order; like a step, it runs the target at once when the target
+    alone would be in the queue. One function with the node's numbers, not a closure per node
+    (a closure costs 1 us to make)."""
     into, out, target, lane_name = ends
     execution = running.execution
     index = running.node.index
@@ -202,8 +203,11 @@ def finish_plain(run: Run, running: Running, ends: tuple[int, int, int, str | No
     live, ready = execution.live, run.ready
     live[out] += 1
     # the running action ended, one token was put on an edge into a node: ``active`` is unchanged
-    if not live[into] and not ready and run.chaining:
-        return target  # it would be the only node in the queue, popped next: run it now
+    if not live[into] and not ready and run.chaining:  # it would be popped next: run it now
+        step, node = execution.step, target
+        while node is not None:  # a step may hand over the node to run next (Step)
+            node = step[node](run, execution)
+        return
     queued = execution.queued
     if not queued[target]:
         queued[target] = True
@@ -211,7 +215,6 @@ def finish_plain(run: Run, running: Running, ends: tuple[int, int, int, str | No
     if live[into] and not queued[index]:
         queued[index] = True
         ready.append((execution, index))
-    return None
 
 
 def _instant_action(compiled: CompiledActivity, node: CNode) -> Step | None:
