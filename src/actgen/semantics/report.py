@@ -8,6 +8,7 @@ is waiting for, so a deadlock report points straight at the join or action that 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from itertools import compress
 from operator import attrgetter
 from typing import TYPE_CHECKING
 
@@ -16,7 +17,7 @@ from actgen.semantics.compiled import CNode
 from actgen.semantics.state import Execution
 from actgen.semantics.trace import ExecutionResult, Status, StuckToken, critical_chain
 
-_END = attrgetter("end")  # in C: a generator over a long trace costs a millisecond per 15,000 events
+_ID, _END = attrgetter("id"), attrgetter("end")  # in C: a generator over a long trace costs 1 ms per 15,000 events
 
 if TYPE_CHECKING:
     from actgen.semantics.executor import Run
@@ -120,11 +121,10 @@ def build_result(run: Run, root: Execution, status: Status | None, message: str)
         status, message = _status(run, root)
     chain = critical_chain(run.events)
     executions: dict[str, int] = {}
-    for execution in run.executions:
-        prefix = execution.path + "/"
-        for node, count in zip(execution.compiled.nodes, execution.counts):
-            if count:
-                executions[prefix + node.id] = count
+    for execution in run.executions:  # each fired node's path and count, in node order (made in C)
+        counts = execution.counts
+        fired = compress(map(_ID, execution.compiled.nodes), counts)
+        executions.update(zip(map((execution.path + "/").__add__, fired), filter(None, counts)))
     return ExecutionResult(
         activity=root.compiled.name,
         status=status,
