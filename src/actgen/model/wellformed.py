@@ -9,14 +9,16 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
-from operator import attrgetter
+from itertools import compress, repeat
+from operator import attrgetter, is_
 
 from actgen.errors import Diagnostic, Severity
-from actgen.model.elements import FINAL_KINDS, Activity, Edge, Node, NodeKind, is_boundary_ref
+from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
 from actgen.model.expr import Expr, ExpressionError, evaluate, free_names, parse
 from actgen.model.types import known_type_names, parse_type, value_matches
 from actgen.suggest import did_you_mean
 
+_KIND = attrgetter("kind")
 MAX_DURATION_S = 1e6  # about 11.6 days: a node's nominal time; NaN, Inf and 1e400 are refused
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
@@ -28,7 +30,7 @@ def _diag(code: str, message: str, loc, element: str | None, severity: Severity 
 
 def check_duplicate_ids(activity: Activity) -> Iterator[Diagnostic]:
     seen: dict[str, int | None] = {}
-    for node in activity.nodes if len(activity.node_map) < len(activity.nodes) else ():
+    for node in activity.nodes if len(activity.index_of) < len(activity.nodes) else ():
         if node.id in seen:
             first = seen[node.id]
             where = f" (first defined at line {first})" if first else ""
@@ -79,10 +81,15 @@ def check_defaults(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_edges(activity: Activity) -> Iterator[Diagnostic]:
-    nodes = activity.node_map
-    for edge in activity.edges:
-        source, target = edge.source, edge.target
-        if source in nodes and target in nodes and edge.source_pin is None and source[0] != "$" and target[0] != "$":
+    nodes = activity.index_of  # the ids of node_map, without building it
+    for edge, source, target in zip(activity.edges, *activity.edge_ends):
+        if (
+            source is not None
+            and target is not None
+            and edge.source_pin is None
+            and edge.source[0] != "$"
+            and edge.target[0] != "$"
+        ):
             continue  # node to node, no pin: nothing below can be wrong
         for end, pin, role in ((edge.source, edge.source_pin, "source"), (edge.target, edge.target_pin, "target")):
             if is_boundary_ref(end):
@@ -95,7 +102,7 @@ def check_edges(activity: Activity) -> Iterator[Diagnostic]:
                     end,
                 )
             elif pin and role == "source":
-                node = nodes[end]
+                node = activity.node_map[end]
                 if node.kind is NodeKind.ACTION and pin not in {p.name for p in node.outputs}:
                     known = ", ".join(p.name for p in node.outputs) or "none"
                     yield _diag(
@@ -172,29 +179,43 @@ def check_initial(activity: Activity) -> Iterator[Diagnostic]:
         yield _diag("no-initial", "the activity has no initial node", activity.loc, activity.name)
 
 
-def _roots(activity: Activity) -> list[str]:
+def _of_kind(nodes: tuple[Node, ...], kinds: list[NodeKind], kind: NodeKind) -> list[Node]:
+    """The nodes of one kind, in node order, picked in C (an identity test of each node's kind,
+    ``kinds`` the nodes' kinds in order) instead of a Python test per node."""
+    return list(compress(nodes, map(is_, kinds, repeat(kind))))
+
+
+def _roots(activity: Activity, initials: list[Node], accepts: list[Node]) -> list[str]:
     """Where tokens start: initial nodes, and accept nodes with no incoming edge (fUML)."""
-    initial, accept = NodeKind.INITIAL, NodeKind.ACCEPT
-    return [n.id for n in activity.nodes if n.kind is initial or (n.kind is accept and not activity.incoming(n.id))]
+    return [n.id for n in initials] + [n.id for n in accepts if not activity.incoming(n.id)]
 
 
-def _signal_links(activity: Activity, index_of: dict[str, int]) -> tuple[dict[int, list[int]], dict[int, list[int]]]:
+def _signal_links(
+    index_of: dict[str, int], accept_nodes: list[Node], send_nodes: list[Node]
+) -> tuple[dict[int, list[int]], dict[int, list[int]]]:
     """A send enables the accepts of its signal in other lanes: send -> accepts, accept -> sends
     (by node index, ``index_of``: the last node of an id, as ``node_map``)."""
     accepts: dict[str, list[int]] = {}
     sends: dict[str, list[int]] = {}
-    accept, send = NodeKind.ACCEPT, NodeKind.SEND
-    for node in activity.nodes:
-        kind = node.kind
-        if kind is not accept and kind is not send:
-            continue
-        if kind is accept and node.signal:
+    for node in accept_nodes:
+        if node.signal:
             accepts.setdefault(node.signal, []).append(index_of[node.id])
-        elif kind is send and node.signal:
+    for node in send_nodes:
+        if node.signal:
             sends.setdefault(node.signal, []).append(index_of[node.id])
-    forward = {send: accepts[signal] for signal, ids in sends.items() if signal in accepts for send in ids}
-    backward = {accept: sends[signal] for signal, ids in accepts.items() if signal in sends for accept in ids}
-    return forward, backward
+    return _links(sends, accepts), _links(accepts, sends)
+
+
+def _links(sources: dict[str, list[int]], targets: dict[str, list[int]]) -> dict[int, list[int]]:
+    """Each source node's targets over every signal it has: a repeated id is one node (the last),
+    which may send or accept several signals (one link per signal lost all but the last)."""
+    links: dict[int, list[int]] = {}
+    for signal, ids in sources.items():
+        found = targets.get(signal)
+        if found:
+            for node in ids:
+                links.setdefault(node, []).extend(found)
+    return links
 
 
 def _reach(start: Iterable[int], following: list[list[int]], links: dict[int, list[int]]) -> bytearray:
@@ -220,14 +241,12 @@ def _reach(start: Iterable[int], following: list[list[int]], links: dict[int, li
     return seen
 
 
-def _neighbours(activity: Activity, index_of: dict[str, int]) -> tuple[list[list[int]], list[list[int]]]:
+def _neighbours(activity: Activity) -> tuple[list[list[int]], list[list[int]]]:
     """Successors and predecessors by node index, over the edges between two nodes (an edge to a
     $parameter or an unknown id leads nowhere a walk could go on from)."""
     successors: list[list[int]] = [[] for _ in activity.nodes]
     predecessors: list[list[int]] = [[] for _ in activity.nodes]
-    where = index_of.get
-    for edge in activity.edges:
-        source, target = where(edge.source), where(edge.target)
+    for source, target in zip(*activity.edge_ends):
         if source is not None and target is not None:
             successors[source].append(target)
             predecessors[target].append(source)
@@ -235,12 +254,14 @@ def _neighbours(activity: Activity, index_of: dict[str, int]) -> tuple[list[list
 
 
 def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
-    index_of = activity.index_of
-    roots = [index_of[i] for i in _roots(activity)]
+    index_of, nodes = activity.index_of, activity.nodes
+    kinds = list(map(_KIND, nodes))
+    accepts = _of_kind(nodes, kinds, NodeKind.ACCEPT)
+    roots = [index_of[i] for i in _roots(activity, _of_kind(nodes, kinds, NodeKind.INITIAL), accepts)]
     if not roots:
         return
-    forward, backward = _signal_links(activity, index_of)
-    successors, predecessors = _neighbours(activity, index_of)
+    forward, backward = _signal_links(index_of, accepts, _of_kind(nodes, kinds, NodeKind.SEND))
+    successors, predecessors = _neighbours(activity)
     reached = _reach(roots, successors, forward)
     if reached.count(1) < len(activity.nodes):
         for node in activity.nodes:
@@ -248,8 +269,8 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
                 yield _diag(
                     "unreachable", f"{node.kind.value} node cannot be reached from an initial node", node.loc, node.id
                 )
-    final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL  # identity: an Enum hashes in Python
-    finals = [index_of[n.id] for n in activity.nodes if n.kind is final or n.kind is flow_final]
+    ends = _of_kind(nodes, kinds, NodeKind.FINAL) + _of_kind(nodes, kinds, NodeKind.FLOW_FINAL)  # (walk: any order)
+    finals = [index_of[n.id] for n in ends]
     if not finals:
         yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
         return
@@ -268,18 +289,21 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_arity(activity: Activity) -> Iterator[Diagnostic]:
-    outgoing_of = Counter(map(attrgetter("source"), activity.edges)).get  # counts, made in C
-    incoming_of = Counter(map(attrgetter("target"), activity.edges)).get
+    # edges by the position of the node an end names (Activity.edge_ends: the last node of an id,
+    # so a node's count is that of its id); counts of integers, made in C
+    sources, targets = activity.edge_ends
+    outgoing_of, incoming_of, index_of = Counter(sources).get, Counter(targets).get, activity.index_of
     fork, join, initial = NodeKind.FORK, NodeKind.JOIN, NodeKind.INITIAL
+    final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL
     for node in activity.nodes:
         kind = node.kind
-        if kind is fork and (outgoing := outgoing_of(node.id, 0)) < 2:
+        if kind is fork and (outgoing := outgoing_of(index_of[node.id], 0)) < 2:
             yield _diag("fork-arity", f"a fork needs at least two outgoing edges, it has {outgoing}", node.loc, node.id)
-        elif kind is join and (incoming := incoming_of(node.id, 0)) < 2:
+        elif kind is join and (incoming := incoming_of(index_of[node.id], 0)) < 2:
             yield _diag("join-arity", f"a join needs at least two incoming edges, it has {incoming}", node.loc, node.id)
-        elif kind is initial and incoming_of(node.id):
+        elif kind is initial and incoming_of(index_of[node.id]):
             yield _diag("initial-incoming", "an initial node cannot have incoming edges", node.loc, node.id)
-        elif kind in FINAL_KINDS and outgoing_of(node.id):
+        elif (kind is final or kind is flow_final) and outgoing_of(index_of[node.id]):
             yield _diag("final-outgoing", "a final node cannot have outgoing edges", node.loc, node.id)
 
 
@@ -291,8 +315,9 @@ def check_guards(activity: Activity) -> Iterator[Diagnostic]:
             parse(edge.guard)
         except ExpressionError as exc:
             yield _diag("guard-syntax", f"guard of edge {edge.describe()}: {exc}", edge.loc, edge.source)
+    decision = NodeKind.DECISION  # looked up once, not per node
     for node in activity.nodes:
-        if node.kind is not NodeKind.DECISION:
+        if node.kind is not decision:
             continue
         branches = activity.outgoing(node.id)
         unguarded = [e for e in branches if e.guard is None]

@@ -28,7 +28,7 @@ from actgen.semantics.firing import FIRE, block_token, guard_holds
 from actgen.semantics.inputs import bind_inputs
 from actgen.semantics.report import build_result, leftovers
 from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token, check_duration
-from actgen.semantics.steps import steps_of
+from actgen.semantics.steps import finish_plain, steps_of
 from actgen.semantics.trace import Event, EventKind, ExecutionResult, Status, StuckToken
 
 DEFAULT_MAX_STEPS = 1_000_000
@@ -180,7 +180,11 @@ class Run:
                 time, _seq, running = heapq.heappop(heap)
                 if running.alive:
                     self.now = time
-                    self.complete_action(running)
+                    ends = running.node.finish  # a plain timed action's (steps.finish_plain)
+                    if ends is None:
+                        self.complete_action(running)
+                    else:
+                        finish_plain(self, running, ends)
             else:
                 return
 
@@ -220,9 +224,12 @@ class Run:
         template = self.env_templates.get(compiled_activity.name)
         if template is None:
             template = {}
+            call = NodeKind.CALL  # (an enum member looked up once, not per node)
             for node in compiled_activity.nodes:
+                if not node.pins and node.kind is not call:
+                    continue  # most nodes: nothing a guard could read
                 pins = list(node.pins)
-                callee = self.activities.get(node.behavior) if node.kind is NodeKind.CALL else None
+                callee = self.activities.get(node.behavior) if node.kind is call else None
                 if callee is not None:
                     pins += [p.name for p in callee.outputs]
                 for pin in pins:
@@ -245,8 +252,9 @@ class Run:
             execution.active += 1
             self.enqueue(execution, node)
         execution.unfired_accepts = len(compiled_activity.root_accepts)
+        accept = NodeKind.ACCEPT
         for node in compiled_activity.nodes:
-            if node.kind is NodeKind.ACCEPT:
+            if node.kind is accept:
                 self.accepts.setdefault(node.signal, []).append((execution, node.index))
         self.maybe_finish(execution)
 

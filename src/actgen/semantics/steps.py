@@ -33,6 +33,7 @@ Step = Callable[["Run", Execution], "int | None"]
 Builder = Callable[[CompiledActivity, CNode], "Step | None"]
 Offer = Callable[["Run", Execution, Token], None]  # also a merge's or decision's firing, given its token
 _ACTION = EventKind.ACTION
+_ACTION_NODE = NodeKind.ACTION  # (an enum member's lookup costs 0.2 us: once, not per node)
 _INF = float("inf")
 
 
@@ -81,10 +82,10 @@ def _no_outputs(builtin: Builtin) -> dict[str, Any] | None:
 
 def _action(compiled: CompiledActivity, node: CNode) -> Step | None:
     """An action: instant built-ins end as they fire; timed ones with one control edge in start."""
-    return _instant_action(compiled, node) if node.instant else _timed_action(node)
+    return _instant_action(compiled, node) if node.instant else _timed_action(compiled, node)
 
 
-def _timed_action(node: CNode) -> Step | None:
+def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     """A timed action whose one input is one control edge: ``Run.try_fire`` and ``fire_action``
     for that shape (ready when the edge has a token and the node is not running), then
     ``Run.start_action``, which takes its lane or waits for it. A device operation of fixed
@@ -92,10 +93,10 @@ def _timed_action(node: CNode) -> Step | None:
     is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
     ``begin`` for that case, the same lane, event and completion."""
     inputs = _plain_inputs(node)
-    if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not NodeKind.ACTION:
+    if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not _ACTION_NODE:
         return None
     into, index, duration = inputs[0], node.index, node.duration
-    unasked = (  # (few constants bound: a closure's cells are made for each of 100,000 nodes)
+    unasked = (
         node.builtin is None
         and node.op not in CONSOLE_OPS
         and not node.param_args
@@ -103,20 +104,36 @@ def _timed_action(node: CNode) -> Step | None:
         and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
     )
 
-    def step(run: Run, execution: Execution) -> None:
-        if execution.busy[index] or not execution.live[into]:
+    # the constants are defaults, not a closure's cells (made for each of 100,000 nodes: half the
+    # memory and time of making the step); a step is only ever called with (run, execution)
+    def step(run: Run, execution: Execution, node=node, index=index, into=into, unasked=unasked) -> None:
+        live = execution.live
+        if execution.busy[index] or not live[into]:
             return
         run.steps += 1
         if run.steps > run.max_steps:
             raise _too_many(run, execution, node)
         execution.counts[index] += 1
-        cause = execution.take(into).cause
+        queues = execution.queues
+        token = queues[into].popleft()
+        if token.alive and token.edges is None:  # Execution.take, its common case inlined
+            token.alive = False
+            live[into] -= 1
+            if not queues[into]:
+                queues[into] = None
+            # the token taken and the action started: ``active`` is unchanged
+        else:
+            queues[into].appendleft(token)
+            token = execution.take(into)
+            execution.active += 1  # take counted it off; the running action counts it back
+        cause = token.cause
         if not unasked or not run.timing_only:
+            execution.active -= 1  # start_action counts the running action itself
             run.start_action(execution, node, {}, cause)
         else:
-            running = Running(execution, node, dict(node.literal_args), cause)
+            literal = node.literal_args
+            running = Running(execution, node, dict(literal) if literal else {}, cause)  # (its outputs: {})
             execution.busy[index] = True
-            execution.active += 1
             execution.running[index] = running
             lane = None
             lane_name = node.lane
@@ -137,7 +154,6 @@ def _timed_action(node: CNode) -> Step | None:
                                     execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
                                     node.op, execution.depth, cause))  # fmt: skip
                 running.event = len(events) - 1
-                running.outputs = {}
                 run.seq += 1
                 heappush(run.heap, (end, run.seq, running))
             else:
@@ -145,7 +161,60 @@ def _timed_action(node: CNode) -> Step | None:
         if execution.active == 0 and not execution.done:
             run.maybe_finish(execution)
 
+    node.finish = _finish(compiled, node, into)
     return step
+
+
+def _finish(compiled: CompiledActivity, node: CNode, into: int) -> tuple[int, int, int, str | None] | None:
+    """What ``finish_plain`` needs of a timed action with one control edge in (``into``), no
+    output pins and one unguarded edge out to a node; None for any other shape."""
+    edge = compiled.edges[node.outgoing[0]] if len(node.outgoing) == 1 else None
+    if node.pins or edge is None or edge.guard is not None or edge.source_pin is not None or edge.target == NO_NODE:
+        return None
+    return into, edge.index, edge.target, node.lane if node.sequential else None  # release_lane's lanes only
+
+
+def finish_plain(run: Run, running: Running, ends: tuple[int, int, int, str | None]) -> None:
+    """``Run.complete_action`` for the shape ``_finish`` accepts (its ``ends``): the lane released
+    (the next waiting action begins), one control token put on the edge out, the target and the
+    node itself queued in that order; like a step, it runs the target at once when the target
+    alone would be in the queue. One function with the node's numbers, not a closure per node
+    (a closure costs 1 us to make)."""
+    into, out, target, lane_name = ends
+    execution = running.execution
+    index = running.node.index
+    running.alive = False
+    execution.busy[index] = False
+    del execution.running[index]
+    event = execution.last_cause = running.event
+    if lane_name is not None:
+        lane = run.lanes[lane_name]
+        if lane.holder is running:
+            lane.last_event = event
+            lane.holder = None
+            if lane.waiting:
+                lane.holder = run.pick(lane.waiting, run.rng)
+                run.begin(lane.holder)
+    queues = execution.queues
+    queue = queues[out]
+    if queue is None:
+        queue = queues[out] = deque()
+    queue.append(Token(None, False, event))
+    live, ready = execution.live, run.ready
+    live[out] += 1
+    # the running action ended, one token was put on an edge into a node: ``active`` is unchanged
+    if not live[into] and not ready and run.chaining:  # it would be popped next: run it now
+        step, node = execution.step, target
+        while node is not None:  # a step may hand over the node to run next (Step)
+            node = step[node](run, execution)
+        return
+    queued = execution.queued
+    if not queued[target]:
+        queued[target] = True
+        ready.append((execution, target))
+    if live[into] and not queued[index]:
+        queued[index] = True
+        ready.append((execution, index))
 
 
 def _instant_action(compiled: CompiledActivity, node: CNode) -> Step | None:
