@@ -13,23 +13,18 @@ from actgen.library import Library
 SHIPPED_MODELS = Path(__file__).resolve().parents[1] / "activity_models"
 
 
-@pytest.fixture(autouse=True)
-def _no_link_tokens_from_the_developers_environment(monkeypatch):
-    """ACTGEN_ROBOT_TOKEN / ACTGEN_CELL_TOKEN in a developer's shell would change generated code."""
-    monkeypatch.delenv("ACTGEN_ROBOT_TOKEN", raising=False)
-    monkeypatch.delenv("ACTGEN_CELL_TOKEN", raising=False)
-
-
-@pytest.fixture(scope="session")
-def _session_cache(tmp_path_factory) -> Path:
-    return tmp_path_factory.mktemp("actgen-cache")
-
-
-@pytest.fixture(autouse=True)
-def _cache_inside_the_test_run(monkeypatch, _session_cache):
-    """actgen's cache of loaded files goes to the test run's own folder, never the user's home."""
-    monkeypatch.setenv("ACTGEN_CACHE_DIR", str(_session_cache))
-    monkeypatch.delenv("ACTGEN_CACHE", raising=False)
+@pytest.fixture(scope="session", autouse=True)
+def _the_test_runs_own_environment(tmp_path_factory):
+    """actgen's cache of loaded files goes to the test run's own folder, never the user's home, and
+    ACTGEN_ROBOT_TOKEN / ACTGEN_CELL_TOKEN in a developer's shell would change generated code.
+    Session-wide (not per test): module- and session-scoped fixtures start commands before any
+    function-scoped fixture runs, and those commands must not read or fill the user's cache either."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("ACTGEN_CACHE_DIR", str(tmp_path_factory.mktemp("actgen-cache")))
+        patch.delenv("ACTGEN_CACHE", raising=False)
+        patch.delenv("ACTGEN_ROBOT_TOKEN", raising=False)
+        patch.delenv("ACTGEN_CELL_TOKEN", raising=False)
+        yield
 
 
 @pytest.fixture(scope="session")

@@ -22,6 +22,7 @@ from pathlib import Path
 import pytest
 
 from actgen.cli import COMMANDS, build_parser
+from one_process import Ran, run_in_one_process
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCUMENTS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -102,17 +103,22 @@ def scratch(tmp_path_factory) -> Path:
     return folder
 
 
-def _run(words: list[str], cwd: Path, timeout: int = 300) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "actgen", *words], capture_output=True, text=True, cwd=cwd, timeout=timeout
-    )
+@pytest.fixture(scope="module")
+def ran(scratch: Path, tmp_path_factory) -> dict[tuple[str, int], Ran]:
+    """Every documented command's outcome, by (block, line): all of them in document order in one
+    fresh interpreter (tests/one_process.py) rather than one interpreter each, which paid the
+    imports and the library load 31 times; the commands still run as ``actgen`` runs them."""
+    commands = [
+        (block, line, shlex.split(command, comments=True)) for block in RUN for line, command, _ in block.commands
+    ]
+    outcomes = run_in_one_process([(words[1:], scratch) for _, _, words in commands], tmp_path_factory.mktemp("runner"))
+    return {(block.where, line): done for (block, line, _), done in zip(commands, outcomes)}
 
 
 @pytest.mark.parametrize("block", RUN, ids=[b.where for b in RUN])
-def test_documented_commands_run_as_written(block: Block, scratch: Path):
+def test_documented_commands_run_as_written(block: Block, ran: dict[tuple[str, int], Ran]):
     for line, command, expected in block.commands:
-        words = shlex.split(command, comments=True)
-        done = _run(words[1:], scratch)
+        done = ran[block.where, line]
         where = f"{block.document.relative_to(ROOT)}:{line}: {command}"
         assert done.returncode == 0, f"{where}\nexit {done.returncode}\n{done.stdout[-1500:]}{done.stderr[-1500:]}"
         shown = {text.strip() for text in done.stdout.splitlines()}

@@ -6,8 +6,6 @@ from __future__ import annotations
 import errno
 import os
 import stat
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -15,6 +13,7 @@ import pytest
 import actgen.atomic
 from actgen.atomic import OutputError, StagedTree, write_file
 from actgen.cli import main
+from one_process import Ran, run_in_one_process
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ROOT / "activity_models"
@@ -71,15 +70,25 @@ def every_writer(tmp: Path) -> dict[str, list[str]]:
     }
 
 
-@pytest.mark.parametrize("writer", list(every_writer(Path("/x"))))
-def test_every_output_gets_the_users_umask(writer, tmp_path):
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", *every_writer(tmp_path)[writer]],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        umask=0o022,
-    )  # a process of its own: the CAD writers load OpenCascade
+WRITERS = list(every_writer(Path("/x")))
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory) -> dict[str, tuple[Path, Ran]]:
+    """Every writer's command, each into a folder of its own, in one child process under umask 022
+    (a process of its own: the CAD writers load OpenCascade, the run pybullet)."""
+    base = tmp_path_factory.mktemp("umask")
+    folders = {writer: base / f"w{index}" for index, writer in enumerate(WRITERS)}
+    for folder in folders.values():
+        folder.mkdir()
+    commands = [(every_writer(folders[writer])[writer], ROOT) for writer in WRITERS]
+    ran = run_in_one_process(commands, base / "runner", umask=0o022)
+    return {writer: (folders[writer], done) for writer, done in zip(WRITERS, ran)}
+
+
+@pytest.mark.parametrize("writer", WRITERS)
+def test_every_output_gets_the_users_umask(writer, written):
+    tmp_path, done = written[writer]
     assert done.returncode == 0, done.stderr
     found = modes(tmp_path)
     assert found, "the command wrote nothing"

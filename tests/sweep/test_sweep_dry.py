@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import json
 import os
+import pty
+import re
+import select
 import signal
 import subprocess
 import sys
@@ -114,6 +117,22 @@ def test_sample_that_always_kills_its_worker_is_lost_and_the_rest_kept(tmp_path,
     assert ran["lost"] == [{"index": 1, "reason": "its worker process died 3 times"}]
 
 
+def _until_samples_done(terminal: int, count: int, timeout: float = 120) -> str:
+    """Read the progress bar the sweep draws on a terminal until it shows ``count`` samples done."""
+    seen, deadline = "", time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        ready, _, _ = select.select([terminal], [], [], 1)
+        if ready:
+            try:
+                seen += os.read(terminal, 4096).decode(errors="replace")
+            except OSError:  # the sweep ended and closed its terminal
+                break
+            done = re.findall(r"\] (\d+)/3000", seen)
+            if done and int(done[-1]) >= count:
+                return seen
+    raise AssertionError(f"the sweep did not finish {count} samples within {timeout:g} s: {seen[-500:]!r}")
+
+
 def test_ctrl_c_keeps_finished_samples(tmp_path):
     out = tmp_path / "o"
     argv = [
@@ -132,19 +151,37 @@ def test_ctrl_c_keeps_finished_samples(tmp_path):
         "--out",
         str(out),
     ]
+    terminal, stderr_side = pty.openpty()  # standard error a terminal: the sweep draws its progress bar there
     process = subprocess.Popen(
-        argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True
+        argv, stdout=subprocess.PIPE, stderr=stderr_side, text=True, cwd=ROOT, start_new_session=True
     )
+    os.close(stderr_side)
     try:
-        time.sleep(9)
+        _until_samples_done(terminal, 1)  # a state, not a fixed sleep: some samples are in
         os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C sends: the whole group
-        stdout, stderr = process.communicate(timeout=60)
+        stdout, _ = process.communicate(timeout=60)
+        stderr = _rest_of(terminal)
     finally:
         if process.poll() is None:
             process.kill()
+        os.close(terminal)
     assert process.returncode == 130, stderr
     report = json.loads(stdout)
     assert report["interrupted"] and 0 < report["completed"] < 3000
     assert [r["index"] for r in report["results"]] == sorted(r["index"] for r in report["results"])
     assert json.loads((out / "sweep.json").read_text())["completed"] == report["completed"]
     assert "Traceback" not in stderr
+
+
+def _rest_of(terminal: int) -> str:
+    """What is left to read on the terminal once its writer has ended."""
+    rest = b""
+    while select.select([terminal], [], [], 0)[0]:
+        try:
+            chunk = os.read(terminal, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        rest += chunk
+    return rest.decode(errors="replace")
