@@ -6,6 +6,11 @@ measured in the same run and interleaved with the command so a busy machine move
 bare ``python -c pass`` and ``python -c "import actgen"``. The goal line is the warm command (the
 user cache holds the loaded file and the checks' result, as from the second run on); the cold
 line (cache off: every import, every template compiled) is reported beside it.
+
+Two more goals for hostile input (once timed asserts in tests/foundation/test_bad_input.py, which
+keep asserting the refusals): ``validate`` of a YAML alias bomb and of a 20 MB model file each
+exits 2 within 2 s of CPU, against the same run's cache-off ``validate`` of the small file (a
+refusal should cost no more than a fresh command).
 Run: .venv/bin/python benchmarks/bench_startup.py [N]
 """
 
@@ -38,6 +43,41 @@ def fresh(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
     error = process.stderr.read() if process.stderr else b""
     assert os.waitstatus_to_exitcode(status) == 0, error.decode(errors="replace")[-2000:]
     return wall, usage.ru_utime + usage.ru_stime
+
+
+GOAL_REFUSED_S = 2.0
+
+
+def refused(argv: list[str], env: dict[str, str]) -> float:
+    """CPU seconds of one fresh process that must refuse its input (exit 2)."""
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=ROOT)
+    _pid, status, usage = os.wait4(process.pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 2, f"{argv}: exit {os.waitstatus_to_exitcode(status)}, not 2"
+    return usage.ru_utime + usage.ru_stime
+
+
+def hostile_files(folder: Path) -> dict[str, Path]:
+    """The alias bomb (nine levels of nine aliases) and a 20 MB model file of tests/foundation."""
+    lines = ['a0: &a0 ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]']
+    lines += [f"a{i}: &a{i} [" + ",".join([f"*a{i - 1}"] * 9) + "]" for i in range(1, 10)]
+    bomb = folder / "bomb.yaml"
+    bomb.write_text("\n".join(lines) + "\n")
+    big = folder / "big.yaml"
+    chunk = "  - {activity: x, layer: primitive, doc: '" + "y" * 200 + "'}\n"
+    big.write_text("activities:\n" + chunk * (20_000_000 // len(chunk)))
+    return {"a YAML alias bomb": bomb, "a 20 MB model file": big}
+
+
+def hostile_goals(env: dict[str, str], runs: int) -> None:
+    cold = dict(env, ACTGEN_CACHE="off")
+    validate = [sys.executable, "-m", "actgen", "validate"]
+    with tempfile.TemporaryDirectory() as folder:
+        for name, path in hostile_files(Path(folder)).items():
+            cpu = statistics.median(refused([*validate, str(path)], cold) for _ in range(runs))
+            floor = statistics.median(fresh([*validate, str(SMALL)], cold)[1] for _ in range(runs))
+            goal(f"actgen validate refuses {name} (exit 2, CPU)", f"{cpu:.2f} s",
+                 f"{floor:.2f} s validate {SMALL.name}, cache off", cpu / floor, f"< {GOAL_REFUSED_S:g} s",
+                 cpu < GOAL_REFUSED_S)
 
 
 def main() -> int:
@@ -88,6 +128,7 @@ def main() -> int:
         "",
         None,
     )
+    hostile_goals(env, max(3, runs // 3))
     return 0
 
 

@@ -226,9 +226,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"FJ(6,5): brute force {reference.states:,} states {ref_time:.2f} s, auto {auto_time * 1000:.3f} ms -> {ref_time / auto_time:,.0f}x")
 
     print("\n== FJ(16,5) and its broken variants (goal: each decided with a counterexample in < 1 s) ==")
+    from goals import goal  # this folder's module; tests load this file only for fork_join
+
     for variant in VARIANTS:
         library = fork_join(16, 5, variant)
+        floor = min(timed(build_net, library, library.get("fj"))[1] for _ in range(2))
         result, seconds = verify(library, "auto")
+        goal(f"verify FJ(16,5) {variant}: {result.verdict}", f"{seconds * 1000:.1f} ms",
+             f"{floor * 1000:.1f} ms (build the net)", seconds / floor, "< 1 s", seconds < 1.0)
         kinds = sorted({f.kind for f in result.findings})
         longest = max((len(f.trace) for f in result.findings), default=0)
         print(f"{variant:9s} {result.verdict:9s} {seconds * 1000:8.1f} ms  kernel states {result.states:5d}  findings {kinds}  trace length {longest}")

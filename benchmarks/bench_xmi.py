@@ -1,6 +1,8 @@
 """XMI loading speed: a generated Papyrus-style file of 100,000 nodes (about 20 MB).
 
-Goal (issue 5): load it in under 5 s. Printed: file size, load time (wall and CPU, best of 3),
+Goal (issue 5): load it in under 5 s. Two more ``GOAL`` lines (goals.py): hostile XMI ends at once, an
+entity bomb refused in < 1 s and a 50 MB text node refused in < 10 s (once timed tests in
+tests/xmi/test_xmi_security.py, which keep asserting the refusals). Printed: file size, load time (wall and CPU, best of 3),
 the goal ratio, export time, and for reference the same model at a fifth of the size loaded from
 XMI and from YAML (the YAML loader refuses files over 8 MB, so the full model cannot be used). Run:
     .venv/bin/python benchmarks/bench_xmi.py
@@ -8,13 +10,18 @@ XMI and from YAML (the YAML loader refuses files over 8 MB, so the full model ca
 
 from __future__ import annotations
 
+import sys
 import time
+from pathlib import Path
 
 from actgen.exporters.xmi import write_xmi
 from actgen.exporters.yaml import write_yaml
 from actgen.loaders.xmi import load_xmi
 from actgen.loaders.yaml_loader import load_yaml
 from actgen.model.wellformed import check_activity
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from goals import goal, seconds  # noqa: E402  (this folder is not a package)
 
 GOAL_SECONDS = 5.0
 NODES = 100_000
@@ -91,5 +98,46 @@ def main() -> None:
           f"({len(yaml_data) / 1e6:.1f} MB); XMI/YAML = {xmi_s / yaml_s:.2f}")
 
 
+HEAD = (
+    '<uml:Model xmi:version="20131001" xmlns:xmi="http://www.omg.org/spec/XMI/20131001" '
+    'xmlns:uml="http://www.eclipse.org/uml2/5.0.0/UML" xmi:id="m" name="m">'
+)
+
+
+def entity_bomb() -> bytes:
+    """A billion-laughs document: nine levels of ten references each (10^9 'lol's expanded)."""
+    levels = ['<!ENTITY e0 "lollollollollollollollollollol">'] + [
+        f'<!ENTITY e{i} "{f"&e{i - 1};" * 10}">' for i in range(1, 10)
+    ]
+    return (f'<?xml version="1.0"?><!DOCTYPE m [{"".join(levels)}]>{HEAD}<packagedElement xmi:type="uml:Activity" '
+            'xmi:id="a" name="&e9;"/></uml:Model>').encode()
+
+
+def huge_text_node(megabytes: int = 50) -> bytes:
+    """One comment body of ``megabytes`` MB: over the XML parser's text-node limit."""
+    return (HEAD.encode() + b'<packagedElement xmi:type="uml:Activity" xmi:id="a" name="big"><ownedComment xmi:id="c">'
+            b"<body>" + b"x" * (megabytes * 1024 * 1024) + b"</body></ownedComment></packagedElement></uml:Model>")
+
+
+def hostile_goals() -> None:
+    """The refusals, each against a floor of the same run: the bomb against loading the same
+    document without its DOCTYPE (the fixed cost of a load), the big text node against one pass
+    over its bytes (``bytes.count``: what any reader of the file pays)."""
+    bomb = entity_bomb()
+    plain = bomb[bomb.index(b"]>") + 2:].replace(b"&e9;", b"lol")
+    result, bomb_s, _ = min((timed(load_xmi, "bomb.uml", bomb) for _ in range(3)), key=lambda r: r[1])
+    assert [d.code for d in result.diagnostics] == ["xml-entities"], result.diagnostics
+    floor_s = min(timed(load_xmi, "plain.uml", plain)[1] for _ in range(3))
+    goal("xmi entity bomb refused (xml-entities)", f"{bomb_s * 1000:.3f} ms", f"{floor_s * 1000:.3f} ms (the same model, no DOCTYPE)",
+         bomb_s / floor_s, "< 1 s", bomb_s < 1.0)
+    big = huge_text_node()
+    result, big_s, _ = timed(load_xmi, "big.uml", big)
+    assert result.diagnostics and result.diagnostics[0].code == "xml-syntax", result.diagnostics[:1]
+    _, scan_s, _ = timed(big.count, b"<")
+    goal("xmi 50 MB text node refused (xml-syntax, huge)", seconds(big_s), f"{seconds(scan_s)} (one pass over the bytes)",
+         big_s / scan_s, "< 10 s", big_s < 10.0)
+
+
 if __name__ == "__main__":
     main()
+    hostile_goals()

@@ -4,6 +4,7 @@ that vanishes mid-run, and malformed data from the robot; all in-process on loop
 from __future__ import annotations
 
 import json
+import re
 import socket
 import threading
 import time
@@ -49,11 +50,21 @@ def test_a_reply_that_never_comes_fails_the_call_within_its_timeout(table):
     silent = socket.create_connection(("127.0.0.1", link.port))
     silent.sendall(p.encode(p.hello(lib_hash), p.Encoding.ASCII))
     link.accept(5)
-    start = time.monotonic()
-    with pytest.raises(support.RunError, match=r"no reply to move_ptp \(seq 1\) from the robot within 0.3 s"):
-        link.call(move_ptp_id(signatures), [0.4, 0, 0.3, 3.14159, 0, 0, 0.5], timeout=0.3)
-    assert time.monotonic() - start < 2
+    raised: list[BaseException] = []
+
+    def call() -> None:
+        try:
+            link.call(move_ptp_id(signatures), [0.4, 0, 0.3, 3.14159, 0, 0, 0.5], timeout=0.3)
+        except BaseException as exc:  # noqa: BLE001 - handed to the test thread
+            raised.append(exc)
+
+    caller = threading.Thread(target=call, daemon=True)
+    caller.start()
+    caller.join(30)  # does not hang (how close to 0.3 s it ends: make bench, bench_link.py)
     silent.close()
+    assert not caller.is_alive(), "the call waited on past its timeout"
+    assert len(raised) == 1 and isinstance(raised[0], support.RunError), raised
+    assert re.search(r"no reply to move_ptp \(seq 1\) from the robot within 0.3 s", str(raised[0])), raised[0]
 
 
 def test_a_robot_that_disconnects_mid_run_ends_it_with_a_clear_error(table):

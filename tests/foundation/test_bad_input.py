@@ -1,18 +1,19 @@
-"""Hostile and broken model files end in clear errors within seconds, never a hang or traceback."""
+"""Hostile and broken model files end in clear errors, never a hang or traceback."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 from actgen.library import Library
 
 
 def run_validate(*paths: Path) -> subprocess.CompletedProcess:
+    """``actgen validate`` in a process of its own; a hang (60 s) fails the test. How fast a refusal
+    is: the hostile-input goals of ``make bench`` (benchmarks/bench_startup.py)."""
     return subprocess.run(
-        [sys.executable, "-m", "actgen", "validate", *map(str, paths)], capture_output=True, text=True, timeout=120
+        [sys.executable, "-m", "actgen", "validate", *map(str, paths)], capture_output=True, text=True, timeout=60
     )
 
 
@@ -22,9 +23,7 @@ def test_alias_bomb_is_refused_quickly(tmp_path: Path):
         lines.append(f"a{i}: &a{i} [" + ",".join([f"*a{i - 1}"] * 9) + "]")
     bomb = tmp_path / "bomb.yaml"
     bomb.write_text("\n".join(lines) + "\n")
-    start = time.perf_counter()
     out = run_validate(bomb)
-    assert time.perf_counter() - start < 20
     assert out.returncode == 2
     assert f"{bomb}:1: YAML anchors and aliases are not allowed" in out.stdout
     assert "Traceback" not in out.stderr
@@ -34,9 +33,7 @@ def test_twenty_megabyte_file_gets_a_clear_error_in_seconds(tmp_path: Path):
     big = tmp_path / "big.yaml"
     chunk = "  - {activity: x, layer: primitive, doc: '" + "y" * 200 + "'}\n"
     big.write_text("activities:\n" + chunk * (20_000_000 // len(chunk)))
-    start = time.perf_counter()
     out = run_validate(big)
-    assert time.perf_counter() - start < 20
     assert out.returncode == 2
     assert "YAML model files are limited to" in out.stdout and str(big) in out.stdout
 

@@ -4,7 +4,6 @@ masks are linear (they were quadratic: 174 s for 110,000 nodes)."""
 from __future__ import annotations
 
 import random
-import time
 from collections import deque
 
 from hostile_helpers import actgen
@@ -33,12 +32,11 @@ def sequential_model(path, actions: int) -> None:
 def test_a_20000_node_sequential_activity_is_verified_quickly(tmp_path):
     model = tmp_path / "seq.yaml"
     sequential_model(model, 20_000)
-    began = time.monotonic()
-    done = actgen("verify", model, timeout=120)
-    took = time.monotonic() - began
+    # a process of its own that must end within 60 s (~6 s on a shared 2-core machine, loading
+    # included; the quadratic reducer took 174 s): a generous bound on a hang, not a speed goal
+    done = actgen("verify", model, timeout=60)
     assert done.returncode == 0, done.stdout + done.stderr
     assert "seq: sound" in done.stdout
-    assert took < 60, f"verify took {took:.1f} s"  # ~6 s on a shared 2-core machine (loading included)
 
 
 def test_byte_built_masks_equal_the_sum_of_shifted_fields():

@@ -8,7 +8,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 from hostile_helpers import CELL, RECIPE, ROOT, signal_after_first_skill
@@ -38,8 +37,7 @@ print("RESULT " + json.dumps(out))
 
 
 def test_nan_input_to_inverse_kinematics_is_refused_at_once():
-    started = time.monotonic()
-    done = subprocess.run([sys.executable, "-c", SCENARIO], capture_output=True, text=True, timeout=90, cwd=ROOT)
+    done = subprocess.run([sys.executable, "-c", SCENARIO], capture_output=True, text=True, timeout=60, cwd=ROOT)
     lines = [row for row in done.stdout.splitlines() if row.startswith("RESULT ")]
     assert lines, done.stderr[-3000:]
     line = lines[0]
@@ -47,7 +45,6 @@ def test_nan_input_to_inverse_kinematics_is_refused_at_once():
     result = json.loads(line[len("RESULT ") :])
     assert "not a finite number" in result["world"]
     assert "not finite" in result["seed"]
-    assert time.monotonic() - started < 60
 
 
 def test_ctrl_c_stops_a_running_cell_with_exit_130_and_no_traceback():

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import importlib.util
-import time
 from pathlib import Path
 
 import pytest
@@ -131,11 +130,10 @@ def test_bad_input_is_an_input_error(tmp_path):
         ("unsafe", {"unsafe", "improper_completion"}),
     ],
 )
-def test_fj_16_5_decided_fast(variant, kinds):
-    library = _bench().fork_join(16, 5, variant)
-    began = time.perf_counter()
-    result = verify_activity(library, "fj")
-    assert time.perf_counter() - began < 1.0
+def test_fj_16_5_is_decided_with_the_familys_findings(variant, kinds):
+    """What the verifier finds on FJ(16,5); how fast is a goal of ``make bench`` (bench_verify.py:
+    FJ(16,5) each variant < 1 s, beside FJ(256,5) < 0.2 s), not a timed test."""
+    result = verify_activity(_bench().fork_join(16, 5, variant), "fj")
     assert {f.kind for f in result.findings} == kinds
     assert result.verdict == ("sound" if not kinds else "unsound")
     assert all(f.trace for f in result.findings)
