@@ -7,6 +7,9 @@ import socket
 import pytest
 from opcua_helpers import MODELS, actgen
 
+from actgen.errors import ModelError
+from actgen.serve.opcua import OpcuaService, ServeOptions
+
 pytestmark = pytest.mark.opcua
 
 
@@ -36,7 +39,7 @@ def test_a_port_in_use_is_named(tmp_path):
     assert done.returncode == 2 and f"opc.tcp://127.0.0.1:{port}: cannot listen there" in done.stderr, done.stderr
 
 
-def test_a_bad_recipe_file_is_refused_with_its_location(tmp_path):
+def bad_recipe(tmp_path) -> str:
     recipe = tmp_path / "bad.json"
     recipe.write_text(
         '{"format": "actgen-recipe/1", "task": "t", "cell": "dry", "units": {"length": "mm", "orientation": '
@@ -44,6 +47,20 @@ def test_a_bad_recipe_file_is_refused_with_its_location(tmp_path):
         ' "skills": []}',
         encoding="utf-8",
     )
+    return str(recipe)
+
+
+def test_a_bad_recipe_file_is_refused_before_the_cell_opens(tmp_path):
+    """With the other options, not after the cell (a pybullet world, a robot) and the server were up."""
+    options = ServeOptions(
+        library=str(MODELS), cell="dry", endpoint="opc.tcp://127.0.0.1:1", recipes=[bad_recipe(tmp_path)]
+    )
+    with pytest.raises(ModelError, match="bad.json"):
+        OpcuaService(options)
+
+
+def test_a_bad_recipe_file_is_refused_with_its_location(tmp_path):
+    recipe = bad_recipe(tmp_path)
     done = actgen(
         "serve", "opcua", "--library", str(MODELS), "--endpoint", "opc.tcp://127.0.0.1:1", "--recipe", str(recipe)
     )

@@ -3,6 +3,8 @@ retried with nothing lost, Ctrl-C keeping the finished samples."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
 import pty
@@ -46,11 +48,10 @@ def dry_sweep(tmp_path_factory):
         str(out),
         *[f"--vary={v}" for v in VARY],
     ]
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", *argv], capture_output=True, text=True, cwd=ROOT, timeout=300
-    )
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout), out
+    printed = io.StringIO()  # in this process (the workers are spawned anyway); the Ctrl-C test runs the command
+    with contextlib.redirect_stdout(printed):
+        assert main(argv) == 0
+    return json.loads(printed.getvalue()), out
 
 
 def test_report_counts_and_files(dry_sweep):

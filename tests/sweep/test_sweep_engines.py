@@ -40,7 +40,7 @@ def sim_sweep():
 
 
 def test_dry_sweep_is_the_same_on_ray_and_local(local_ray):
-    sweep = Sweep(RECIPE, "dry", 8, 3, parse_vary(["vacuum.failure=0.2"]), jobs=2)
+    sweep = Sweep(RECIPE, "dry", 8, 3, parse_vary(["vacuum.failure=0.2"]), jobs=1)  # the engine is the point
     local = sweep.run()
     sweep.engine = "ray"
     remote = sweep.run()

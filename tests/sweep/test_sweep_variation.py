@@ -85,7 +85,8 @@ def test_start_poses_put_a_varied_part_at_its_nominal_start_plus_the_offset():
 
 
 def test_envelope_finds_the_largest_failure_rate_meeting_the_target():
-    sweep = Sweep(RECIPE, "dry", 12, 2, parse_vary(["vacuum.failure=0.4"]), jobs=2)
+    # one worker per probe (each probe spawns its pool): the bisection is the point, not the engine
+    sweep = Sweep(RECIPE, "dry", 12, 2, parse_vary(["vacuum.failure=0.4"]), jobs=1)
     found = envelope(sweep, "vacuum.failure", 0.75, 2)
     probes = found["probes"]
     assert [p["value"] for p in probes[:2]] == [0.4, 0.0]  # both ends first

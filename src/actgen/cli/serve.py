@@ -97,7 +97,7 @@ async def _serve(args: argparse.Namespace) -> int:
     except OSError as exc:
         await service.stop()
         raise InputError(f"--endpoint {args.endpoint}: cannot listen there: {exc.strerror or exc}") from None
-    except BaseException:  # a bad recipe file, an interrupt: close the cell that was opened
+    except BaseException:  # an interrupt, a server that failed: close the cell that was opened
         await service.stop()
         raise
     try:

@@ -88,6 +88,7 @@ class OpcuaService:
             raise InputError(f"--trust {options.trust}: not a folder of client certificates (.der or .pem)")
         self.library = Library.load(options.library)
         self.library.raise_for_errors()
+        self.recipes = self._checked_recipes()  # a bad recipe file is refused before the cell opens
         self.cell: CellBase | None = None
         self.server: Server | None = None
         self.programs: dict[str, ProgramObject] = {}
@@ -267,14 +268,17 @@ class OpcuaService:
         )
         self.programs[path] = program
 
-    def _recipes(self) -> list[tuple[Path, Any]]:
+    def _checked_recipes(self) -> list[tuple[Path, Recipe]]:
+        """Every recipe file to serve, read and checked against the library (raises on the first bad one)."""
         files = [Path(p) for p in self.options.recipes] or sorted(
             (Path(self.options.library) / "recipes").glob("*.json")
         )
+        return [(path, load_recipe(path, self.library).raise_for_errors()) for path in files]
+
+    def _recipes(self) -> list[tuple[Path, Recipe]]:
+        """The checked recipes for the opened cell (any cell's on the dry one)."""
         found = []
-        for path in files:
-            check = load_recipe(path, self.library)
-            recipe = check.raise_for_errors()
+        for path, recipe in self.recipes:
             if self.cell is not None and self.cell.kind != "dry" and recipe.cell != self.cell.name:
                 log.warning("%s: for cell %s, not %s: not served", path, recipe.cell, self.cell.name)
                 continue
