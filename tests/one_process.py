@@ -9,7 +9,8 @@ process). Each command's standard output and error are captured on their own; it
 ``main``'s return value (or argparse's ``SystemExit``).
 
 Run as a script: ``python one_process.py COMMANDS.json RESULTS.json``; COMMANDS.json holds
-``[{"argv": [...], "cwd": "..."}, ...]``, RESULTS.json gets ``[{"code", "stdout", "stderr"}, ...]``.
+``[{"argv": [...], "cwd": "..."}, ...]``, RESULTS.json gets one ``{"returncode", "stdout",
+"stderr"}`` per command. ``run_here`` runs one command line in the calling process instead.
 """
 
 from __future__ import annotations
@@ -50,7 +51,18 @@ def run_in_one_process(
     )
     if done.returncode != 0 or not results.exists():
         raise AssertionError(f"the command runner died (exit {done.returncode}):\n{done.stderr[-3000:]}")
-    return [Ran(r["code"], r["stdout"], r["stderr"]) for r in json.loads(results.read_text())]
+    return [Ran(**r) for r in json.loads(results.read_text())]
+
+
+def run_here(*argv: object, cwd: Path | None = None) -> Ran:
+    """``actgen ARGV`` in THIS process (its ``main``), from ``cwd``: for tests of what a command
+    answers (exit code, messages, files), not of the process; nothing imported that pytest's
+    process should not hold (no OpenCascade or pybullet world)."""
+    before = os.getcwd()
+    try:
+        return Ran(**_one([str(a) for a in argv], str(cwd or before)))
+    finally:
+        os.chdir(before)
 
 
 def _one(argv: list[str], cwd: str) -> dict:
@@ -66,7 +78,7 @@ def _one(argv: list[str], cwd: str) -> dict:
         except BaseException:  # noqa: BLE001 - reported as the command's own failure, as a process would
             traceback.print_exc()
             code = 1
-    return {"code": code, "stdout": out.getvalue(), "stderr": err.getvalue()}
+    return {"returncode": code, "stdout": out.getvalue(), "stderr": err.getvalue()}
 
 
 if __name__ == "__main__":

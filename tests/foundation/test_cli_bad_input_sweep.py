@@ -7,16 +7,18 @@ import subprocess
 import sys
 from pathlib import Path
 
+from one_process import Ran, run_here
+
 MODELS = Path(__file__).resolve().parents[2] / "activity_models"
 
 
-def actgen(*args: object, cwd: Path | None = None, timeout: int = 180) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "actgen", *map(str, args)], capture_output=True, text=True, timeout=timeout, cwd=cwd
-    )
+def actgen(*args: object, cwd: Path | None = None) -> Ran:
+    """In this process: what is asserted is the command's answer (exit code, message, files); the
+    quick demo below runs in a process of its own (``python -m actgen``, its warnings)."""
+    return run_here(*args, cwd=cwd)
 
 
-def assert_bad_input(out: subprocess.CompletedProcess, named: object) -> None:
+def assert_bad_input(out: Ran, named: object) -> None:
     assert out.returncode == 2, out.stderr
     assert str(named) in out.stderr + out.stdout
     assert "Traceback" not in out.stderr and "internal error" not in out.stderr
@@ -69,7 +71,13 @@ def test_cad_annotate_with_a_missing_task_file_fails_before_loading_any_library(
 
 
 def test_quick_demo_runs_from_a_directory_without_activity_models(tmp_path: Path):
-    out = actgen("demo", "--quick", "--models", MODELS, "--out", tmp_path / "demo", cwd=tmp_path, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-m", "actgen", "demo", "--quick", "--models", MODELS, "--out", tmp_path / "demo"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr
     assert "demo complete" in out.stdout
     assert (tmp_path / "demo" / "run_virtual").is_dir()
