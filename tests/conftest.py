@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -33,6 +35,36 @@ def shipped_library() -> Library:
     library = Library.load(SHIPPED_MODELS)
     library.raise_for_errors()
     return library
+
+
+@pytest.fixture(scope="session")
+def recorded_assembly_run(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    """The demo recipe in the pybullet cell with ``--record rec --json --html run.html``, once per
+    session in a process of its own (pybullet, and the umask 022 of a user's shell): the run
+    report's browser test reads its report, the umask test its files."""
+    folder = tmp_path_factory.mktemp("recorded-run")
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "actgen",
+            "run",
+            str(SHIPPED_MODELS / "recipes" / "assembly.json"),
+            "--cell",
+            str(SHIPPED_MODELS / "cells" / "iiwa_cell.yaml"),
+            "--record",
+            str(folder / "rec"),
+            "--json",
+            "--html",
+            str(folder / "run.html"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=SHIPPED_MODELS.parent,
+        umask=0o022,
+    )
+    return folder, done
 
 
 def chromium_path() -> str | None:

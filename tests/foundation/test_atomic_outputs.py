@@ -74,16 +74,21 @@ WRITERS = list(every_writer(Path("/x")))
 
 
 @pytest.fixture(scope="module")
-def written(tmp_path_factory) -> dict[str, tuple[Path, Ran]]:
+def written(tmp_path_factory, recorded_assembly_run) -> dict[str, tuple[Path, Ran]]:
     """Every writer's command, each into a folder of its own, in one child process under umask 022
-    (a process of its own: the CAD writers load OpenCascade, the run pybullet)."""
+    (a process of its own: the CAD writers load OpenCascade); ``run --record`` is the session's
+    recorded pybullet run (tests/conftest.py, also under umask 022, with --html as well)."""
     base = tmp_path_factory.mktemp("umask")
-    folders = {writer: base / f"w{index}" for index, writer in enumerate(WRITERS)}
+    here = [writer for writer in WRITERS if writer != "run --record"]
+    folders = {writer: base / f"w{index}" for index, writer in enumerate(here)}
     for folder in folders.values():
         folder.mkdir()
-    commands = [(every_writer(folders[writer])[writer], ROOT) for writer in WRITERS]
+    commands = [(every_writer(folders[writer])[writer], ROOT) for writer in here]
     ran = run_in_one_process(commands, base / "runner", umask=0o022)
-    return {writer: (folders[writer], done) for writer, done in zip(WRITERS, ran)}
+    found = {writer: (folders[writer], done) for writer, done in zip(here, ran)}
+    folder, done = recorded_assembly_run
+    found["run --record"] = (folder, Ran(done.returncode, done.stdout, done.stderr))
+    return found
 
 
 @pytest.mark.parametrize("writer", WRITERS)

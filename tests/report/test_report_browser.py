@@ -259,33 +259,11 @@ def test_no_two_texts_overlap_as_chromium_renders_every_shipped_diagram(open_rep
 
 
 @pytest.mark.sim
-def test_report_of_a_pybullet_run_shows_its_part_errors_and_pictures(open_report, tmp_path):
+def test_report_of_a_pybullet_run_shows_its_part_errors_and_pictures(open_report, tmp_path, recorded_assembly_run):
     """The demo's run in the pybullet cell (its own process) with --record and --html: the
     report's parts table holds the run's own part errors and the recorded pictures are inlined."""
-    import subprocess
-    import sys
-
-    record, report = tmp_path / "record", tmp_path / "run.html"
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "actgen",
-            "run",
-            str(ROOT / "activity_models" / "recipes" / "assembly.json"),
-            "--cell",
-            str(ROOT / "activity_models" / "cells" / "iiwa_cell.yaml"),
-            "--record",
-            str(record),
-            "--json",
-            "--html",
-            str(report),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        cwd=ROOT,
-    )
+    folder, done = recorded_assembly_run  # tests/conftest.py; the umask test reads the same run's files
+    record, report = folder / "rec", folder / "run.html"
     assert done.returncode in (0, 1), done.stderr
     run = json.loads(done.stdout)
     page = open_report(report)
