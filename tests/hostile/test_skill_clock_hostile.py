@@ -22,8 +22,10 @@ def run_json(*extra: str) -> dict:
     return json.loads(out.getvalue())
 
 
-def test_a_skills_seconds_are_simulated_on_both_routes():
-    local, remote = run_json(), run_json("--via-controller")
+def test_a_skills_seconds_are_simulated_on_both_routes(recorded_assembly_run):
+    _, in_process_route = recorded_assembly_run  # `run --json` of the same recipe and cell (tests/conftest.py)
+    assert in_process_route.returncode == 0, in_process_route.stderr
+    local, remote = json.loads(in_process_route.stdout), run_json("--via-controller")
     assert [s["type"] for s in local["skills"]] == [s["type"] for s in remote["skills"]]
     for near, far in zip(local["skills"], remote["skills"]):
         assert far["seconds"] == pytest.approx(near["seconds"], rel=0.1, abs=0.3), (near, far)
