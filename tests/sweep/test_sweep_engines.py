@@ -5,13 +5,12 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 
 import pytest
 from sweep_helpers import CELL, RECIPE, ROOT
 
 from actgen.sweep import Sweep, parse_vary
+from one_process import run_in_one_process
 
 os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report leaves the machine
 import ray  # noqa: E402 - the cluster extra; `make test` installs it
@@ -56,14 +55,14 @@ def test_pybullet_sample_is_the_same_on_ray(local_ray, sim_sweep):
     assert _without_timing(remote["samples"]) == _without_timing(local["samples"])
 
 
-def test_pybullet_sample_k_is_run_with_its_seed(sim_sweep):
+def test_pybullet_sample_k_is_run_with_its_seed(sim_sweep, tmp_path):
     sweep, ran = sim_sweep
     sample = ran["samples"][1]
     assert sample["noise"]["part.position"] > 0 and sample["parts"]
     command = sweep.reproduce(sample["seed"]).split()
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", *command[1:], "--json"], capture_output=True, text=True, cwd=ROOT, timeout=300
-    )
+    # the reproducing command, and the same without --vary, one after the other in one fresh interpreter
+    plain_command = command[1 : command.index("--vary=" + SIM_VARY[0])]
+    done, plain = run_in_one_process([([*command[1:], "--json"], ROOT), ([*plain_command, "--json"], ROOT)], tmp_path)
     single = json.loads(done.stdout)
     assert single["parts"] == sample["parts"]  # the same physics to the last digit printed
     assert single["status"] == sample["status"]
@@ -72,11 +71,4 @@ def test_pybullet_sample_k_is_run_with_its_seed(sim_sweep):
     ]
     assert single["sim_seconds"] == sample["sim_seconds"]
     # the variation really changed the run: without --vary the same seed ends elsewhere
-    plain = subprocess.run(
-        [sys.executable, "-m", "actgen", *command[1 : command.index("--vary=" + SIM_VARY[0])], "--json"],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        timeout=300,
-    )
     assert json.loads(plain.stdout)["parts"] != sample["parts"]
