@@ -5,6 +5,12 @@ graph is kept only when the net has a cycle (an acyclic net cannot livelock), so
 cost one dict entry per state. Counts are exact up to the token bound; a marking beyond it is
 still checked (unsafe places, improper finals, lane conflicts, deadlock) but not expanded, and the
 search is then incomplete.
+
+The loop in ``explore`` is the hot path and does only what most markings need: a marking that is
+crowded (an ordinary place with two tokens), finished or past the bound goes to ``_State.visit``,
+and a transition that records something when it fires (its first firing, an activity final, a
+reset, an edge of the kept graph) to ``_State.step``. Both keep the discovery order, so the state
+numbering and every trace are those of the plain breadth-first search.
 """
 
 from __future__ import annotations
@@ -41,43 +47,110 @@ def has_cycle(net: Net) -> bool:
 
 
 class _State:
-    """The per-net tables of one explicit search and what it records about each marking; the
-    loop in ``explore`` keeps only the firing itself (the hot path)."""
+    """The per-net tables of one explicit search and what it records about each marking."""
 
-    def __init__(self, net: Net, max_tokens: int):
+    def __init__(self, net: Net, max_tokens: int, max_states: int):
         k = self.k = Packed(net, max_tokens)
         self.facts = Facts("explicit")
         self.tree = SearchTree(k.start)
-        self.by_place: dict[int, list[tuple[int, int]]] = {}  # lowest input place's bit -> transitions
+        self.max_states = max_states
+        self.graph = has_cycle(net)
+        self.edges: list[tuple[int, int, int]] = []
+        # Transitions by the bit length of their lowest input place's bit (a small int: hashing the
+        # bit itself would read the whole wide integer): (t, other inputs, add - sub, slow). ``slow``
+        # sends the firing to ``step``; a plain transition turns fast once its first firing is recorded.
+        self.by_place: dict[int, list[tuple[int, int, int, bool]]] = {}
+        self.slot: dict[int, int] = {}  # transition -> its key in ``by_place``
         self.guarded: list[tuple[int, int, int]] = []
         for t, tr in enumerate(net.transitions):
             if tr.inhibit or not tr.pre:
                 self.guarded.append((t, k.need[t], k.inhibit[t]))
             else:
-                self.by_place.setdefault(1 << (k.bits * min(tr.pre)), []).append((t, k.need[t]))
+                head = self.slot[t] = k.bits * min(tr.pre) + 1
+                rest = k.need[t] ^ (1 << (head - 1))
+                self.by_place.setdefault(head, []).append((t, rest, k.add[t] - k.sub[t], True))
+        # marked places no transition is keyed on (the other inputs of a join) are skipped at once
+        self.heads = mask({min(net.transitions[t].pre) for t in self.slot}, 1, k.bits)
+        self.plain = [
+            t in self.slot and k.keep[t] < 0 and not k.scope[t] and not self.graph for t in range(len(net.transitions))
+        ]
+        self.odd = k.many | k.done | k.bound  # markings for ``visit``
+        # Elsewhere only a channel may hold two tokens: without one, each field is 0 or 1 and the
+        # marking is its own mask of marked places.
+        self.spread = mask(net.channels, k.field - 1, k.bits)
         lanes: dict[str, list] = {}
         for pair in lane_pairs(net):
             single = all(w == 1 for _, w in pair.need)
             lanes.setdefault(pair.lane, []).append((pair, mask((p for p, _ in pair.need), 1, k.bits), single))
         # per lane: the input places of its actions (two of them marked, or one crowded, can overlap)
-        self.groups = [
-            (mask({p for pair, _, _ in group for p, _ in pair.need}, 1, k.bits), group) for group in lanes.values()
+        places = [{p for pair, _, _ in group for p, _ in pair.need} for group in lanes.values()]
+        self.groups = [(mask(ps, 1, k.bits), group) for ps, group in zip(places, lanes.values())]
+        self.lane_masks = [lane_mask for lane_mask, _ in self.groups]
+        # a lane can newly hold two marked input places only where a firing put a token
+        self.touched = [
+            [lane_mask for ps, lane_mask in zip(places, self.lane_masks) if not ps.isdisjoint(tr.post)]
+            for tr in net.transitions
         ]
+        self.two_in_lane: set[int] = set()  # markings with two marked input places in one lane
         self.terminal_ids: list[int] = []
         self.fired = bytearray(len(net.transitions))
 
     def enabled(self, nz: int) -> list[int]:
         found = []
-        y = nz
+        y = nz & self.heads
         while y:
             bit = y & -y
             y ^= bit
-            for t, need in self.by_place.get(bit, ()):
-                if nz & need == need:
+            for t, rest, _delta, _slow in self.by_place[bit.bit_length()]:
+                if not rest or nz & rest == rest:
                     found.append(t)
         if self.guarded:
             found += [t for t, need, inhibit in self.guarded if nz & need == need and not nz & inhibit]
         return found
+
+    def visit(self, m: int, position: int) -> None:
+        """A crowded or finished marking, or one past the bound: every check, in full."""
+        k, facts = self.k, self.facts
+        nz = k.nonempty(m)
+        crowded = m & k.many
+        if crowded:
+            self.unsafe(m, position)
+        enabled = self.enabled(nz) if not m & k.done else []
+        if self.groups:
+            if any((nz & lane_mask) & ((nz & lane_mask) - 1) for lane_mask in self.lane_masks):
+                self.two_in_lane.add(position)
+            self.conflicts(m, nz, crowded, enabled, position)
+        if not enabled:
+            self.end(m, position)
+        expand = not m & k.bound
+        if not expand and enabled:
+            facts.stop(bound_hint(k.tokens))
+        for t in enabled:
+            self.step(m, t, position, expand)
+
+    def step(self, m: int, t: int, position: int, expand: bool = True) -> None:
+        """Fire ``t`` at marking ``m``, recording what its firing shows."""
+        facts, k = self.facts, self.k
+        if not self.fired[t]:
+            self.fired[t] = 1
+            facts.fired[t] = self.tree.trace(position)
+            if self.plain[t]:  # nothing more to record: fire it in the loop from now on
+                entries = self.by_place[self.slot[t]]
+                entries[:] = [(u, need, delta, slow and u != t) for u, need, delta, slow in entries]
+        scope = k.scope[t]
+        if scope and (m - k.sub[t]) & scope and t not in facts.improper:
+            facts.improper[t] = self.tree.trace(position) + [t]
+        if not expand:
+            return
+        m2 = k.fire(m, t)
+        index = self.tree.index
+        if m2 not in index:
+            if len(self.tree.states) >= self.max_states:
+                facts.stop(states_hint(self.max_states))
+                return
+            self.tree.add(m2, position, t)
+        if self.graph:
+            self.edges.append((position, index[m2], t))
 
     def unsafe(self, m: int, position: int) -> None:
         for p, c in self.k.decode(m & self.k.ordinary_any).items():
@@ -105,58 +178,54 @@ class _State:
 
 
 def explore(net: Net, max_states: int = 1_000_000, max_tokens: int = DEFAULT_MAX_TOKENS) -> Facts:
-    s = _State(net, max_tokens)
-    facts, k, tree, fired = s.facts, s.k, s.tree, s.fired
-    states, index = tree.states, tree.index
-    many, done, bound, low, wide = k.many, k.done, k.bound, k.low, k.folds[:-3]
-    sub, add, keep, scope = k.sub, k.add, k.keep, k.scope
-    keep_graph = has_cycle(net)
-    edges: list[tuple[int, int, int]] = []
-    position = 0
-    while position < len(states):
-        m = states[position]
-        x = m
-        for shift in wide:  # Packed.nonempty, inlined (this loop is the hot path): fields over 8 bits
-            x |= x >> shift
-        x |= x >> 4
-        x |= x >> 2
-        x |= x >> 1
-        nz = x & low
-        crowded = m & many
-        if crowded:
-            s.unsafe(m, position)
-        enabled = s.enabled(nz) if not m & done else []
-        if s.groups:
-            s.conflicts(m, nz, crowded, enabled, position)
-        if not enabled:
+    s = _State(net, max_tokens, max_states)
+    facts, tree, by_place, guarded = s.facts, s.tree, s.by_place, s.guarded
+    states, index, parent, via = tree.states, tree.index, tree.parent, tree.via
+    odd, spread, heads, nonempty = s.odd, s.spread, s.heads, s.k.nonempty
+    lane_masks, touched, two_in_lane = s.lane_masks, s.touched, s.two_in_lane
+    for position, m in enumerate(states):  # breadth first: the list grows while it is read
+        if m & odd:
+            s.visit(m, position)
+            continue
+        nz = nonempty(m) if m & spread else m
+        if lane_masks:  # two marked inputs in one lane: the parent's, or where its firing put a token
+            t = via[position]
+            for lane_mask in lane_masks if t < 0 or (two_in_lane and parent[position] in two_in_lane) else touched[t]:
+                y = nz & lane_mask
+                if y & (y - 1):
+                    two_in_lane.add(position)
+                    s.conflicts(m, nz, 0, s.enabled(nz), position)
+                    break
+        moved = False
+        y = nz & heads
+        while y:
+            bit = y & -y
+            y ^= bit
+            for t, rest, delta, slow in by_place[bit.bit_length()]:
+                if not rest or nz & rest == rest:
+                    moved = True
+                    if slow:
+                        s.step(m, t, position)
+                        continue
+                    m2 = m + delta
+                    if m2 not in index:
+                        if len(states) < max_states:
+                            index[m2] = None  # type: ignore[assignment]  # acyclic: no edge reads it
+                            states.append(m2)
+                            parent.append(position)
+                            via.append(t)
+                        else:
+                            facts.stop(states_hint(max_states))
+        if guarded:
+            for t, need, inhibit in guarded:
+                if nz & need == need and not nz & inhibit:
+                    moved = True
+                    s.step(m, t, position)
+        if not moved:
             s.end(m, position)
-        expand = not m & bound
-        if not expand and enabled:
-            facts.stop(bound_hint(k.tokens))
-        for t in enabled:
-            if not fired[t]:
-                fired[t] = 1
-                facts.fired[t] = tree.trace(position)
-            if scope[t] and (m - sub[t]) & scope[t] and t not in facts.improper:
-                facts.improper[t] = tree.trace(position) + [t]
-            if not expand:
-                continue
-            m2 = m - sub[t]
-            if keep[t] >= 0:
-                m2 &= keep[t]
-            m2 += add[t]
-            target = index.get(m2)
-            if target is None:
-                if len(states) >= max_states:
-                    facts.stop(states_hint(max_states))
-                    continue
-                target = tree.add(m2, position, t)
-            if keep_graph:
-                edges.append((position, target, t))
-        position += 1
     facts.states = len(states)
-    if keep_graph and facts.complete:
-        _livelock(facts, len(states), edges, s.terminal_ids, tree.trace)
+    if s.graph and facts.complete:
+        _livelock(facts, len(states), s.edges, s.terminal_ids, tree.trace)
     return facts
 
 
