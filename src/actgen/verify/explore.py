@@ -77,7 +77,7 @@ class _State:
         self.odd = k.many | k.done | k.bound  # markings for ``visit``
         # Elsewhere only a channel may hold two tokens: without one, each field is 0 or 1 and the
         # marking is its own mask of marked places.
-        self.spread = mask(net.channels, k.field - 1, k.bits)
+        self.spread = k.channel_any & ~k.low
         lanes: dict[str, list] = {}
         for pair in lane_pairs(net):
             single = all(w == 1 for _, w in pair.need)
@@ -87,8 +87,12 @@ class _State:
         self.groups = [(mask(ps, 1, k.bits), group) for ps, group in zip(places, lanes.values())]
         self.lane_masks = [lane_mask for lane_mask, _ in self.groups]
         # a lane can newly hold two marked input places only where a firing put a token
+        lanes_of: dict[int, set[int]] = {}  # place -> the lanes it is an input place of
+        for g, ps in enumerate(places):
+            for p in ps:
+                lanes_of.setdefault(p, set()).add(g)
         self.touched = [
-            [lane_mask for ps, lane_mask in zip(places, self.lane_masks) if not ps.isdisjoint(tr.post)]
+            [self.lane_masks[g] for g in sorted({g for p in tr.post for g in lanes_of.get(p, ())})]
             for tr in net.transitions
         ]
         self.two_in_lane: set[int] = set()  # markings with two marked input places in one lane

@@ -13,11 +13,13 @@ one place in one step, which must not stop the search of a net that is bounded b
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterable
 
 from actgen.verify.net import Net
 
 DEFAULT_MAX_TOKENS = 127
+_NATIVE = {2: "H", 4: "I", 8: "Q"}  # field bytes -> memoryview item code
 
 
 def field_bits(net: Net, max_tokens: int = DEFAULT_MAX_TOKENS) -> int:
@@ -54,6 +56,16 @@ def mask(places: Iterable[int], value: int = 1, bits: int = 8) -> int:
     if not places or bits % 8 or not 0 <= value < (1 << bits):
         return sum(value << (bits * p) for p in places)
     fields = bytearray((max(places) + 1) * width)
+    if width == 1:  # the usual 8-bit field: one item store per place (a slice store costs 4-6x)
+        for p in places:
+            fields[p] = value
+        return int.from_bytes(fields, "little")
+    code = _NATIVE.get(width) if sys.byteorder == "little" else None
+    if code:  # one store of a native unsigned item per place, as above
+        with memoryview(fields) as raw, raw.cast(code) as items:
+            for p in places:
+                items[p] = value
+        return int.from_bytes(fields, "little")
     chunk = value.to_bytes(width, "little")
     for p in places:
         fields[p * width : (p + 1) * width] = chunk
