@@ -86,16 +86,7 @@ class _State:
         places = [{p for pair, _, _ in group for p, _ in pair.need} for group in lanes.values()]
         self.groups = [(mask(ps, 1, k.bits), group) for ps, group in zip(places, lanes.values())]
         self.lane_masks = [lane_mask for lane_mask, _ in self.groups]
-        # a lane can newly hold two marked input places only where a firing put a token
-        lanes_of: dict[int, set[int]] = {}  # place -> the lanes it is an input place of
-        for g, ps in enumerate(places):
-            for p in ps:
-                lanes_of.setdefault(p, set()).add(g)
-        self.touched = [
-            [self.lane_masks[g] for g in sorted({g for p in tr.post for g in lanes_of.get(p, ())})]
-            for tr in net.transitions
-        ]
-        self.two_in_lane: set[int] = set()  # markings with two marked input places in one lane
+        self.touched = _touched(net, places, self.lane_masks)
         self.terminal_ids: list[int] = []
         self.fired = bytearray(len(net.transitions))
 
@@ -121,8 +112,6 @@ class _State:
             self.unsafe(m, position)
         enabled = self.enabled(nz) if not m & k.done else []
         if self.groups:
-            if any((nz & lane_mask) & ((nz & lane_mask) - 1) for lane_mask in self.lane_masks):
-                self.two_in_lane.add(position)
             self.conflicts(m, nz, crowded, enabled, position)
         if not enabled:
             self.end(m, position)
@@ -186,18 +175,17 @@ def explore(net: Net, max_states: int = 1_000_000, max_tokens: int = DEFAULT_MAX
     facts, tree, by_place, guarded = s.facts, s.tree, s.by_place, s.guarded
     states, index, parent, via = tree.states, tree.index, tree.parent, tree.via
     odd, spread, heads, nonempty = s.odd, s.spread, s.heads, s.k.nonempty
-    lane_masks, touched, two_in_lane = s.lane_masks, s.touched, s.two_in_lane
+    lane_masks, touched = s.lane_masks, s.touched
     for position, m in enumerate(states):  # breadth first: the list grows while it is read
         if m & odd:
             s.visit(m, position)
             continue
         nz = nonempty(m) if m & spread else m
-        if lane_masks:  # two marked inputs in one lane: the parent's, or where its firing put a token
+        if lane_masks:
             t = via[position]
-            for lane_mask in lane_masks if t < 0 or (two_in_lane and parent[position] in two_in_lane) else touched[t]:
+            for lane_mask in touched[t] if t >= 0 else lane_masks:
                 y = nz & lane_mask
-                if y & (y - 1):
-                    two_in_lane.add(position)
+                if y & (y - 1):  # two marked input places in one lane
                     s.conflicts(m, nz, 0, s.enabled(nz), position)
                     break
         moved = False
@@ -231,6 +219,22 @@ def explore(net: Net, max_states: int = 1_000_000, max_tokens: int = DEFAULT_MAX
     if s.graph and facts.complete:
         _livelock(facts, len(states), s.edges, s.terminal_ids, tree.trace)
     return facts
+
+
+def _touched(net: Net, places: list[set[int]], lane_masks: list[int]) -> list[list[int]]:
+    """Per transition, the lanes a search must check for a conflict after it fired: those it put a
+    token into. A pair of a lane's actions enabled after a firing that put none there was enabled
+    before it, in the marking it was fired from, which the breadth-first search checked first. Not
+    so if an action waits for places to be empty (an inhibitor): then every lane, every time."""
+    if any(net.transitions[t].inhibit for pair in lane_pairs(net) for t in (pair.first, pair.second)):
+        return [lane_masks] * len(net.transitions)
+    lanes_of: dict[int, set[int]] = {}  # place -> the lanes it is an input place of
+    for g, ps in enumerate(places):
+        for p in ps:
+            lanes_of.setdefault(p, set()).add(g)
+    return [
+        [lane_masks[g] for g in sorted({g for p in tr.post for g in lanes_of.get(p, ())})] for tr in net.transitions
+    ]
 
 
 def _conflicts(facts: Facts, pairs, enabled: set[int], nz: int, crowded: int, m: int, k: Packed, steps) -> None:
