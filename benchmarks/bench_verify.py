@@ -197,6 +197,38 @@ def at_scale() -> list[str]:
     return failures
 
 
+def explicit_rate(goal_rate: int = 100_000) -> list[str]:
+    """The explicit search of the whole unreduced FJ(6,5) and FJ(7,5), min CPU of 3 runs each,
+    against the brute-force explorer's rate on FJ(6,5) in the same run. Each must visit every
+    interleaving of the lanes (6^N + 4 markings) and find nothing."""
+    from goals import goal
+
+    print(f"\n== full explicit exploration rate (goal: FJ(7,5) >= {goal_rate:,} states/s) ==")
+    failures = []
+    net = build_net(fork_join(6, 5), fork_join(6, 5).get("fj"))
+    facts, seconds = timed(explore_full, net, 5_000_000)
+    brute = facts.states / seconds
+    print(f"brute force FJ(6,5): {facts.states:,} states in {seconds:.2f} s = {brute:,.0f} states/s (reference)")
+    for lanes in (6, 7):
+        net = build_net(fork_join(lanes, 5), fork_join(lanes, 5).get("fj"))
+        runs = [timed(explore, net, 5_000_000) for _ in range(3)]
+        facts, seconds = runs[0][0], min(t for _, t in runs)
+        rate = facts.states / seconds
+        found = facts.deadlocks or facts.unsafe or facts.improper or facts.conflicts or facts.livelock
+        if facts.states != 6**lanes + 4 or not facts.complete or found:
+            failures.append(f"explicit FJ({lanes},5): {facts.states:,} states, complete {facts.complete}, findings")
+        figure = f"{rate:,.0f} states/s"
+        if lanes == 7:
+            goal(f"verify explicit FJ(7,5), {facts.states:,} states in {seconds:.2f} s", figure,
+                 f"{brute:,.0f} states/s (brute force FJ(6,5))", rate / brute, f">= {goal_rate:,} states/s",
+                 rate >= goal_rate)
+            if rate < goal_rate:
+                failures.append(f"explicit rate {rate:,.0f} states/s < {goal_rate:,}")
+        else:
+            print(f"explicit FJ({lanes},5): {facts.states:,} states in {seconds:.2f} s = {figure}")
+    return failures
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description="verifier speed on FJ(N, M)")
     parser.add_argument("--pm4py", action="store_true", help="also time pm4py's Woflan on FJ(4,5) and FJ(5,5) (minutes)")
@@ -252,17 +284,7 @@ def main(argv: list[str] | None = None) -> int:
     facts, seconds = timed(explore_stubborn, net, 1_000_000)
     print(f"stubborn: {facts.states} states, {len(facts.deadlocks)} deadlock(s), complete={facts.complete}, {seconds * 1000:.1f} ms")
 
-    print("\n== full explicit exploration rate (goal: >= 100,000 states/s) ==")
-    for lanes in (6, 7):
-        net = build_net(fork_join(lanes, 5), fork_join(lanes, 5).get("fj"))
-        facts, seconds = timed(explore, net, 5_000_000)
-        rate = facts.states / seconds
-        print(f"explicit FJ({lanes},5): {facts.states:,} states in {seconds:.2f} s = {rate:,.0f} states/s")
-        if lanes == 7 and rate < 100_000:
-            failures.append(f"explicit rate {rate:,.0f} states/s < 100,000")
-    net = build_net(fork_join(6, 5), fork_join(6, 5).get("fj"))
-    facts, seconds = timed(explore_full, net, 5_000_000)
-    print(f"brute force FJ(6,5): {facts.states:,} states in {seconds:.2f} s = {facts.states / seconds:,.0f} states/s (reference)")
+    failures += explicit_rate()
 
     if args.pm4py:
         failures += against_pm4py(args.pm4py_timeout, args.pm4py_venv)
