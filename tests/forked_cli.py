@@ -22,6 +22,7 @@ import tempfile
 import threading
 import time
 import traceback
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import IO
@@ -177,7 +178,7 @@ def _script(code: str) -> tuple[list[str], Callable[[], int]]:
 def popen(argv: Sequence[object], cwd: Path = ROOT, env: Mapping[str, str] | None = None) -> Forked:
     """``actgen ARGV`` started in a forked child (see the module docstring)."""
     if threading.active_count() > 1:
-        raise RuntimeError("popen needs a single-threaded test process; use run() or subprocess")
+        raise RuntimeError(f"popen needs a single-threaded test process; threads left running: {_other_threads()}")
     return Forked(*_actgen(argv), cwd, env, None)
 
 
@@ -198,6 +199,10 @@ def run_script(code: str, cwd: Path = ROOT, timeout: float = 120.0) -> subproces
     return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, None)
 
 
+def _other_threads() -> str:
+    return ", ".join(t.name for t in threading.enumerate() if t is not threading.main_thread())
+
+
 def _complete(
     command: tuple[list[str], Callable[[], int]],
     fallback: list[str],
@@ -206,7 +211,10 @@ def _complete(
     timeout: float,
     input: str | None,
 ) -> subprocess.CompletedProcess:
-    if threading.active_count() > 1:
+    if threading.active_count() > 1:  # a test of its own thread, or a fixture that left one (it costs speed: say so)
+        warnings.warn(
+            f"forked_cli ran {fallback[2:4]} as a new interpreter: threads running: {_other_threads()}", stacklevel=3
+        )
         return subprocess.run(fallback, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env, input=input)
     child = Forked(*command, cwd, env, input)
     deadline = time.monotonic() + timeout

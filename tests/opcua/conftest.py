@@ -6,8 +6,10 @@ import pytest
 from opcua_helpers import CELL, ServerProcess
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def dry_server():
+    """Per module, not per session: a server kept to the session's end keeps its pump threads
+    alive, and later tests that fork the test process (tests/forked_cli.py) need it single-threaded."""
     server = ServerProcess("--cell", "dry")
     yield server
     assert server.stop() == 0, "".join(server.errors)[-2000:]
