@@ -11,6 +11,7 @@ FLOORS: dict[str, int] = {
     "linktoken": 0,
     "gcpause": 0,
     "graphs": 0,
+    "lazy": 0,
     # 1: the metamodel
     "model": 1,
     # 2: reading documents, the cell parsed once

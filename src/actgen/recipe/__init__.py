@@ -3,11 +3,10 @@ authoring from session files (``actgen recipe make``)."""
 
 from __future__ import annotations
 
-import importlib
 from pathlib import Path
-from typing import Any
 
 from actgen.errors import InputError
+from actgen.lazy import lazy_exports
 from actgen.library import Library
 
 # name -> the module that defines it, imported on first use: code generation reads the skills'
@@ -56,9 +55,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{_EXPORTS[name]}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -16,8 +16,7 @@ the robot controller in the pybullet cell (``actgen run RECIPE --cell CELL --con
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from actgen.lazy import lazy_exports
 
 # name -> the module that defines it, imported on first use: the parse check of generated code
 # reads only the syntax tree and the checks, and never pays for the device bridge (numpy, geometry)
@@ -32,9 +31,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{_EXPORTS[name]}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_exports(__name__, _EXPORTS, globals())
