@@ -177,7 +177,7 @@ def _script(code: str) -> tuple[list[str], Callable[[], int]]:
 
 def popen(argv: Sequence[object], cwd: Path = ROOT, env: Mapping[str, str] | None = None) -> Forked:
     """``actgen ARGV`` started in a forked child (see the module docstring)."""
-    if threading.active_count() > 1:
+    if not _single_threaded():
         raise RuntimeError(f"popen needs a single-threaded test process; threads left running: {_other_threads()}")
     return Forked(*_actgen(argv), cwd, env, None)
 
@@ -199,6 +199,16 @@ def run_script(code: str, cwd: Path = ROOT, timeout: float = 120.0) -> subproces
     return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, None)
 
 
+def _single_threaded(wait: float = 0.5) -> bool:
+    """Whether only the main thread runs, after giving threads that are ending (a test's helper
+    thread finishing its last reply) up to ``wait`` seconds."""
+    deadline = time.monotonic() + wait
+    for thread in threading.enumerate():
+        if thread is not threading.main_thread():
+            thread.join(max(0.0, deadline - time.monotonic()))
+    return threading.active_count() == 1
+
+
 def _other_threads() -> str:
     return ", ".join(t.name for t in threading.enumerate() if t is not threading.main_thread())
 
@@ -211,7 +221,7 @@ def _complete(
     timeout: float,
     input: str | None,
 ) -> subprocess.CompletedProcess:
-    if threading.active_count() > 1:  # a test of its own thread, or a fixture that left one (it costs speed: say so)
+    if not _single_threaded():  # a test of its own thread, or a fixture that left one (it costs speed: say so)
         warnings.warn(
             f"forked_cli ran {fallback[2:4]} as a new interpreter: threads running: {_other_threads()}", stacklevel=3
         )

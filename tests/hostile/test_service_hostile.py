@@ -50,7 +50,13 @@ def cell(tmp_path, monkeypatch):
     thread.start()
     yield service, server.getsockname()[1], devices, written, run_folder
     service.stopped.set()
+    try:  # wakes a serve() blocked in accept (close alone does not, on Linux); a thread left behind
+        server.shutdown(socket.SHUT_RDWR)  # would make later tests' forked commands fall back
+    except OSError:
+        pass
     server.close()
+    thread.join(5)
+    assert not thread.is_alive(), "the service thread did not end"
 
 
 def raw_client(port: int) -> socket.socket:
