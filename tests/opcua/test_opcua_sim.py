@@ -142,7 +142,9 @@ def test_suspend_holds_the_robot_and_resume_finishes_the_scan(sim_server):
             suspended = await state(scan)
             await scan.call_method("0:Resume")
             final = await wait_state(scan, "Ready", 120)
-            return held, held_later, suspended, final, await tcp.read_value(), seen.states
+            # The read sees Ready before the subscription's notification of it arrives.
+            states = await seen.until(["Running", "Suspended", "Running", "Ready"], 10)
+            return held, held_later, suspended, final, await tcp.read_value(), states
 
     held, held_later, suspended, final, end, states = run(scenario())
     assert suspended == "Suspended" and held == held_later and PATH_X[0] < held[0] < PATH_X[1]
