@@ -8,7 +8,7 @@ import pytest
 from opcua_helpers import MODELS, actgen
 
 from actgen.errors import ModelError
-from actgen.serve.opcua import OpcuaService, ServeOptions
+from actgen.serve.opcua import OpcuaService, ServeOptions, server
 
 pytestmark = pytest.mark.opcua
 
@@ -30,13 +30,16 @@ def test_bad_options_exit_2(options, message, tmp_path):
     assert message in done.stderr and "Traceback" not in done.stderr and "listening" not in done.stdout
 
 
-def test_a_port_in_use_is_named(tmp_path):
+def test_a_port_in_use_is_named(tmp_path, monkeypatch):
+    opened = []
+    monkeypatch.setattr(server, "open_cell", lambda *args: opened.append(args))  # the cell would be opened here
     with socket.socket() as taken:
         taken.bind(("127.0.0.1", 0))
         taken.listen()
         port = taken.getsockname()[1]
         done = actgen("serve", "opcua", "--library", str(MODELS), "--endpoint", f"opc.tcp://127.0.0.1:{port}")
     assert done.returncode == 2 and f"opc.tcp://127.0.0.1:{port}: cannot listen there" in done.stderr, done.stderr
+    assert opened == []  # refused before the cell (a pybullet world, a robot's link) was opened
 
 
 def bad_recipe(tmp_path) -> str:

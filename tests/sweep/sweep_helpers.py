@@ -26,3 +26,13 @@ def kill_worker_once(job: SampleJob) -> dict:
             mark.touch()
             os.kill(os.getpid(), signal.SIGKILL)
     return run_sample(job)
+
+
+WORKERS = "ACTGEN_TEST_WORKER_LOG"  # file each worker appends its process id to, once per sample
+
+
+def note_worker(job: SampleJob) -> dict:
+    """Run the sample and note which worker process ran it (the envelope's probes share workers)."""
+    with open(os.environ[WORKERS], "a", encoding="utf-8") as log:
+        log.write(f"{os.getpid()}\n")
+    return run_sample(job)

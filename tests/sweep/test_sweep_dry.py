@@ -102,7 +102,8 @@ def test_killed_worker_is_retried_and_reported(tmp_path, monkeypatch):
     monkeypatch.setenv(MARKS, str(tmp_path))
     monkeypatch.setenv(VICTIM, "2")
     sweep = Sweep(RECIPE, "dry", 6, 4, parse_vary(VARY), jobs=2, task=kill_worker_once)
-    ran = sweep.run()
+    with sweep.pooled():  # a kept pool (the envelope's) that breaks is replaced for the samples left
+        ran = sweep.run()
     assert (tmp_path / "killed-2").exists()  # the worker really died
     assert [s["index"] for s in ran["samples"]] == list(range(6)) and not ran["lost"]
     assert [r["index"] for r in ran["retried"]] and 2 in [r["index"] for r in ran["retried"]]

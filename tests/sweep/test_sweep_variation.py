@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sweep_helpers import CELL, RECIPE
+from sweep_helpers import CELL, RECIPE, WORKERS, note_worker
 
 from actgen.cli import main
 from actgen.geometry import Pose
@@ -84,10 +84,14 @@ def test_start_poses_put_a_varied_part_at_its_nominal_start_plus_the_offset():
     assert np.degrees(nominal["a"].distance_to(poses["a"])[1]) == pytest.approx(2.0)
 
 
-def test_envelope_finds_the_largest_failure_rate_meeting_the_target():
-    # one worker per probe (each probe spawns its pool): the bisection is the point, not the engine
-    sweep = Sweep(RECIPE, "dry", 12, 2, parse_vary(["vacuum.failure=0.4"]), jobs=1)
+def test_envelope_finds_the_largest_failure_rate_meeting_the_target(tmp_path, monkeypatch):
+    # one worker, kept for every probe (it loads the library once): the bisection is the point
+    log = tmp_path / "workers.txt"
+    monkeypatch.setenv(WORKERS, str(log))
+    sweep = Sweep(RECIPE, "dry", 12, 2, parse_vary(["vacuum.failure=0.4"]), jobs=1, task=note_worker)
     found = envelope(sweep, "vacuum.failure", 0.75, 2)
+    workers = log.read_text().split()
+    assert len(workers) == 4 * 12 and len(set(workers)) == 1, set(workers)  # one worker ran all four probes
     probes = found["probes"]
     assert [p["value"] for p in probes[:2]] == [0.4, 0.0]  # both ends first
     assert probes[1]["rate"] == 1.0 and probes[0]["rate"] < 0.75

@@ -105,13 +105,14 @@ def run(args: argparse.Namespace) -> int:
     )  # bad input stops here, before any worker starts
     prepare(recipe, cell, specs, 0)
     tolerance = _tolerances(cell)
-    ran = sweep.run(progress=sys.stderr)
-    result = report(sweep, ran, tolerance, args.worst)
-    if args.envelope and not ran["interrupted"]:
-        try:
-            result["envelope"] = envelope(sweep, args.envelope, args.target, args.steps, progress=sys.stderr)
-        except KeyboardInterrupt:
-            result["interrupted"] = True
+    with sweep.pooled():  # the envelope's probes run on the sweep's workers
+        ran = sweep.run(progress=sys.stderr)
+        result = report(sweep, ran, tolerance, args.worst)
+        if args.envelope and not ran["interrupted"]:
+            try:
+                result["envelope"] = envelope(sweep, args.envelope, args.target, args.steps, progress=sys.stderr)
+            except KeyboardInterrupt:
+                result["interrupted"] = True
     written = _write(Path(args.out or "out/sweep"), result, tolerance)
     if args.json:
         print_json(result)

@@ -11,6 +11,8 @@ were running in it are run again, each by itself (so a second death is that samp
 ``MAX_ATTEMPTS`` runs in all; every retry is reported (``Outcome.retried``), a sample that kills
 every worker is reported lost, and the others go on in a new pool. Only ``jobs`` samples are in
 flight at a time, so the samples a broken pool takes down are exactly those that were running.
+A ``LocalPool`` keeps its workers between sweeps (the ``--envelope`` probes), so a search pays
+the workers' start-up once.
 """
 
 from __future__ import annotations
@@ -44,14 +46,49 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def run_local(task: Task, jobs: Sequence[Any], workers: int, on_result: OnResult) -> Outcome:
-    """Run ``task(job)`` for every job on ``workers`` processes; results go to ``on_result(i, result)``."""
+class LocalPool:
+    """``workers`` spawned worker processes kept for several sweeps (the main sweep and the
+    ``--envelope`` probes run on the same seeds and files): each worker pays its interpreter, its
+    imports and the library load once, not once per probe. A broken pool is replaced on next use."""
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self._executor: ProcessPoolExecutor | None = None
+
+    def executor(self) -> ProcessPoolExecutor:
+        if self._executor is None:
+            self._executor = ProcessPoolExecutor(
+                max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint
+            )
+        return self._executor
+
+    def close(self, stop: bool = False) -> None:
+        """Shut the workers down (``stop``: end them now, for Ctrl-C); the next use starts new ones."""
+        executor, self._executor = self._executor, None
+        if executor is None:
+            return
+        if stop:
+            _stop(executor)
+        executor.shutdown(wait=True, cancel_futures=True)
+
+
+def run_local(
+    task: Task, jobs: Sequence[Any], workers: int, on_result: OnResult, pool: LocalPool | None = None
+) -> Outcome:
+    """Run ``task(job)`` for every job on ``workers`` processes (``pool``'s, kept open, when given);
+    results go to ``on_result(i, result)``."""
     outcome = Outcome()
     pending = list(range(len(jobs)))
-    while pending:
-        casualties, pending = _one_pool(task, jobs, pending, workers, on_result)
-        for index in casualties:
-            _alone(task, jobs, index, on_result, outcome)
+    own = pool is None or pool.workers != workers
+    pool = LocalPool(workers) if own else pool
+    try:
+        while pending:
+            casualties, pending = _one_pool(task, jobs, pending, pool, on_result)
+            for index in casualties:
+                _alone(task, jobs, index, on_result, outcome)
+    finally:
+        if own:
+            pool.close()
     return outcome
 
 
@@ -60,46 +97,47 @@ def _alone(task: Task, jobs: Sequence[Any], index: int, on_result: OnResult, out
     own and not a neighbour's; it is lost when it has taken its worker down ``MAX_ATTEMPTS`` times."""
     for attempt in range(2, MAX_ATTEMPTS + 1):
         outcome.retried.append({"index": index, "attempt": attempt, "reason": "a worker process died while it ran"})
-        died, _ = _one_pool(task, jobs, [index], 1, on_result)
+        single = LocalPool(1)
+        try:
+            died, _ = _one_pool(task, jobs, [index], single, on_result)
+        finally:
+            single.close()
         if not died:
             return
     outcome.lost.append({"index": index, "reason": f"its worker process died {MAX_ATTEMPTS} times"})
 
 
 def _one_pool(
-    task: Task, jobs: Sequence[Any], pending: list[int], workers: int, on_result: OnResult
+    task: Task, jobs: Sequence[Any], pending: list[int], pool: LocalPool, on_result: OnResult
 ) -> tuple[list[int], list[int]]:
-    """Run ``pending`` in one pool until done or the pool breaks; return the samples it took down
+    """Run ``pending`` on ``pool`` until done or the pool breaks; return the samples it took down
     (they were running) and those it had not started."""
     queue = list(pending)
     running: dict[Future, int] = {}
-    pool = ProcessPoolExecutor(
-        max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint
-    )
+    executor = pool.executor()
     try:
         while queue or running:
-            while queue and len(running) < workers:
+            while queue and len(running) < pool.workers:
                 index = queue.pop(0)
-                running[pool.submit(task, jobs[index])] = index
+                running[executor.submit(task, jobs[index])] = index
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for future in done:
                 index = running.pop(future)
                 try:
                     result = future.result()
                 except BrokenProcessPool:
+                    pool.close()
                     return sorted([index, *running.values()]), queue
                 on_result(index, result)
         return [], []
     except BaseException:
-        _stop(pool)
+        pool.close(stop=True)
         raise
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _stop(pool: ProcessPoolExecutor) -> None:
+def _stop(executor: ProcessPoolExecutor) -> None:
     """End the workers now (Ctrl-C): the executor has no public call for it before Python 3.14."""
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    for process in list((getattr(executor, "_processes", None) or {}).values()):
         if process.is_alive():
             process.terminate()
 

@@ -7,15 +7,16 @@ interrupted sweep still reports every finished sample (``interrupted`` is then t
 
 from __future__ import annotations
 
+import contextlib
 import shlex
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
 from actgen.errors import InputError
-from actgen.sweep.engines import Outcome, run_local, run_ray
+from actgen.sweep.engines import LocalPool, Outcome, run_local, run_ray
 from actgen.sweep.sample import SampleJob, run_sample, sample_seeds
 from actgen.sweep.spec import VarySpec, spec_args, to_json
 from actgen.sweep.stats import rate, summarise
@@ -35,6 +36,21 @@ class Sweep:
     jobs: int = 1
     address: str | None = None
     task: Task = run_sample  # tests swap in a task that kills its worker
+    pool: LocalPool | None = field(default=None, init=False, repr=False, compare=False)
+
+    @contextlib.contextmanager
+    def pooled(self) -> Iterator[None]:
+        """Every ``run`` inside shares one set of local workers (the sweep and its envelope
+        probes); nested uses share the outer one; the workers end when the outermost use ends."""
+        if self.pool is not None or self.engine != "local":
+            yield
+            return
+        self.pool = LocalPool(max(1, self.jobs))
+        try:
+            yield
+        finally:
+            pool, self.pool = self.pool, None
+            pool.close()
 
     def jobs_for(self, specs: Sequence[VarySpec]) -> list[SampleJob]:
         texts = tuple(s.text for s in specs)
@@ -61,7 +77,7 @@ class Sweep:
             if self.engine == "ray":
                 outcome = run_ray(self.task, jobs, self.address, on_result)
             elif self.engine == "local":
-                outcome = run_local(self.task, jobs, max(1, self.jobs), on_result)
+                outcome = run_local(self.task, jobs, max(1, self.jobs), on_result, self.pool)
             else:
                 raise InputError(f"--engine {self.engine!r}: expected local or ray")
         except KeyboardInterrupt:
@@ -145,16 +161,8 @@ def envelope(sweep: Sweep, parameter: str, target: float, steps: int, progress: 
         probes.append({"value": round(value, 6), **rate(ok, len(ran["samples"]))})
         return ok >= target * len(ran["samples"])
 
-    low, high = 0.0, spec.value
-    if probe(high):
-        largest = high
-    elif not probe(low):
-        largest = 0.0
-    else:
-        for _ in range(max(0, steps)):
-            middle = (low + high) / 2
-            low, high = (middle, high) if probe(middle) else (low, middle)
-        largest = low
+    with sweep.pooled():
+        largest = _bisect(probe, spec.value, steps)
     return {
         "parameter": parameter,
         "dist": spec.dist,
@@ -163,6 +171,19 @@ def envelope(sweep: Sweep, parameter: str, target: float, steps: int, progress: 
         "holds_at_given": largest == spec.value,
         "probes": probes,
     }
+
+
+def _bisect(probe: Callable[[float], bool], given: float, steps: int) -> float:
+    """The largest magnitude in [0, given] that ``probe`` accepts: both ends, then ``steps`` halvings."""
+    low, high = 0.0, given
+    if probe(high):
+        return high
+    if not probe(low):
+        return 0.0
+    for _ in range(max(0, steps)):
+        middle = (low + high) / 2
+        low, high = (middle, high) if probe(middle) else (low, middle)
+    return low
 
 
 class Progress:

@@ -41,6 +41,16 @@ class Endpoint:
     def loopback(self) -> bool:
         return is_loopback(self.host)
 
+    def check_free(self) -> None:
+        """Bind the port and release it at once, as the server will bind it (SO_REUSEADDR, as
+        asyncio's ``create_server``): a port in use or not ours is refused (``OSError``) before the
+        cell (a pybullet world, a robot's link) and the address space are built."""
+        found = socket.getaddrinfo(self.host, self.port, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE)
+        for family, kind, proto, _, address in found:
+            with socket.socket(family, kind, proto) as probe:
+                probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+                probe.bind(address)
+
 
 def parse_endpoint(url: str) -> Endpoint:
     """``opc.tcp://HOST:PORT[/path]``; anything else is an input error."""

@@ -96,6 +96,7 @@ class OpcuaService:
 
     async def start(self) -> None:
         options = self.options
+        self.endpoint.check_free()  # a port in use is named before anything is opened
         self.cell = await asyncio.to_thread(
             open_cell, options.cell, self.library, options.seed, options.robot_cell, options.camera, options.generated
         )
