@@ -3,6 +3,8 @@
 Every ``actgen ...`` line of a fenced block is run from a scratch copy of the repository's
 ``activity_models/``, ``generated/`` and ``tests/data/xmi/`` (so outputs land there, never in the clone), in document
 order; after a ``$ actgen ...`` line the lines up to the next ``$`` are output that must appear.
+The one documented command the suite already runs as written (the demo's recorded pybullet run,
+``recorded_assembly_run``) takes that run's outcome instead of simulating it again.
 Blocks fenced as ``synopsis`` are usage summaries: each names real commands and options.
 ``python runnable`` blocks are executed. A block with a ``# needs: robot|network`` line is not
 run (it needs hardware or a network the tests do not have).
@@ -103,16 +105,42 @@ def scratch(tmp_path_factory) -> Path:
     return folder
 
 
+RECORD_EXTRAS = ("--json", "--html")  # what recorded_assembly_run adds for its readers
+
+
+def _already_run(
+    words: list[str], expected: list[str], recorded: tuple[Path, subprocess.CompletedProcess]
+) -> Ran | None:
+    """The outcome of a documented command the suite runs anyway: the demo recipe in the pybullet
+    cell with ``--record`` is ``recorded_assembly_run`` (tests/conftest.py), the same command line
+    with ``--json --html FILE`` added for its readers (paths from the clone's root), so it is not
+    simulated a second time. Any other command, or a documented output to check, is not served."""
+    _, done = recorded
+    given = [str(word).removeprefix(f"{ROOT}/") for word in done.args[3:]]  # after ``python -m actgen``
+    if expected or "--record" not in words or "--record" not in given:
+        return None
+    at = given.index("--record")
+    if words[:-1] != given[:at] + ["--record"] or [given[at + 2], given[at + 3]] != list(RECORD_EXTRAS):
+        return None
+    assert len(given) == at + 5, given  # nothing else was added
+    return Ran(done.returncode, done.stdout, done.stderr)
+
+
 @pytest.fixture(scope="module")
-def ran(scratch: Path, tmp_path_factory) -> dict[tuple[str, int], Ran]:
+def ran(scratch: Path, tmp_path_factory, recorded_assembly_run) -> dict[tuple[str, int], Ran]:
     """Every documented command's outcome, by (block, line): all of them in document order in one
     fresh interpreter (tests/one_process.py) rather than one interpreter each, which paid the
-    imports and the library load 31 times; the commands still run as ``actgen`` runs them."""
+    imports and the library load 31 times; the commands still run as ``actgen`` runs them, except
+    the one the suite has already run as written (``_already_run``)."""
     commands = [
-        (block, line, shlex.split(command, comments=True)) for block in RUN for line, command, _ in block.commands
+        (block, line, shlex.split(command, comments=True), expected)
+        for block in RUN
+        for line, command, expected in block.commands
     ]
-    outcomes = run_in_one_process([(words[1:], scratch) for _, _, words in commands], tmp_path_factory.mktemp("runner"))
-    return {(block.where, line): done for (block, line, _), done in zip(commands, outcomes)}
+    served = {(b.where, line): _already_run(w[1:], e, recorded_assembly_run) for b, line, w, e in commands}
+    left = [(block, line, words) for block, line, words, _ in commands if served[block.where, line] is None]
+    outcomes = run_in_one_process([(words[1:], scratch) for _, _, words in left], tmp_path_factory.mktemp("runner"))
+    return {**served, **{(block.where, line): done for (block, line, _), done in zip(left, outcomes)}}
 
 
 @pytest.mark.parametrize("block", RUN, ids=[b.where for b in RUN])
