@@ -21,6 +21,7 @@ from sweep_helpers import ALWAYS, MARKS, RECIPE, ROOT, VICTIM, kill_worker_once
 from actgen.cli import main
 from actgen.sweep import Sweep, parse_vary
 from actgen.sweep.sample import run_sample
+from one_process import run_here
 
 VARY = ["vacuum.failure=0.15"]
 
@@ -92,9 +93,7 @@ def test_worst_commands_reproduce_their_seed(dry_sweep):
     row = report["worst"][0]
     words = row["command"].split()
     assert words[:2] == ["actgen", "run"] and words[words.index("--seed") + 1] == str(row["seed"])
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", *words[1:], "--json"], capture_output=True, text=True, cwd=ROOT, timeout=120
-    )
+    done = run_here(*words[1:], "--json", cwd=ROOT)  # the command's answer, not its process (the Ctrl-C test runs one)
     assert json.loads(done.stdout)["status"] == row["status"]
 
 
