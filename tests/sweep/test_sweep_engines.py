@@ -49,12 +49,10 @@ def test_dry_sweep_is_the_same_on_ray_and_local(local_ray):
 
 
 def test_pybullet_sample_is_the_same_on_ray(local_ray, sim_sweep):
-    # sample 0 of the same sweep on Ray (one pybullet run: sample k's seed depends on k and the seed only)
     sweep, local = sim_sweep
-    one = Sweep(RECIPE, CELL, 1, 21, parse_vary(SIM_VARY), engine="ray")
+    one = Sweep(RECIPE, CELL, 2, 21, parse_vary(SIM_VARY), engine="ray")
     remote = one.run()
-    assert not remote["lost"] and [s["index"] for s in remote["samples"]] == [0]
-    assert _without_timing(remote["samples"]) == _without_timing(local["samples"][:1])
+    assert _without_timing(remote["samples"]) == _without_timing(local["samples"])
 
 
 def test_pybullet_sample_k_is_run_with_its_seed(sim_sweep, tmp_path):
