@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 
 
 def close_names(name: str, known: Iterable[str], limit: int = 3) -> list[str]:
+    import difflib  # only a mistyped name pays for it (and its heapq), not every command's start
+
     return difflib.get_close_matches(str(name), sorted(set(known)), n=limit, cutoff=0.6)
 
 

@@ -20,6 +20,9 @@ ROOT = Path(__file__).resolve().parents[2]
 SMALL = ROOT / "activity_models" / "primitives" / "io.yaml"
 HEAVY = ("numpy", "networkx", "jinja2", "pydantic", "lark", "scipy", "pybullet", "OCP", "lxml")
 NEVER = ("networkx", "pydantic", "scipy", "pybullet", "OCP", "lark")  # not even when the checks run
+# what a cache hit never needs: hashlib (OpenSSL; _blake2 instead), shutil (argparse's width, with
+# zlib, bz2, lzma), traceback (only --debug), threading (the SIGTERM handler), difflib (a typo hint)
+UNUSED_ON_A_HIT = ("hashlib", "shutil", "bz2", "lzma", "traceback", "threading", "difflib", "yaml")
 # the command in a fresh interpreter; prints its exit code and the top-level modules it imported
 PROBE = (
     "import sys, json\nfrom actgen.cli import main\ncode = main(sys.argv[1:])\n"
@@ -59,7 +62,28 @@ def test_a_second_validate_of_a_small_file_imports_no_heavy_module(tmp_path):
     code, second, warm = validate(str(SMALL), cache=tmp_path)
     assert (code, second) == (0, first)
     assert not warm & set(HEAVY), sorted(warm & set(HEAVY))
-    assert {"actgen", "json"} <= warm  # the probe sees what the command imported
+    assert not warm & set(UNUSED_ON_A_HIT), sorted(warm & set(UNUSED_ON_A_HIT))
+    assert {"actgen", "json", "_blake2"} <= warm  # the probe sees what the command imported
+
+
+def test_the_help_is_as_wide_as_argparse_makes_it(monkeypatch):
+    """The CLI's formatter finds its width without shutil, as ``shutil.get_terminal_size`` does."""
+    import argparse
+
+    from actgen.cli import _Parser
+
+    def help_of(parser_class: type) -> str:
+        parser = parser_class(prog="actgen", description="a long description " * 12)
+        parser.add_argument("--max-bytes", metavar="SIZE", help="the largest model file read " * 6)
+        return parser.format_help()
+
+    for columns in ("57", "0", "x", "200", None):
+        if columns is None:
+            monkeypatch.delenv("COLUMNS", raising=False)
+        else:
+            monkeypatch.setenv("COLUMNS", columns)
+        assert help_of(_Parser) == help_of(argparse.ArgumentParser), columns
+    assert help_of(_Parser).count("\n") > 10  # wrapped, not one line
 
 
 def test_the_cached_checks_report_what_a_fresh_check_reports(tmp_path):
@@ -188,3 +212,18 @@ def test_a_dry_run_does_not_import_the_recipe_cell_checks():
     assert done.returncode == 0, done.stderr[-2000:]
     marker = [line for line in done.stderr.splitlines() if line.startswith("MODULES ")]
     assert marker and "scipy" not in json.loads(marker[-1].removeprefix("MODULES "))
+
+
+def test_the_command_runs_off_the_main_thread(capsys):
+    """``main`` in a worker thread (a program embedding actgen) leaves SIGTERM alone and runs."""
+    import signal
+    import threading
+
+    from actgen.cli import main
+
+    before, codes = signal.getsignal(signal.SIGTERM), []
+    worker = threading.Thread(target=lambda: codes.append(main(["validate", "--no-cache", str(SMALL)])))
+    worker.start()
+    worker.join(timeout=60)
+    assert codes == [0] and "no problems found" in capsys.readouterr().out
+    assert signal.getsignal(signal.SIGTERM) is before

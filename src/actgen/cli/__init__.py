@@ -9,12 +9,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import signal
 import sys
-import threading
-import traceback
 from collections.abc import Sequence
-from typing import Any
 
 from actgen import __version__
 from actgen.cli.output import set_pretty
@@ -48,7 +46,7 @@ EXIT_INTERNAL = 3
 
 
 def build_parser(command: str | None) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="actgen",
         description="UML activity models for skill-based robots: validate, simulate, verify, generate, run.",
     )
@@ -63,6 +61,37 @@ def build_parser(command: str | None) -> argparse.ArgumentParser:
             importlib.import_module(module_name).add_arguments(command_parser)
         _add_everywhere(command_parser)
     return parser
+
+
+class _Formatter(argparse.HelpFormatter):
+    """argparse's formatter, its width found as ``shutil.get_terminal_size`` finds it. argparse
+    makes one per ``add_argument`` (to check the metavar) and imports shutil for its width, and
+    with it zlib, bz2 and lzma: a tenth of a small ``validate``."""
+
+    def __init__(self, prog: str, indent_increment: int = 2, max_help_position: int = 24, width: int | None = None):
+        super().__init__(prog, indent_increment, max_help_position, width if width is not None else _columns() - 2)
+
+
+def _columns() -> int:
+    """The terminal's columns: ``$COLUMNS``, else the size of standard output, else 80."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns if columns > 0 else 80
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` with ``_Formatter``; its sub-parsers are of this class too."""
+
+    def __init__(self, *args: object, **options: object) -> None:
+        options.setdefault("formatter_class", _Formatter)
+        super().__init__(*args, **options)
 
 
 def add_global_options(parser: argparse.ArgumentParser, default: object = argparse.SUPPRESS) -> None:
@@ -143,7 +172,7 @@ def _main(argv: Sequence[str] | None) -> int:
         return exc.exit_code
     except ActgenError as exc:
         if debug:
-            traceback.print_exc()
+            _print_traceback()
         print(printable(f"actgen: error: {exc}"), file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
@@ -158,7 +187,7 @@ def _main(argv: Sequence[str] | None) -> int:
         if exc.filename is None:  # a socket or device failure, not a path the user gave
             return _internal_error(exc, debug)
         if debug:
-            traceback.print_exc()
+            _print_traceback()
         # a rename reports the temp file first and the user's target second
         path = exc.filename2 if exc.filename2 is not None else exc.filename
         print(f"actgen: error: {path}: {exc.strerror or exc} (cannot read or write this path)", file=sys.stderr)
@@ -176,21 +205,30 @@ class Terminated(BaseException):
     temporary folders (the default action killed the process with both left behind)."""
 
 
-def _terminate_cleanly() -> Any:
-    """Turn SIGTERM into ``Terminated``; returns the handler it replaced (None off the main thread)."""
+def _terminate_cleanly() -> object:
+    """Turn SIGTERM into ``Terminated``; returns the handler it replaced (None off the main thread,
+    where ``signal.signal`` refuses: no import of threading to ask first)."""
 
     def handler(signum: int, frame: object) -> None:  # noqa: ARG001 - the signal handler's signature
         signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a second SIGTERM ends it the hard way
         raise Terminated()
 
-    if threading.current_thread() is not threading.main_thread():
+    try:
+        return signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # "signal only works in main thread of the main interpreter"
         return None
-    return signal.signal(signal.SIGTERM, handler)
+
+
+def _print_traceback() -> None:
+    """``--debug``'s traceback; traceback (with linecache, tokenize, textwrap) imported only then."""
+    import traceback
+
+    traceback.print_exc()
 
 
 def _internal_error(exc: Exception, debug: bool) -> int:
     if debug:
-        traceback.print_exc()
+        _print_traceback()
     print(f"actgen: internal error: {type(exc).__name__}: {exc} (run with --debug for details)", file=sys.stderr)
     return EXIT_INTERNAL
 

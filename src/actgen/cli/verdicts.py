@@ -18,7 +18,6 @@ Entries are JSON diagnostics in the loader cache's folder (``ACTGEN_CACHE_DIR``,
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import sys
@@ -29,6 +28,7 @@ from actgen.errors import Diagnostic
 from actgen.library import Library
 from actgen.loaders import CACHEABLE, cache
 from actgen.loaders.cache_codec import Codec
+from actgen.loaders.digest import blake2b
 
 FORMAT = 1
 # the checking code: a process that has already imported it may have changed it (a registered
@@ -41,7 +41,7 @@ _code: str | None = None
 def code_fingerprint(root: Path = PACKAGE) -> str:
     """Path, size and time of every file under ``root`` (following the templates link), and the
     Python and installed libraries the checks run on."""
-    digest = hashlib.blake2b(digest_size=16)
+    digest = blake2b(digest_size=16)
     digest.update(f"{__version__}\0{FORMAT}\0{sys.version}\0".encode())
     _walk(digest, str(root), "")
     for entry in sys.path:  # where imports come from; installs (and language plug-ins) land in site folders
@@ -85,7 +85,7 @@ def key(library: Library) -> str | None:
         return None
     if _code is None:
         _code = code_fingerprint()
-    digest = hashlib.blake2b(_code.encode(), digest_size=20)
+    digest = blake2b(_code.encode(), digest_size=20)
     try:
         for path in library.files:
             data = Path(path).read_bytes()

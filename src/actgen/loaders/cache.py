@@ -17,7 +17,6 @@ can write there could also edit the models themselves.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections import Counter
@@ -28,6 +27,7 @@ from actgen import __version__
 from actgen.errors import Diagnostic
 from actgen.loaders.base import LoadResult
 from actgen.loaders.cache_codec import Codec
+from actgen.loaders.digest import blake2b
 
 FORMAT = 1
 ENV_DIR = "ACTGEN_CACHE_DIR"
@@ -65,12 +65,12 @@ def _code_fingerprint() -> str:
             for path in sorted(folder.glob("*.py")):
                 info = path.stat()
                 parts.append(f"{path.name}:{info.st_size}:{info.st_mtime_ns}")
-        _fingerprint = hashlib.blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
+        _fingerprint = blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
     return _fingerprint
 
 
 def entry_key(path: str, data: bytes) -> str:
-    digest = hashlib.blake2b(digest_size=20)
+    digest = blake2b(digest_size=20)
     digest.update(f"{_code_fingerprint()}\0{path}\0".encode())
     digest.update(data)
     return digest.hexdigest()
