@@ -144,12 +144,20 @@ def _as_json_values(text: str, retyped: dict[str, Any]) -> tuple[str, dict[str, 
     return text, left
 
 
+_JSON_WORDS = {None: "null", True: "true", False: "false"}
+_JSON_SPECIAL = {"inf": "Infinity", "-inf": "-Infinity", "nan": "NaN"}  # as the decoder reads them
+
+
 def _json_literal(value: Any) -> str | None:
-    """The JSON text ``json.loads`` reads back as ``value`` exactly, or None."""
+    """The JSON text ``json.loads`` reads back as ``value`` exactly, or None: what ``json.dumps``
+    writes (a repr; ``Infinity`` and ``NaN``), without an encoder made per value of every file."""
     if value is None or value.__class__ is bool:
-        return json.dumps(value)
-    if value.__class__ is int or value.__class__ is float:
-        return json.dumps(value)  # repr of a float, Infinity and NaN as the decoder reads them
+        return _JSON_WORDS[value]
+    if value.__class__ is int:
+        return int.__repr__(value)
+    if value.__class__ is float:
+        text = float.__repr__(value)
+        return _JSON_SPECIAL.get(text, text)
     return None
 
 

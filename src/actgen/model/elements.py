@@ -94,8 +94,19 @@ def _record(cls: type) -> type:
     made = dataclass(frozen=True, slots=slots)(cls)
     made.model_fields = {f.name: f for f in dataclasses.fields(made)}
     if slots:
-        made.build = fast_builder(made)
+        made.build = _LazyBuilder()
     return made
+
+
+class _LazyBuilder:
+    """``Record.build``, made by ``fast_builder`` on first use and then kept on the class: making
+    it is an ``exec`` per record class, which a command that builds no records (``validate`` from
+    the cache) would pay at import."""
+
+    def __get__(self, instance: object, owner: type) -> type:
+        builder = fast_builder(owner)
+        owner.build = builder  # the class attribute replaces this descriptor
+        return builder
 
 
 def _tuple(value: Any) -> tuple:
