@@ -12,10 +12,12 @@ from actgen.cli import main
 from actgen.errors import InputError
 from actgen.loaders.limited import (
     MAX_MODEL_BYTES,
+    InputLimitError,
     LimitSettingError,
     human_size,
     max_model_bytes,
     parse_size,
+    read_limited,
 )
 
 
@@ -105,3 +107,36 @@ def test_a_bad_option_value_is_a_usage_error(tmp_path, capsys):
 
 def test_sizes_are_shown_in_the_units_the_option_reads():
     assert [human_size(n) for n in (512, 1024, 8 << 20, 3 << 29)] == ["512 bytes", "1.0 KiB", "8.0 MiB", "1.5 GiB"]
+
+
+@pytest.mark.parametrize("size", [0, 1, 4095, 65536, 65537, 300_001])
+def test_a_file_is_read_whole_whatever_its_size(tmp_path, size):
+    data = bytes(range(256)) * (size // 256) + b"x" * (size % 256)
+    path = tmp_path / "model.yaml"
+    path.write_bytes(data)
+    assert read_limited(path) == data
+    assert read_limited(path, limit=size) == data
+    if size:
+        with pytest.raises(InputLimitError):
+            read_limited(path, limit=size - 1)
+
+
+@pytest.mark.parametrize("reported", [0, 10, 99_999])
+def test_a_file_larger_than_its_stat_said_is_read_whole_or_refused(tmp_path, monkeypatch, reported):
+    """The first read asks for the size ``fstat`` gave (and a byte more): a file that grew after
+    it is still read to its end, and still refused past the limit."""
+    import os
+
+    data = b"y" * 200_000
+    path = tmp_path / "model.yaml"
+    path.write_bytes(data)
+    real = os.fstat
+
+    def stale(fd):
+        info = real(fd)
+        return os.stat_result((*info[:6], reported, *info[7:]))
+
+    monkeypatch.setattr(os, "fstat", stale)
+    assert read_limited(path) == data
+    with pytest.raises(InputLimitError, match="larger than the limit"):
+        read_limited(path, limit=150_000)

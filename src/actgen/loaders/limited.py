@@ -22,7 +22,7 @@ MAX_INPUT_BYTES = 64 * 1024 * 1024  # models, recipes, cells, sessions: far beyo
 MAX_MODEL_BYTES = 8 * 1024 * 1024  # one model file; a protection against mistakes, raised by the user
 ENV_MAX_BYTES = "ACTGEN_MAX_BYTES"
 LIMIT_HINT = f"raise the limit with --max-bytes SIZE or {ENV_MAX_BYTES}=SIZE (for example 32M)"
-_CHUNK = 1 << 20
+_SMALL = 1 << 16
 _UNITS = {"": 1, "K": 1024, "M": 1024**2, "G": 1024**3}
 _override: int | None = None
 
@@ -102,7 +102,11 @@ def read_limited(path: str | Path, limit: int | None = None) -> bytes:
         chunks: list[bytes] = []
         total = 0
         while total <= limit:
-            chunk = os.read(fd, min(_CHUNK, limit + 1 - total))
+            # ``os.read(fd, n)`` allocates n bytes first: ask for what the size says is left and one
+            # byte more (a file that grew shows it), at least _SMALL (the read that finds the end),
+            # not a megabyte for each of a library's thousand small files
+            want = max(info.st_size + 1 - total, _SMALL)
+            chunk = os.read(fd, min(want, limit + 1 - total))
             if not chunk:
                 break
             chunks.append(chunk)
