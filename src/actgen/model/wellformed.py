@@ -11,17 +11,30 @@ from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from itertools import compress, repeat
 from operator import attrgetter, is_
+from typing import TYPE_CHECKING
 
 from actgen.errors import Diagnostic, Severity
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
-from actgen.model.expr import Expr, ExpressionError, evaluate, free_names, parse
 from actgen.model.types import known_type_names, parse_type, value_matches
 from actgen.suggest import did_you_mean
+
+if TYPE_CHECKING:
+    from types import ModuleType
+
+    from actgen.model.expr import Expr
 
 _KIND = attrgetter("kind")
 MAX_DURATION_S = 1e6  # about 11.6 days: a node's nominal time; NaN, Inf and 1e400 are refused
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
+
+
+def _expressions() -> ModuleType:
+    """``actgen.model.expr``, imported at the first guard or expression duration: a model with
+    none (and ``validate`` from the cache) does not pay for its records and patterns."""
+    from actgen.model import expr
+
+    return expr
 
 
 def _diag(code: str, message: str, loc, element: str | None, severity: Severity = Severity.ERROR) -> Diagnostic:
@@ -311,9 +324,10 @@ def check_guards(activity: Activity) -> Iterator[Diagnostic]:
     for edge in activity.edges:
         if edge.guard is None or edge.is_else:
             continue
+        expr = _expressions()
         try:
-            parse(edge.guard)
-        except ExpressionError as exc:
+            expr.parse(edge.guard)
+        except expr.ExpressionError as exc:
             yield _diag("guard-syntax", f"guard of edge {edge.describe()}: {exc}", edge.loc, edge.source)
     decision = NodeKind.DECISION  # looked up once, not per node
     for node in activity.nodes:
@@ -337,12 +351,13 @@ def check_durations(activity: Activity) -> Iterator[Diagnostic]:
     known = set(activity.parameter_map)
     for node in activity.nodes:
         if isinstance(node.duration, str):
+            expressions = _expressions()
             try:
-                expr = parse(node.duration)
-            except ExpressionError as exc:
+                expr = expressions.parse(node.duration)
+            except expressions.ExpressionError as exc:
                 yield _diag("duration-syntax", f"duration: {exc}", node.loc, node.id)
                 continue
-            names = free_names(expr)
+            names = expressions.free_names(expr)
             unknown = sorted(n for n in names if n not in known)
             if unknown:
                 yield _diag(
@@ -356,9 +371,10 @@ def check_durations(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def _constant_duration(expr: Expr, node: Node) -> Iterator[Diagnostic]:
+    expressions = _expressions()
     try:
-        value = evaluate(expr, {})
-    except (ExpressionError, ArithmeticError, TypeError, ValueError) as exc:
+        value = expressions.evaluate(expr, {})
+    except (expressions.ExpressionError, ArithmeticError, TypeError, ValueError) as exc:
         yield _diag("bad-duration", f"duration {node.duration!r} cannot be computed: {exc}", node.loc, node.id)
         return
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= MAX_DURATION_S:
@@ -393,12 +409,15 @@ def check_guard_names(
             continue
         if known is None:
             known = guard_names(activity, call_outputs)
+        expressions = _expressions()
         try:
-            expr = parse(edge.guard)
-        except ExpressionError:
+            expr = expressions.parse(edge.guard)
+        except expressions.ExpressionError:
             continue  # reported by check_guards
         unknown = sorted(
-            name for name in free_names(expr) if name not in known and name.split(".", 1)[0] not in unresolved
+            name
+            for name in expressions.free_names(expr)
+            if name not in known and name.split(".", 1)[0] not in unresolved
         )
         if unknown:
             yield _diag(
