@@ -17,9 +17,11 @@ from pathlib import Path
 from typing import Any
 
 from actgen.atomic import staged_tree
-from actgen.cli.output import print_json
+from actgen.cli.output import print_diagnostics, print_json
 from actgen.errors import InputError
+from actgen.recipe import default_library_path
 from actgen.runtime import backend_kind
+from actgen.runtime.early import checked_recipe
 from actgen.sweep import Sweep, envelope, parse_vary, prepare, report
 from actgen.sweep.sample import load_inputs
 from actgen.sweep.stats import reason_of
@@ -100,9 +102,15 @@ def run(args: argparse.Namespace) -> int:
         args.jobs or os.cpu_count() or 1,
         args.address,
     )
-    recipe, _, cell = load_inputs(
+    recipe, library, cell = load_inputs(
         args.recipe, args.library, args.cell
     )  # bad input stops here, before any worker starts
+    # what the cell would refuse is refused here, as by 'actgen run' and 'recipe validate --cell'
+    check, _ = checked_recipe(
+        args.recipe, library, backend_kind(args.cell), cell, args.library or default_library_path(args.recipe)
+    )
+    if not args.json:
+        print_diagnostics(check.warnings, show_source=False)
     prepare(recipe, cell, specs, 0)
     tolerance = _tolerances(cell)
     ran = sweep.run(progress=sys.stderr)
