@@ -138,14 +138,14 @@ def test_a_place_out_of_reach_names_path_line_skill_part_point_and_hint(library,
     check = load_recipe(recipe, library, load_cell(KR6))
     assert not check.ok
     found = [d for d in check.diagnostics if d.code == "unreachable-pose"]
-    assert {d.element for d in found} == {"$.skills[1].parameters.place", "$.skills[1].parameters.depart"}
+    assert {d.element for d in found} == {f"$.skills[1].parameters.{key}" for key in ("approach", "place", "depart")}
     place = next(d for d in found if d.element.endswith("place"))
     assert place.location.line is not None and place.location.file == str(recipe)
     assert "move_lin of skill 2 (place, part block/block_1|assembly)" in place.message
     assert (
         "leaves the reach of the arm of cell 'kr6_suction_cell' (no posture within its joint limits)" in place.message
     )
-    assert "at TCP [1.200, 0.250, 0.140] m, quaternion [0, 1, 0, 0] (robot base frame; 0 sample" in place.message
+    assert "at TCP [1.200, 0.250, 0.060] m, quaternion [0, 1, 0, 0] (robot base frame; 0 sample" in place.message
     assert "move the part (or the pose) within the arm's reach, or move the robot base" in place.message
     assert check_recipe(json.loads(recipe.read_text()), library).ok  # no cell: no arm to reach with
 
@@ -155,8 +155,9 @@ def test_a_pick_of_a_part_laid_out_beyond_the_arm_is_refused_at_its_start(librar
     cell = tmp_path / "far.yaml"
     cell.write_text(text)
     check = load_recipe(ASSEMBLY, library, load_cell(cell))
-    grip = next(d for d in check.diagnostics if d.code == "unreachable-pose")
-    assert grip.element == "$.skills[0].parameters.grip"
+    found = {d.element: d for d in check.diagnostics if d.code == "unreachable-pose"}
+    approach, grip = found["$.skills[0].parameters.approach"], found["$.skills[0].parameters.grip"]  # a PTP, a line
+    assert "move_ptp of skill 1" in approach.message and "has its target out of the reach" in approach.message
     assert "(robot base frame, the part at its start in the cell; 0 sample point(s) before it reached)" in grip.message
 
 

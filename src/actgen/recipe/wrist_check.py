@@ -51,6 +51,7 @@ class _Sweep:
     samples: int = 0
     first_out: Pose | None = None  # the first sample out of reach (robot base frame)
     placement: int = 0  # where its part was then: 0 at its start, 1..4 a start jitter extreme
+    target: bool = False  # a PTP target, not the samples of a line
 
     def add(self, degrees: float | None, pose: Pose, placement: int) -> None:
         self.samples += 1
@@ -102,6 +103,12 @@ def check_wrist(library: Library, findings: Findings, data: dict[str, Any], cell
             here = _Placed(_poses(value), frame)
             if motion.kind == "ptp":  # the arm lands in the posture the controller takes for a PTP target
                 check.carried.clear()
+                target = check.target(here)
+                if target.first_out is not None:
+                    path = ["skills", index, "parameters", motion.parameter]
+                    findings.error(path, "unreachable-pose", _unreachable(_what(motion, skill), target, cell, frame))
+                    before = None  # the next line is checked on its own poses: no second error for this one
+                    continue
             else:
                 sweep = check.motion(before, here)
                 _report(findings, ["skills", index, "parameters", motion.parameter], motion, skill, sweep, cell, frame)
@@ -163,6 +170,17 @@ class _WristCheck:
                         self.carried.clear()  # the next motion starts where the controller puts the arm
                         return sweep
             self.carried[k] = q
+        return sweep
+
+    def target(self, here: _Placed) -> _Sweep:
+        """A PTP target for every placement of its part: the controller interpolates in joint space
+        (no line to sample, no wrist singularity on the way), but refuses a target no posture within
+        the joint limits reaches."""
+        sweep = _Sweep(target=True)
+        for k, poses in enumerate(self.variants(here)):
+            if self.follow(poses[-1], None) is None:
+                sweep.add(None, poses[-1], k)
+                break
         return sweep
 
     def beyond_reach(self, pose: Pose) -> bool:
@@ -262,10 +280,9 @@ def _report(
     cell: Cell,
     frame: Pose | None,
 ) -> None:
-    label = skill.get("label") or f"skill {skill.get('order')} ({skill.get('type')}, part {skill.get('part')})"
-    what = f"{motion.primitive} of {label}"
+    what = _what(motion, skill)
     if sweep.first_out is not None:
-        findings.error(path, "unreachable-pose", _unreachable(what, sweep, cell, frame is not None))
+        findings.error(path, "unreachable-pose", _unreachable(what, sweep, cell, frame))
     if sweep.low >= MARGIN_DEG:  # also when no sample was reachable: low stays infinite
         return
     where = (
@@ -281,20 +298,29 @@ def _report(
         findings.warning(path, "wrist-margin", f"{where}, less than {MARGIN_DEG:g} deg of margin; {HINT}")
 
 
-def _unreachable(what: str, sweep: _Sweep, cell: Cell, framed: bool) -> str:
-    """The message of a line with sample points no posture within the joint limits reaches."""
+def _what(motion: Motion, skill: dict[str, Any]) -> str:
+    label = skill.get("label") or f"skill {skill.get('order')} ({skill.get('type')}, part {skill.get('part')})"
+    return f"{motion.primitive} of {label}"
+
+
+def _unreachable(what: str, sweep: _Sweep, cell: Cell, frame: Pose | None) -> str:
+    """The message of a PTP target or a line's sample point no posture within the joint limits reaches."""
     assert sweep.first_out is not None
     position = ", ".join(f"{v:.3f}" for v in sweep.first_out.position)
     turn = ", ".join(f"{v:.4g}" for v in sweep.first_out.quaternion)
     placed = ""
-    if framed:
+    if frame is not None:
         placed = ", the part at its start in the cell"
         if sweep.placement:
             sx, sy, sa = EXTREMES[sweep.placement - 1]
             j, angle = cell.sim.start_jitter_m * 1000, cell.sim.start_jitter_deg
             placed += f" shifted {sx * j:+g} mm in x, {sy * j:+g} mm in y and turned {sa * angle:+g} deg (its jitter)"
+    if sweep.target:
+        where, before = "has its target out of the reach", ""
+    else:
+        where, before = "leaves the reach", f"; {sweep.samples - 1} sample point(s) before it reached"
     return (
-        f"{what} leaves the reach of the arm of cell {cell.cell!r} (no posture within its joint limits) at TCP "
-        f"[{position}] m, quaternion [{turn}] (robot base frame{placed}; {sweep.samples - 1} sample point(s) before it "
-        f"reached): the controller refuses the motion; {REACH_HINT}"
+        f"{what} {where} of the arm of cell {cell.cell!r} (no posture within its joint limits) at TCP "
+        f"[{position}] m, quaternion [{turn}] (robot base frame{placed}{before}): the controller refuses the motion; "
+        f"{REACH_HINT}"
     )
