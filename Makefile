@@ -14,10 +14,17 @@ $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[sim,cad,opcua,cluster,test]'
 	touch $(STAMP)
 
+# Both start many actgen interpreters (cell processes, robot programs, the CLI). Where the shell sets
+# PYTHONDONTWRITEBYTECODE, none of them writes bytecode and each compiles actgen's source again:
+# compiled once here (compileall writes it whatever that variable says; up to date, it costs ~0.3 s).
+COMPILE := $(BIN)/python -m compileall -q src
+
 demo: $(STAMP)
+	$(COMPILE)
 	$(BIN)/actgen demo
 
 test: $(STAMP)
+	$(COMPILE)
 	$(BIN)/python -m pytest
 
 bench: $(STAMP)
