@@ -33,39 +33,76 @@ def test_sigterm_to_a_controller_run_cleans_up_and_exits_143(tmp_path):
     assert not list(tmp_path.glob("actgen-virtual-*"))
 
 
-def test_ctrl_c_at_the_terminal_early_in_a_krl_program_run_prints_no_child_traceback(tmp_path):
-    """A terminal's Ctrl-C goes to the whole foreground process group; the cell process runs in
-    its own session, so only the PC side sees it and stops the child cleanly."""
-    run = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "actgen",
-            "run",
-            str(RECIPE),
-            "--cell",
-            str(CELL),
-            "--via-controller",
-            "--controller",
-            "krl",
-        ],
-        cwd=ROOT,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-        env={**os.environ, "TMPDIR": str(tmp_path)},
-    )
-    deadline = time.monotonic() + 60
-    while not any(tmp_path.glob("actgen-krl-*")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.8)  # the cell process is starting (importing pybullet)
-    os.killpg(run.pid, signal.SIGINT)
+# The run under a driver that notes each cell process's pid and, for the early phases, presses
+# Ctrl-C itself at that exact moment (to its process group, as a terminal does; the cell process
+# has its own session): "spawn" just after the cell process is forked, inside Popen (where an
+# interrupt once left the child running, unreaped, holding the terminal's output open);
+# "ready" while the PC waits for the ready line (the child importing pybullet).
+DRIVER = """
+import os, signal, subprocess, sys
+from actgen.runtime.backends import controller
+phase, pids = sys.argv.pop(1), sys.argv.pop(1)
+def ctrl_c():
+    os.killpg(os.getpgrp(), signal.SIGINT)
+fork = subprocess.Popen._execute_child
+def execute_child(self, args, *rest):
+    fork(self, args, *rest)
+    if "actgen.runtime.processes" in " ".join(map(str, args)):
+        with open(pids, "a") as out:
+            out.write(f"{self.pid}\\n")
+        if phase == "spawn":
+            ctrl_c()
+subprocess.Popen._execute_child = execute_child
+ready_line = controller._ready_line
+def wait_ready(cell):
+    if phase == "ready":
+        ctrl_c()
+    return ready_line(cell)
+controller._ready_line = wait_ready
+from actgen.cli import main
+sys.exit(main())
+"""
+
+
+def _alive(pid: int) -> bool:
+    """``pid`` runs (a zombie waiting for a parent that does not reap is gone for this purpose)."""
     try:
-        _, err = run.communicate(timeout=40)
-    except subprocess.TimeoutExpired:
-        os.killpg(run.pid, signal.SIGKILL)
-        raise AssertionError("the run did not stop within 40 s of Ctrl-C") from None
+        with open(f"/proc/{pid}/stat", encoding="ascii") as stat:
+            return stat.read().rpartition(")")[2].split()[0] not in ("Z", "X")
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.parametrize("phase", ["spawn", "ready", "first skill"])
+def test_ctrl_c_at_any_phase_of_a_krl_program_run_stops_it_and_its_cell_process(tmp_path, phase):
+    """Ctrl-C while the cell process is forked, while it starts, or during the first skill: the
+    run ends 130 "interrupted" without a traceback (the child's included), its temp folder gone
+    and the cell process gone with it (stderr goes to a file, so a left child cannot hide as a
+    hang)."""
+    pids, err_path = tmp_path / "pids", tmp_path / "stderr"
+    command = [sys.executable, "-c", DRIVER, phase, str(pids), "run", str(RECIPE), "--cell", str(CELL)]
+    with err_path.open("w") as err_file:
+        run = subprocess.Popen(
+            [*command, "--via-controller", "--controller", "krl"],
+            cwd=ROOT,
+            stdout=subprocess.PIPE,
+            stderr=err_file,
+            text=True,
+            start_new_session=True,
+            env={**os.environ, "TMPDIR": str(tmp_path)},
+        )
+        if phase == "first skill":
+            first = run.stdout.readline()
+            assert first.split()[:1] == ["1"], first
+            os.killpg(run.pid, signal.SIGINT)
+        try:
+            run.communicate(timeout=40)
+        except subprocess.TimeoutExpired:
+            os.killpg(run.pid, signal.SIGKILL)
+            raise AssertionError(f"the run did not stop within 40 s of Ctrl-C ({phase})") from None
+    err = err_path.read_text()
     assert run.returncode == 130 and "interrupted" in err, (run.returncode, err[-2000:])
     assert "Traceback" not in err and "KeyboardInterrupt" not in err, err[-3000:]
     assert not list(tmp_path.glob("actgen-krl-*"))
+    started = [int(pid) for pid in pids.read_text().split()]
+    assert len(started) == 1 and not _alive(started[0]), f"the cell process {started} outlived the run"

@@ -38,6 +38,7 @@ from actgen.linktoken import CELL_TOKEN_ENV
 from actgen.recipe.model import Recipe, RecipeSkill
 from actgen.recipe.source import write_json_atomic
 from actgen.runtime.backends import Backend, BackendRequest, SkillOutcome
+from actgen.runtime.interrupts import deferred_interrupts
 from actgen.runtime.outcome import judge_parts
 from actgen.semantics import DEFAULT_MAX_STEPS
 from actgen.semantics.devices import DeviceError
@@ -286,15 +287,16 @@ class CellProcessRoute(PcSide):
         token = secrets.token_hex(16)  # the cell service's token, known to this process and the child only
         if self.record:
             command = [*command, "--record-dir", str(Path(self.record).resolve())]
-        self.process = subprocess.Popen(
-            command,
-            stdout=subprocess.PIPE,
-            text=True,
-            env={**os.environ, CELL_TOKEN_ENV: token},
-            start_new_session=True,
-        )
-        self.sessions: list[dict[str, Any]] | None = None
-        self._stack.callback(self._reap)
+        with deferred_interrupts():  # a Ctrl-C inside Popen would leave the child running, unreaped
+            self.process = subprocess.Popen(
+                command,
+                stdout=subprocess.PIPE,
+                text=True,
+                env={**os.environ, CELL_TOKEN_ENV: token},
+                start_new_session=True,
+            )
+            self.sessions: list[dict[str, Any]] | None = None
+            self._stack.callback(self._reap)
         ready = _ready_line(self.process)
         if not ready.get("ready"):
             raise InputError(f"cell process: {ready.get('error', 'not ready')}")
