@@ -106,3 +106,21 @@ def test_ctrl_c_at_any_phase_of_a_krl_program_run_stops_it_and_its_cell_process(
     assert not list(tmp_path.glob("actgen-krl-*"))
     started = [int(pid) for pid in pids.read_text().split()]
     assert len(started) == 1 and not _alive(started[0]), f"the cell process {started} outlived the run"
+
+
+def test_ctrl_c_in_code_an_import_runs_from_a_string_still_exits_130_under_python_m(tmp_path):
+    """Most of the run's early Ctrl-C land in imports, many in a dataclass's generated ``__init__``
+    (run from a string): CPython 3.11 then marked the interrupt unhandled and ``python -m actgen``
+    died of SIGINT (returncode -2) after printing "interrupted"."""
+    (tmp_path / "ctrl_c_in_an_import.py").write_text(
+        "from actgen import cli\n"
+        "def build_parser(command):\n"
+        "    exec('raise KeyboardInterrupt')  # the Ctrl-C, inside a string's code as in dataclass()\n"
+        "cli.build_parser = build_parser\n"
+        "raise SystemExit(cli.main(['validate', 'anything.yaml']))\n",
+        encoding="utf-8",
+    )
+    done = subprocess.run(
+        [sys.executable, "-m", "ctrl_c_in_an_import"], cwd=tmp_path, capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == 130 and done.stderr == "actgen: interrupted\n", (done.returncode, done.stderr)

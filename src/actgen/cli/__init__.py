@@ -177,6 +177,7 @@ def _main(argv: Sequence[str] | None) -> int:
         return exc.exit_code
     except KeyboardInterrupt:
         print("actgen: interrupted", file=sys.stderr)
+        _forget_unhandled_interrupt()
         return 130
     except Terminated:
         print("actgen: terminated", file=sys.stderr)
@@ -217,6 +218,14 @@ def _terminate_cleanly() -> object:
         return signal.signal(signal.SIGTERM, handler)
     except ValueError:  # "signal only works in main thread of the main interpreter"
         return None
+
+
+def _forget_unhandled_interrupt() -> None:
+    """Exit 130 after a Ctrl-C that landed in code run from a string (a dataclass's generated
+    ``__init__``, a NamedTuple's ``__new__``: most imports make some). CPython 3.11 then marks the
+    interrupt "unhandled" although it was caught here, and ``python -m actgen`` died of SIGINT at
+    exit (returncode -2) instead; running a string of its own clears that mark (nothing else does)."""
+    exec("")  # a constant: no model text, nothing to run
 
 
 def _print_traceback() -> None:
