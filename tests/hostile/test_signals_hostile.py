@@ -124,3 +124,26 @@ def test_ctrl_c_in_code_an_import_runs_from_a_string_still_exits_130_under_pytho
         [sys.executable, "-m", "ctrl_c_in_an_import"], cwd=tmp_path, capture_output=True, text=True, timeout=60
     )
     assert done.returncode == 130 and done.stderr == "actgen: interrupted\n", (done.returncode, done.stderr)
+
+
+def test_ctrl_c_while_python_m_actgen_still_imports_the_cli_exits_130_without_a_traceback(tmp_path):
+    """The first third of a second of every run is the CLI's own import, outside any command."""
+    (tmp_path / "sitecustomize.py").write_text(
+        "import sys\n"
+        "class CtrlC:  # the Ctrl-C, arriving while actgen.cli imports its output module\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name == 'actgen.cli.output':\n"
+        "            raise KeyboardInterrupt\n"
+        "sys.meta_path.insert(0, CtrlC())\n",
+        encoding="utf-8",
+    )
+    path = os.pathsep.join([str(tmp_path), str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])
+    done = subprocess.run(
+        [sys.executable, "-m", "actgen", "validate", "anything.yaml"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env={**os.environ, "PYTHONPATH": path},
+    )
+    assert done.returncode == 130 and done.stderr == "actgen: interrupted\n", (done.returncode, done.stderr)
