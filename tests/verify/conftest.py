@@ -8,14 +8,24 @@ constant guards, a signal nobody accepts. Models the library rejects are dropped
 
 from __future__ import annotations
 
+import contextlib
+import copy
+import pickle
 import random
+from collections.abc import Iterator
 from pathlib import Path
+from unittest import mock
 
 import pytest
 
+import actgen.verify.check
 from actgen.errors import SourceLocation
 from actgen.library import Library
 from actgen.model.elements import Activity, Edge, Lane, Layer, Node, NodeKind, Parameter
+from actgen.verify.facts import Facts
+from actgen.verify.net import Net
+from actgen.verify.oracle import explore_full
+from actgen.verify.packed import DEFAULT_MAX_TOKENS
 
 DATA = Path(__file__).parent / "data"
 LANES = ("r1", "r2", "par")  # "par" is a concurrent lane
@@ -163,3 +173,34 @@ def random_libraries() -> list[Library]:
 @pytest.fixture(scope="session")
 def data_library() -> Library:
     return Library.load(DATA)
+
+
+class BruteForce:
+    """``explore_full`` answered once per net: the random-model tests compare every method with
+    the reference on the same 620 models (free and data guards, the stubborn sets, the fast
+    search, PNML), and most of them search the very same inlined net; the brute-force search is
+    most of their cost. A net is the same when its pickled structure is byte for byte the same
+    (what a search caches on it, ``derived``, left out); each caller gets its own copy."""
+
+    def __init__(self) -> None:
+        self.answers: dict[tuple[bytes, int, int], Facts] = {}
+        self.searched = 0
+
+    def __call__(self, net: Net, max_states: int = 1_000_000, max_tokens: int = DEFAULT_MAX_TOKENS) -> Facts:
+        shape = (net.activity, net.places, net.transitions, net.initial, net.done, net.nodes, net.sequential_lanes)
+        key = (pickle.dumps(shape), max_states, max_tokens)
+        if key not in self.answers:
+            self.searched += 1
+            self.answers[key] = explore_full(net, max_states, max_tokens)
+        return copy.deepcopy(self.answers[key])
+
+    @contextlib.contextmanager
+    def behind_the_verifier(self) -> Iterator[None]:
+        """``Verifier(..., "full")`` searching through this memo while the block runs."""
+        with mock.patch.object(actgen.verify.check, "explore_full", self):
+            yield
+
+
+@pytest.fixture(scope="session")
+def brute_force() -> BruteForce:
+    return BruteForce()

@@ -49,9 +49,9 @@ def _facts(facts: Facts) -> dict:
     }
 
 
-def _agree(net: Net, max_states: int = 20_000) -> Facts:
+def _agree(net: Net, max_states: int = 20_000, full=explore_full) -> Facts:
     fast = explore(net, max_states)
-    assert _facts(fast) == _facts(explore_full(net, max_states))
+    assert _facts(fast) == _facts(full(net, max_states))
     return fast
 
 
@@ -79,11 +79,11 @@ def test_a_state_bound_stops_both_searches_at_the_same_count():
     assert facts.states == 100 and not facts.complete and "more than 100 states" in facts.limit
 
 
-def test_random_models_agree_with_the_brute_force_fact_by_fact(random_libraries):
+def test_random_models_agree_with_the_brute_force_fact_by_fact(random_libraries, brute_force):
     compared = with_conflict = 0
     for library in random_libraries[:300]:
         net = build_net(library, library.get("main"))
-        facts = _agree(net)
+        facts = _agree(net, full=brute_force)  # the reference search, shared with test_verify_random.py
         compared += facts.complete
         with_conflict += bool(facts.conflicts)
     assert compared >= 250 and with_conflict >= 20  # the lane check found conflicts, like the reference

@@ -53,12 +53,13 @@ def _pnml_deadlocks(path, limit=20_000) -> bool:
     return False
 
 
-def test_pnml_deadlocks_match_verify_on_random_models(random_libraries, tmp_path):
+def test_pnml_deadlocks_match_verify_on_random_models(random_libraries, brute_force, tmp_path):
     compared = deadlocked = 0
     for number, library in enumerate(random_libraries[:300]):
         if "callee" in library.activities:
             continue
-        result = verify_activity(library, "main", "full", 20_000, guards="free")  # the P/T net is free choice
+        with brute_force.behind_the_verifier():  # the reference search, shared with test_verify_random.py
+            result = verify_activity(library, "main", "full", 20_000, guards="free")  # the P/T net is free choice
         kinds = {f.kind for f in result.findings}
         if result.verdict == "inconclusive" or "improper_completion" in kinds or "unsafe" in kinds:
             continue  # the P/T net has no reset arc for an early activity final

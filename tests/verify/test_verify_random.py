@@ -6,7 +6,6 @@ import pytest
 
 from actgen.verify import Verifier
 from actgen.verify.build import build_net
-from actgen.verify.oracle import explore_full
 from actgen.verify.stubborn import explore_stubborn
 
 BOUND = 20_000
@@ -25,11 +24,12 @@ def _summary(library, method, guards="auto"):
 
 
 @pytest.mark.parametrize("guards", ["free", "auto"])  # the generator's guards read the int parameter c
-def test_verdicts_and_kinds_agree_with_brute_force(random_libraries, guards):
+def test_verdicts_and_kinds_agree_with_brute_force(random_libraries, brute_force, guards):
     compared = 0
     seen_kinds: set[str] = set()
     for number, library in enumerate(random_libraries):
-        reference = _summary(library, "full", guards)
+        with brute_force.behind_the_verifier():  # a net the other guard reading searched is not searched again
+            reference = _summary(library, "full", guards)
         if reference[0] == "inconclusive" or reference[3]:
             continue  # a search cut short proves no livelock or dead node: nothing to compare
         compared += 1
@@ -49,12 +49,12 @@ def test_verdicts_and_kinds_agree_with_brute_force(random_libraries, guards):
     }
 
 
-def test_stubborn_sets_keep_every_deadlock(random_libraries):
+def test_stubborn_sets_keep_every_deadlock(random_libraries, brute_force):
     compared = with_deadlock = 0
     saved = 0
     for number, library in enumerate(random_libraries):
         net = build_net(library, library.get("main"))
-        full = explore_full(net, BOUND)
+        full = brute_force(net, BOUND)  # the reference search of the net the guards tests searched
         if not full.complete:
             continue
         reduced = explore_stubborn(net, BOUND)
