@@ -15,6 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import forked_cli
 from actgen.cell import load_cell
 from actgen.recipe import check_recipe, load_recipe
 from actgen.recipe.nominal_check import tolerance
@@ -31,13 +32,25 @@ PROBE = (
 )
 
 
-def actgen(*args: str, cache: Path | None = None) -> tuple[int, str, str, set[str]]:
-    """(exit code, stdout, stderr without the probe's line, imported top-level modules)."""
+def _env(cache: Path | None) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if not k.startswith("ACTGEN_CACHE")}
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
     env.update({"ACTGEN_CACHE_DIR": str(cache)} if cache else {"ACTGEN_CACHE": "off"})
+    return env
+
+
+def answer(*args: str, cache: Path | None = None) -> tuple[int, str, str]:
+    """(exit code, stdout, stderr) of a command whose imports are not asserted: a forked child of
+    this process (tests/forked_cli.py), with the same environment as ``actgen`` below."""
+    done = forked_cli.run(args, cwd=ROOT, env=_env(cache), timeout=300)
+    return done.returncode, done.stdout, done.stderr
+
+
+def actgen(*args: str, cache: Path | None = None) -> tuple[int, str, str, set[str]]:
+    """(exit code, stdout, stderr without the probe's line, imported top-level modules), in a
+    fresh interpreter: what a command imports is what these tests assert."""
     done = subprocess.run(
-        [sys.executable, "-c", PROBE, *args], capture_output=True, text=True, env=env, cwd=ROOT, timeout=300
+        [sys.executable, "-c", PROBE, *args], capture_output=True, text=True, env=_env(cache), cwd=ROOT, timeout=300
     )
     lines = done.stderr.splitlines()
     marker = [line for line in lines if line.startswith("MODULES ")]
@@ -80,7 +93,7 @@ def error_lines(text: str) -> list[str]:
 
 def test_a_run_in_the_cell_refuses_what_recipe_validate_refuses_before_anything_moves(tmp_path):
     cell = str(old_layout(tmp_path))
-    code, _, validated, _ = actgen("recipe", "validate", str(ASSEMBLY), "--cell", cell)
+    code, _, validated = answer("recipe", "validate", str(ASSEMBLY), "--cell", cell)
     assert code == 2 and error_lines(validated)
     code, out, refused, modules = actgen("run", str(ASSEMBLY), "--cell", cell)
     assert code == 2 and "Traceback" not in refused and out == ""
@@ -91,7 +104,7 @@ def test_a_run_in_the_cell_refuses_what_recipe_validate_refuses_before_anything_
 
 def test_a_dry_run_checks_the_recipes_own_cell_and_a_place_out_of_reach_is_refused(tmp_path):
     recipe = kr6_recipe(tmp_path, place_x=1.2)
-    code, out, err, _ = actgen("run", str(recipe), "--cell", "dry", "--library", str(MODELS))
+    code, out, err = answer("run", str(recipe), "--cell", "dry", "--library", str(MODELS))
     assert code == 2 and out == "" and "Traceback" not in err
     assert f"{recipe}:" in err and 'element "$.skills[1].parameters.place": move_lin of skill 2 (place' in err
     assert "leaves the reach of the arm of cell 'kr6_suction_cell'" in err and "or move the robot base" in err
@@ -99,7 +112,7 @@ def test_a_dry_run_checks_the_recipes_own_cell_and_a_place_out_of_reach_is_refus
 
 def test_a_tcp_run_is_refused_before_it_listens_for_the_robot(tmp_path):
     recipe = kr6_recipe(tmp_path, place_x=1.2)
-    code, _, err, _ = actgen("run", str(recipe), "--cell", "tcp://127.0.0.1:0", "--library", str(MODELS))
+    code, _, err = answer("run", str(recipe), "--cell", "tcp://127.0.0.1:0", "--library", str(MODELS))
     assert code == 2 and "leaves the reach" in err and "listening on" not in err
 
 
@@ -122,14 +135,14 @@ def test_warnings_are_printed_once_and_a_second_run_takes_the_motion_check_from_
 def test_a_damaged_cache_entry_is_ignored(tmp_path):
     recipe = kr6_recipe(tmp_path, place_x=1.2)
     cache = tmp_path / "cache"
-    first = actgen("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
+    first = answer("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
     entries = list((cache / "cellcheck").glob("*.json"))
     assert first[0] == 2 and entries
     for entry in entries:
         data = json.loads(entry.read_text())
         data["findings"] = [[["skills"], "x", "planted", "fatal"]]
         entry.write_text(json.dumps(data))
-    again = actgen("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
+    again = answer("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
     assert again[:2] == first[:2] and "planted" not in again[1]
 
 

@@ -164,14 +164,21 @@ def solve(
                 if any(not lo - 1e-9 <= a <= hi + 1e-9 for a, (lo, hi) in zip(q, limits)):
                     return None
             return q
-        jacobian = np.zeros((6, len(q)))
-        for i, frame in enumerate(frames[:-1]):
-            axis = frame[:3, :3] @ chain.joints[i].axis
-            jacobian[:3, i] = np.cross(axis, pose[:3, 3] - frame[:3, 3])
-            jacobian[3:, i] = axis
+        jacobian = _jacobian(chain, frames)
         damping = 1e-3
         q = q + jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping * np.eye(6), error)
     return None
+
+
+def _jacobian(chain: Chain, frames: list[np.ndarray]) -> np.ndarray:
+    """The geometric Jacobian (6 x joints) at ``frames``: the cross products of all joints in one
+    call (the solver's inner loop; one ``np.cross`` per joint cost more than the rest of it)."""
+    axes = np.array([frame[:3, :3] @ joint.axis for frame, joint in zip(frames, chain.joints)])
+    origins = np.array([frame[:3, 3] for frame in frames[:-1]])
+    jacobian = np.empty((6, len(axes)))
+    jacobian[:3] = np.cross(axes, frames[-1][:3, 3] - origins).T
+    jacobian[3:] = axes.T
+    return jacobian
 
 
 def solutions(
