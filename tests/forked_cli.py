@@ -194,9 +194,11 @@ def run(
     return _complete(_actgen(argv), [sys.executable, "-m", "actgen", *map(str, argv)], cwd, env, timeout, input)
 
 
-def run_script(code: str, cwd: Path = ROOT, timeout: float = 120.0) -> subprocess.CompletedProcess:
+def run_script(
+    code: str, cwd: Path = ROOT, timeout: float = 120.0, input: str | None = None
+) -> subprocess.CompletedProcess:
     """Python ``code`` to its end, like ``subprocess.run([python, -c, code], ...)`` (see ``run``)."""
-    return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, None)
+    return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, input)
 
 
 def _single_threaded(wait: float = 0.5) -> bool:

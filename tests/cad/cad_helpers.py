@@ -1,8 +1,9 @@
 """Helpers of the CAD tests (a module of its own: ``from conftest import`` would pick up another
 folder's conftest when the whole suite runs). OpenCascade runs only in child processes, never in
 pytest's: a batch of CLI commands (``actgen.cli.main`` per command, output captured) or of scenario
-scripts runs in one fresh interpreter, so a crash in the C++ library fails the tests of that batch,
-never the session, and the ~1 s start of OCP is paid once per batch instead of once per command."""
+scripts runs in one child process (forked from pytest's, tests/forked_cli.py), so a crash in the
+C++ library fails the tests of that batch, never the session, and the ~1 s start of OCP is paid
+once per batch instead of once per command."""
 
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import forked_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ROOT / "activity_models"
@@ -84,15 +87,10 @@ def code(name: str, text: str) -> dict:
 
 
 def batch(jobs: Sequence[dict], timeout: float = 300.0) -> list[Done]:
-    """Run ``jobs`` in order in one fresh interpreter (cwd: the project root)."""
-    done = subprocess.run(
-        [sys.executable, "-c", _RUNNER],
-        input=json.dumps(list(jobs)),
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        cwd=ROOT,
-    )
+    """Run ``jobs`` in order in one child process (cwd: the project root): a forked child of the
+    test process (tests/forked_cli.py: the interpreter and actgen's imports are not paid again;
+    OpenCascade is imported in the child only), a fresh interpreter when the fork is unsafe."""
+    done = forked_cli.run_script(_RUNNER, cwd=ROOT, timeout=timeout, input=json.dumps(list(jobs)))
     lines = [line for line in done.stdout.splitlines() if line.startswith("RESULTS ")]
     if done.returncode != 0 or not lines:
         raise AssertionError(
