@@ -132,13 +132,16 @@ def test_hand_broken_urscript_and_rapid_are_refused(shipped_files):
 def test_rapid_output_passes_rapidchecker(shipped_files, tmp_path):
     module = tmp_path / "actgen_selector.mod"
     module.write_text(shipped_files["rapid/actgen_selector.mod"], encoding="utf-8")
-    result = subprocess.run(
-        [sys.executable, "-m", "rapidchecker", str(module)], cwd=tmp_path, capture_output=True, text=True, timeout=120
-    )
-    assert result.returncode == 0, result.stdout + result.stderr
     broken = tmp_path / "broken.mod"
     broken.write_text(shipped_files["rapid/actgen_selector.mod"].replace("    ENDTEST\n", "", 1), encoding="utf-8")
+    # one run for both (its start and grammar cost seconds): it names each file with errors, and only those
     result = subprocess.run(
-        [sys.executable, "-m", "rapidchecker", str(broken)], cwd=tmp_path, capture_output=True, text=True, timeout=120
+        [sys.executable, "-m", "rapidchecker", module.name, broken.name],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
-    assert result.returncode != 0
+    named = [line.strip() for line in result.stdout.splitlines() if line.strip().endswith(".mod")]
+    assert named == [broken.name], result.stdout + result.stderr  # the shipped module passes, the broken one not
+    assert result.returncode != 0 and "Traceback" not in result.stderr
