@@ -5,11 +5,11 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+import forked_cli
 from actgen.library import Library
 
 SHIPPED_MODELS = Path(__file__).resolve().parents[1] / "activity_models"
@@ -40,14 +40,12 @@ def shipped_library() -> Library:
 @pytest.fixture(scope="session")
 def recorded_assembly_run(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
     """The demo recipe in the pybullet cell with ``--record rec --json --html run.html``, once per
-    session in a process of its own (pybullet, and the umask 022 of a user's shell): the run
-    report's browser test reads its report, the umask test its files."""
+    session in a process of its own (pybullet, and the umask 022 of a user's shell; forked from
+    this one, tests/forked_cli.py): the run report's browser test reads its report, the umask test
+    its files."""
     folder = tmp_path_factory.mktemp("recorded-run")
-    done = subprocess.run(
+    return folder, forked_cli.run(
         [
-            sys.executable,
-            "-m",
-            "actgen",
             "run",
             str(SHIPPED_MODELS / "recipes" / "assembly.json"),
             "--cell",
@@ -58,13 +56,10 @@ def recorded_assembly_run(tmp_path_factory) -> tuple[Path, subprocess.CompletedP
             "--html",
             str(folder / "run.html"),
         ],
-        capture_output=True,
-        text=True,
-        timeout=600,
         cwd=SHIPPED_MODELS.parent,
+        timeout=600,
         umask=0o022,
     )
-    return folder, done
 
 
 def chromium_path() -> str | None:

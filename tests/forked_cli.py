@@ -188,17 +188,21 @@ def run(
     env: Mapping[str, str] | None = None,
     timeout: float = 120.0,
     input: str | None = None,
+    umask: int = -1,
 ) -> subprocess.CompletedProcess:
     """``actgen ARGV`` to its end, like ``subprocess.run([python, -m, actgen, ...], capture_output=True,
-    text=True)``: in a forked child when this process is single-threaded, else in a new interpreter."""
-    return _complete(_actgen(argv), [sys.executable, "-m", "actgen", *map(str, argv)], cwd, env, timeout, input)
+    text=True)``: in a forked child when this process is single-threaded, else in a new interpreter;
+    ``umask`` as in ``subprocess.run`` (-1: this process's)."""
+    fallback = [sys.executable, "-m", "actgen", *map(str, argv)]
+    return _complete(_actgen(argv), fallback, cwd, env, timeout, input, umask)
 
 
 def run_script(
-    code: str, cwd: Path = ROOT, timeout: float = 120.0, input: str | None = None
+    code: str, cwd: Path = ROOT, timeout: float = 120.0, input: str | None = None, umask: int = -1
 ) -> subprocess.CompletedProcess:
-    """Python ``code`` to its end, like ``subprocess.run([python, -c, code], ...)`` (see ``run``)."""
-    return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, input)
+    """Python ``code`` to its end, like ``subprocess.run([python, -c, code], ...)`` (see ``run``);
+    ``umask`` as in ``subprocess.run`` (-1: this process's)."""
+    return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, input, umask)
 
 
 def _single_threaded(wait: float = 0.5) -> bool:
@@ -222,13 +226,21 @@ def _complete(
     env: Mapping[str, str] | None,
     timeout: float,
     input: str | None,
+    umask: int = -1,
 ) -> subprocess.CompletedProcess:
     if not _single_threaded():  # a test of its own thread, or a fixture that left one (it costs speed: say so)
         warnings.warn(
             f"forked_cli ran {fallback[2:4]} as a new interpreter: threads running: {_other_threads()}", stacklevel=3
         )
-        return subprocess.run(fallback, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env, input=input)
-    child = Forked(*command, cwd, env, input)
+        return subprocess.run(
+            fallback, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env, input=input, umask=umask
+        )
+    before = os.umask(umask) if umask >= 0 else None  # the child inherits it; this process keeps its own
+    try:
+        child = Forked(*command, cwd, env, input)
+    finally:
+        if before is not None:
+            os.umask(before)
     deadline = time.monotonic() + timeout
     try:
         out = child.read_all(deadline)

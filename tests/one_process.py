@@ -1,5 +1,6 @@
-"""Many ``actgen`` command lines in ONE fresh interpreter (a uniquely named module: tests/ is on
-``sys.path`` through the root conftest).
+"""Many ``actgen`` command lines in ONE child process (a uniquely named module: tests/ is on
+``sys.path`` through the root conftest): forked from the test process (tests/forked_cli.py: the
+interpreter and actgen's imports are not paid again), a fresh interpreter when a fork is unsafe.
 
 Why: a fresh ``python -m actgen`` pays the interpreter, the imports (numpy, matplotlib,
 OpenCascade, pybullet) and the library load again for every command line; tests that only need
@@ -19,11 +20,12 @@ import contextlib
 import io
 import json
 import os
-import subprocess
 import sys
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
+
+import forked_cli
 
 
 @dataclass
@@ -42,13 +44,9 @@ def run_in_one_process(
     tmp.mkdir(parents=True, exist_ok=True)
     given, results = tmp / "commands.json", tmp / "results.json"
     given.write_text(json.dumps([{"argv": [str(a) for a in argv], "cwd": str(cwd)} for argv, cwd in commands]))
-    done = subprocess.run(
-        [sys.executable, __file__, str(given), str(results)],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        umask=-1 if umask is None else umask,
-    )
+    argv = [__file__, str(given), str(results)]
+    code = f"import runpy, sys\nsys.argv = {argv!r}\nrunpy.run_path(sys.argv[0], run_name='__main__')\n"
+    done = forked_cli.run_script(code, cwd=Path(__file__).parent, timeout=timeout, umask=-1 if umask is None else umask)
     if done.returncode != 0 or not results.exists():
         raise AssertionError(f"the command runner died (exit {done.returncode}):\n{done.stderr[-3000:]}")
     return [Ran(**r) for r in json.loads(results.read_text())]
