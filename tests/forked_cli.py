@@ -12,6 +12,7 @@ the command runs as ``python -m actgen`` instead (same result, only slower).
 
 from __future__ import annotations
 
+import faulthandler
 import importlib
 import os
 import select
@@ -141,6 +142,8 @@ def _child(
         sys.stdin = open(0, encoding="utf-8", closefd=False)
         sys.stdout = open(1, "w", encoding="utf-8", closefd=False)
         sys.stderr = open(2, "w", encoding="utf-8", closefd=False)
+        if faulthandler.is_enabled():  # pytest's writes to the terminal: a crash here belongs to our stderr
+            faulthandler.enable(file=sys.stderr)
         sys.argv = list(args)
         code = target()
     except SystemExit as exc:
