@@ -101,8 +101,11 @@ def batch(jobs: Sequence[dict], timeout: float = 300.0) -> list[Done]:
     ]
 
 
-def run_actgen(*argv: object, timeout: float = 120.0) -> subprocess.CompletedProcess:
-    """One actgen command as a user runs it: its own process."""
+def run_actgen(*argv: object, timeout: float = 120.0, fresh: bool = False) -> subprocess.CompletedProcess:
+    """One actgen command in a process of its own: forked from the test process (tests/forked_cli.py),
+    or with ``fresh`` as a user runs it, ``python -m actgen`` (the CAD family's one such test)."""
+    if not fresh:
+        return forked_cli.run(argv, cwd=ROOT, timeout=timeout)
     return subprocess.run(
         [sys.executable, "-m", "actgen", *map(str, argv)], capture_output=True, text=True, timeout=timeout, cwd=ROOT
     )

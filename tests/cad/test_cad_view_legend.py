@@ -15,7 +15,7 @@ pytestmark = pytest.mark.cad
 def test_view_has_a_legend_few_ticks_and_labels_on_white(tmp_path):
     picture = tmp_path / "view.svg"
     done = run_actgen(
-        "cad", "view", CAD / "assembly.annotated.step", "--session", SESSION, "--out", picture, timeout=300
+        "cad", "view", CAD / "assembly.annotated.step", "--session", SESSION, "--out", picture, timeout=300, fresh=True
     )
     assert done.returncode == 0, done.stderr
     svg = picture.read_text(encoding="utf-8")
