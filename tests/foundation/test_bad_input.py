@@ -3,18 +3,17 @@
 from __future__ import annotations
 
 import subprocess
-import sys
 from pathlib import Path
 
+import forked_cli
 from actgen.library import Library
 
 
 def run_validate(*paths: Path) -> subprocess.CompletedProcess:
-    """``actgen validate`` in a process of its own; a hang (60 s) fails the test. How fast a refusal
-    is: the hostile-input goals of ``make bench`` (benchmarks/bench_startup.py)."""
-    return subprocess.run(
-        [sys.executable, "-m", "actgen", "validate", *map(str, paths)], capture_output=True, text=True, timeout=60
-    )
+    """``actgen validate`` in a process of its own (forked from this one, tests/forked_cli.py); a hang
+    (60 s) fails the test. How fast a refusal is: the hostile-input goals of ``make bench``
+    (benchmarks/bench_startup.py)."""
+    return forked_cli.run(["validate", *paths], timeout=60)
 
 
 def test_alias_bomb_is_refused_quickly(tmp_path: Path):

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+import forked_cli
 from actgen.library import Library
 
 INVALID = Path(__file__).resolve().parents[1] / "data" / "invalid"
@@ -57,12 +56,9 @@ def test_unknown_kind_lists_known_kinds():
 
 
 def test_cli_json_reports_diagnostics_and_exit_2():
-    out = subprocess.run(
-        [sys.executable, "-m", "actgen", "validate", str(INVALID / "fork-arity.yaml"), "--json"],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+    out = forked_cli.run(
+        ["validate", str(INVALID / "fork-arity.yaml"), "--json"], timeout=60
+    )  # forked: python -m actgen is test_shipped_library's
     assert out.returncode == 2
     report = json.loads(out.stdout)
     assert report["diagnostics"][0] == {
@@ -77,11 +73,8 @@ def test_cli_json_reports_diagnostics_and_exit_2():
 
 
 def test_cli_human_output_is_file_line_element():
-    out = subprocess.run(
-        [sys.executable, "-m", "actgen", "validate", str(INVALID / "join-arity.yaml")],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+    out = forked_cli.run(
+        ["validate", str(INVALID / "join-arity.yaml")], timeout=60
+    )  # forked: python -m actgen is test_shipped_library's
     assert out.returncode == 2
     assert f'{INVALID / "join-arity.yaml"}:6: element "sync": a join needs at least two incoming edges' in out.stdout

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+import forked_cli
 from actgen.errors import InputError
 from actgen.library import Library
 from actgen.model.expr import evaluate, parse
@@ -241,15 +242,19 @@ def test_data_reading_of_constant_guards_keeps_every_finding_but_disabled_branch
     )
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess:
+def _cli(*args: str, fresh: bool = False) -> subprocess.CompletedProcess:
+    """The command with a bare environment: forked from this process (tests/forked_cli.py), or with
+    ``fresh`` as ``python -m actgen`` (the verify family's one such run)."""
     env = {"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"}
+    if not fresh:
+        return forked_cli.run(args, cwd=ROOT, env=env, timeout=120)
     return subprocess.run(
         [sys.executable, "-m", "actgen", *args], capture_output=True, text=True, env=env, cwd=ROOT, timeout=120
     )
 
 
 def test_cli_prints_the_witness_and_simulate_reproduces_it():
-    done = _cli("verify", str(HERE / "data" / "no_branch.yaml"), "--json", "--activity", "no_branch_model")
+    done = _cli("verify", str(HERE / "data" / "no_branch.yaml"), "--json", "--activity", "no_branch_model", fresh=True)
     assert done.returncode == 1
     (finding,) = json.loads(done.stdout)["findings"]
     assert finding["kind"] == "no_branch" and finding["witness"] == {"inputs": {"x": 0}}
