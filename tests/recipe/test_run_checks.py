@@ -39,10 +39,10 @@ def _env(cache: Path | None) -> dict[str, str]:
     return env
 
 
-def answer(*args: str, cache: Path | None = None) -> tuple[int, str, str]:
-    """(exit code, stdout, stderr) of a command whose imports are not asserted: a forked child of
-    this process (tests/forked_cli.py), with the same environment as ``actgen`` below."""
-    done = forked_cli.run(args, cwd=ROOT, env=_env(cache), timeout=300)
+def answer(*args: str) -> tuple[int, str, str]:
+    """(exit code, stdout, stderr) of a command whose imports are not asserted and that uses no
+    cache: a forked child of this process (tests/forked_cli.py), environment as ``actgen``'s below."""
+    done = forked_cli.run(args, cwd=ROOT, env=_env(None), timeout=300)
     return done.returncode, done.stdout, done.stderr
 
 
@@ -135,14 +135,15 @@ def test_warnings_are_printed_once_and_a_second_run_takes_the_motion_check_from_
 def test_a_damaged_cache_entry_is_ignored(tmp_path):
     recipe = kr6_recipe(tmp_path, place_x=1.2)
     cache = tmp_path / "cache"
-    first = answer("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
+    # a fresh interpreter: the cache is used only while the checker is not imported (this process has it)
+    first = actgen("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
     entries = list((cache / "cellcheck").glob("*.json"))
     assert first[0] == 2 and entries
     for entry in entries:
         data = json.loads(entry.read_text())
         data["findings"] = [[["skills"], "x", "planted", "fatal"]]
         entry.write_text(json.dumps(data))
-    again = answer("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
+    again = actgen("recipe", "validate", str(recipe), "--cell", str(KR6), "--json", cache=cache)
     assert again[:2] == first[:2] and "planted" not in again[1]
 
 
