@@ -373,6 +373,16 @@ class _PyBuilder:
 # --- the whole library ---------------------------------------------------------------------------
 
 
+NOTE_NAMES = 5  # callers a note names; a primitive of a big library has hundreds
+
+
+def _first_few(names: list[str], shown: int = NOTE_NAMES) -> str:
+    """``a, b, c, d, e and 395 more``: a note stays one line however many cases inline the primitive."""
+    if len(names) <= shown:
+        return ", ".join(names)
+    return f"{', '.join(names[:shown])} and {len(names) - shown} more"
+
+
 def _no_case_diagnostics(
     library: Library, no_case: list[tuple[Activity, str]], cases: Mapping[str, object]
 ) -> list[Diagnostic]:
@@ -390,7 +400,7 @@ def _no_case_diagnostics(
         if callers:
             message = (
                 f"{activity.name}: no selector case of its own ({layout}); inlined into the robot cases that call it: "
-                f"{', '.join(callers)}"
+                f"{_first_few(callers)}"
             )
             result.append(Diagnostic("codegen-inlined", message, activity.loc, activity.name, Severity.NOTE))
         else:
