@@ -30,14 +30,25 @@ _JOB: tuple[Callable[[str], Any], bool, Any] | None = None  # what a forked work
 
 
 def render_targets(
-    targets: Sequence[str], backend_of: Callable[[str], Any], config: Any, check: bool, cases: int
+    targets: Sequence[str],
+    backend_of: Callable[[str], Any],
+    config: Any,
+    check: bool,
+    cases: int,
+    prepare: Callable[[str], None] = lambda target: None,
 ) -> dict[str, dict[str, str]]:
-    """Target -> its files (``backend_of(target).render(check)``), in target order."""
+    """Target -> its files (``backend_of(target).render(check)``), in target order. ``prepare(target)``
+    imports what the target's render needs: called for every target before the workers fork, so
+    they inherit the modules (numpy, lark, the parsers: a quarter second each) instead of importing
+    them again."""
     robots = [t for t in targets if t != PC_TARGET]
     offload = robots[1:] if check and cases >= PARALLEL_CASES and _can_fork() else []
     if not offload:
         return {t: backend_of(t).render(check) for t in targets}
     from actgen.codegen import parsecheck  # noqa: F401  imported once, before the fork, not in every worker
+
+    for target in targets:
+        prepare(target)
 
     global _JOB
     start = len(config.warnings)

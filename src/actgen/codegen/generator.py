@@ -168,7 +168,20 @@ def generate(
         TABLE_FILE: json.dumps(table_json(program.signatures, program.retired, facts), indent=2) + "\n"
     }
     with paused_gc():  # the parse check builds a syntax tree per robot file and frees no cycles
-        rendered = render_targets(targets, lambda t: backends[t](program, config), config, check, len(program.cases))
+        rendered = render_targets(
+            targets, lambda t: backends[t](program, config), config, check, len(program.cases), _preparer(backends)
+        )
     for target, texts in rendered.items():
         files.update({f"{target}/{name}": text for name, text in texts.items()})
     return Generated(files, list(config.warnings))
+
+
+def _preparer(backends: Backends) -> Callable[[str], None]:
+    """``prepare(target)``: the backend factory's own ``prepare`` (imports before a fork), if it has one."""
+
+    def prepare(target: str) -> None:
+        hook = getattr(backends[target], "prepare", None)
+        if hook is not None:
+            hook()
+
+    return prepare

@@ -20,7 +20,6 @@ import importlib.util
 import pkgutil
 import sys
 from collections.abc import Callable, Iterable, Mapping
-from functools import partial
 from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any
@@ -138,12 +137,24 @@ def backends() -> dict[str, Callable[..., Any]]:
 
     found: dict[str, Callable[..., Any]] = {"python": PythonBackend}
     for name, description in languages().items():
-        found[name] = partial(_robot_backend, description)
+        found[name] = RobotFactory(description)
     return found
 
 
-def _robot_backend(description: LanguageDescription, program: Any, config: Any) -> Any:
-    return description.backend()(program, config, description)
+class RobotFactory:
+    """A robot language's backend factory ``(program, config)``; ``prepare`` imports what its
+    render and parse check need (the backend, the parser, lark), so that the generator can do it
+    once before it forks the targets' workers rather than in each of them."""
+
+    def __init__(self, description: LanguageDescription):
+        self.description = description
+
+    def __call__(self, program: Any, config: Any) -> Any:
+        return self.description.backend()(program, config, self.description)
+
+    def prepare(self) -> None:
+        self.description.backend()
+        self.description.interpretation()
 
 
 def targets() -> tuple[str, ...]:

@@ -16,11 +16,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import jinja2
-import jinja2.bccache
 
 from actgen.catalogue.constraints import identifier
 from actgen.cell_defaults import DEFAULT_LIMITS, IDENTITY_POSE, Limits, Pose
 from actgen.codegen import ir
+from actgen.codegen.templatecache import COMPILED
 from actgen.errors import Diagnostic, ModelError, Severity, SourceLocation
 from actgen.wire.language import LanguageDescription
 
@@ -230,25 +230,6 @@ class ExprRenderer:
             ) from None
 
 
-class _MemoryBytecode(jinja2.BytecodeCache):
-    """Compiled templates kept for the process, keyed by template file and source checksum: a new
-    environment per backend then costs no recompilation (filters are looked up at render time)."""
-
-    def __init__(self) -> None:
-        self.code: dict[str, bytes] = {}
-
-    def load_bytecode(self, bucket: jinja2.bccache.Bucket) -> None:
-        data = self.code.get(bucket.key)
-        if data is not None:
-            bucket.bytecode_from_string(data)
-
-    def dump_bytecode(self, bucket: jinja2.bccache.Bucket) -> None:
-        self.code[bucket.key] = bucket.bytecode_to_string()
-
-
-_COMPILED = _MemoryBytecode()
-
-
 def environment(folder: Path, filters: Mapping[str, Callable]) -> jinja2.Environment:
     """A new environment for one backend instance: its templates, its filters, nothing shared,
     so two backends (two cells, two threads) never see each other's filters."""
@@ -259,7 +240,7 @@ def environment(folder: Path, filters: Mapping[str, Callable]) -> jinja2.Environ
         keep_trailing_newline=True,
         trim_blocks=True,
         lstrip_blocks=True,
-        bytecode_cache=_COMPILED,
+        bytecode_cache=COMPILED,  # compiled once per template source: in memory and in the user cache
     )
     env.tests.update(
         {

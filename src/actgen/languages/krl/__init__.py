@@ -7,6 +7,7 @@ A/B/C degrees; case-insensitive names of at most 24 characters; arrays from 1; `
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from actgen.wire.language import WORD_OPERATORS, CaseShape, Interpretation, LanguageDescription
 
@@ -21,9 +22,17 @@ def backend() -> type:
 
 def interpretation() -> Interpretation:
     from actgen.languages.krl import parser
+
+    return Interpretation(parser.load, parser.parse_units_fast, _runtime)
+
+
+def _runtime(bridge: Any, **options: Any) -> Any:
+    """The controller runtime, imported only when a program runs (not named ``runtime``: the
+    submodule of that name would replace it on the package): the parse check of ``generate``
+    needs the parser alone, not the interpreter's devices, cell and geometry."""
     from actgen.languages.krl.runtime import KrlRuntime
 
-    return Interpretation(parser.load, parser.parse_units_fast, KrlRuntime)
+    return KrlRuntime(bridge, **options)
 
 
 LANGUAGE = LanguageDescription(

@@ -7,6 +7,7 @@ case-sensitive names (actgen emits at most 63 characters); lists from 0; digital
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from actgen.wire.language import PY_OPERATORS, CaseShape, Interpretation, LanguageDescription
 
@@ -21,9 +22,17 @@ def backend() -> type:
 
 def interpretation() -> Interpretation:
     from actgen.languages.urscript import parser
+
+    return Interpretation(parser.load, parser.parse_units_fast, _runtime)
+
+
+def _runtime(bridge: Any, **options: Any) -> Any:
+    """The controller runtime, imported only when a program runs (not named ``runtime``: the
+    submodule of that name would replace it on the package): the parse check of ``generate``
+    needs the parser alone, not the interpreter's devices, cell and geometry."""
     from actgen.languages.urscript.runtime import UrRuntime
 
-    return Interpretation(parser.load, parser.parse_units_fast, UrRuntime)
+    return UrRuntime(bridge, **options)
 
 
 LANGUAGE = LanguageDescription(
