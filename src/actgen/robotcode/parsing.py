@@ -163,7 +163,10 @@ def is_token(value: Any, kind: str | None = None) -> bool:
 
 
 def meta_line(meta: Any) -> int:
-    """The source line of a tree node; 0 where lark kept no position (an empty rule)."""
+    """The source line of a tree node; 0 where lark kept no position (an empty rule) or where the
+    parse keeps none (``None``: the check of generated code, some 60,000 calls per big file)."""
+    if meta is None:
+        return 0
     return getattr(meta, "line", 0) if not getattr(meta, "empty", True) else 0
 
 
