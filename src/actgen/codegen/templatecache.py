@@ -18,7 +18,6 @@ memory only).
 
 from __future__ import annotations
 
-import hashlib
 import importlib.util
 import marshal
 import os
@@ -30,6 +29,7 @@ import jinja2
 import jinja2.bccache
 
 from actgen.loaders.cache import cache_dir
+from actgen.loaders.digest import blake2b
 
 FORMAT = "1 trim_blocks lstrip_blocks keep_trailing_newline StrictUndefined"  # bump when environment() changes
 FOLDER = "templates"
@@ -40,9 +40,7 @@ def _folder() -> Path | None:
     base = cache_dir()
     if base is None:
         return None
-    tag = hashlib.blake2b(
-        f"{FORMAT}\0{jinja2.__version__}\0".encode() + importlib.util.MAGIC_NUMBER, digest_size=8
-    ).hexdigest()
+    tag = blake2b(f"{FORMAT}\0{jinja2.__version__}\0".encode() + importlib.util.MAGIC_NUMBER, digest_size=8).hexdigest()
     return base / FOLDER / tag
 
 
