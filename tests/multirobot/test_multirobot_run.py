@@ -54,7 +54,8 @@ def unsafe() -> tuple[int, dict]:
 def test_the_two_robot_assembly_places_every_part_with_both_programs_interpreted(compared):
     code, payload = compared
     two, one = payload["runs"]
-    assert code == 0 and two["status"] == "completed" and two["failure"] is None
+    assert two["failure"] is None, two["failure"]
+    assert code == 0 and two["status"] == "completed"
     assert {(r["robot"], r["language"]) for r in two["robots"]} == {("ur5e", "urscript"), ("kr6", "krl")}
     assert all(r["motions"] > 5 and r["fault"] is None for r in two["robots"])
     # the KR 6's controller is as strict as in its one-robot cell: every Cartesian PTP's Status checked
@@ -78,6 +79,7 @@ def test_the_runs_gantt_chart_shows_both_robots_and_the_zones_on_the_physics_clo
 def test_two_robots_are_faster_than_one(compared):
     _, payload = compared
     two, one = payload["runs"]
+    assert two["failure"] is None and one["failure"] is None, (two["failure"], one["failure"])
     assert one["status"] == "completed" and all(p["within_tolerance"] for p in one["parts"])
     assert {r["robot"] for r in one["robots"]} == {"ur5e"}
     assert payload["speedup"] == pytest.approx(one["makespan_s"] / two["makespan_s"], abs=1e-3)
@@ -86,6 +88,6 @@ def test_two_robots_are_faster_than_one(compared):
 
 def test_without_the_interlock_the_robots_touch(unsafe):
     code, report = unsafe
-    assert code == 1 and report["status"] == "failed"
+    assert code == 1 and report["status"] == "failed", report["failure"]
     assert "kr6|ur5e" in report["robot_contacts"]
     assert report["failure"].startswith("robots kr6 and ur5e touched at")
