@@ -17,7 +17,8 @@ from actgen.semantics.devices import DeviceError, DeviceHandler, OpRequest, OpRe
 from actgen.wire.units import pack
 
 CORPUS = Path(__file__).resolve().parents[1] / "data" / "robotcode"
-IIWA_CELL = Path(__file__).resolve().parents[2] / "activity_models" / "cells" / "iiwa_cell.yaml"
+MODELS = Path(__file__).resolve().parents[2] / "activity_models"
+IIWA_CELL = MODELS / "cells" / "iiwa_cell.yaml"
 
 
 class RecordingCell(DeviceHandler):

@@ -23,13 +23,11 @@ pytestmark = pytest.mark.sim
 
 
 @pytest.fixture(scope="module")
-def rows(tmp_path_factory) -> dict[str, dict]:
+def rows() -> dict[str, dict]:
+    """The four runs, unrecorded: each row carries its run's final part poses (pictures cost ~1 s a run)."""
     library = Library.load([MODELS])
     recipe = load_recipe(str(RECIPE), library).raise_for_errors()
-    record = tmp_path_factory.mktemp("runs")
-    return {
-        row["controller"]: row for row in compare_controllers(recipe, library, CELL, [MODELS], seed=0, record=record)
-    }
+    return {row["controller"]: row for row in compare_controllers(recipe, library, CELL, [MODELS], seed=0)}
 
 
 def test_the_virtual_controller_reference_succeeds(rows):

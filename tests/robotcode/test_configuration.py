@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 from robotcode_helpers import PcServer, RecordingCell
 
-import forked_cli
 from actgen.cell import IoSpec, load_cell
 from actgen.codegen.generator import config_from_cell
 from actgen.geometry import Pose
@@ -157,29 +156,13 @@ def test_a_target_beside_the_robot_is_solved_the_short_way():
 
 
 @pytest.mark.sim
-def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
+def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(vendor_run):
     """The whole assembly with the KRL program in its interpreter as the KR 6's controller (the
     cell process passes the arm, so every PTP goes through the Status check), at seed 8: in the
     old layout (block_1 at x 0.40) that start jitter put the first pick's descent through A5 = 0
     and the program stopped ("move_lin refused before any motion")."""
-
-    done = forked_cli.run(
-        [
-            "run",
-            str(MODELS / "recipes" / "assembly.json"),
-            "--cell",
-            str(MODELS / "cells" / "kr6_cell.yaml"),
-            "--controller",
-            "krl",
-            "--json",
-            "--seed",
-            "8",
-        ],
-        cwd=ROOT,
-        timeout=600,
-    )
-    report = json.loads(done.stdout)
-    assert done.returncode == 0, (report.get("failure"), report.get("robot_connections"), done.stderr[-2000:])
+    code, report, stderr = vendor_run("kr6_cell.yaml")
+    assert code == 0, (report.get("failure"), report.get("robot_connections"), stderr[-2000:])
     assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6
     assert report["robot_connections"][0]["motions"] > 0
 

@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 from robotcode_helpers import PcServer, RecordingCell, pc_pack
 
-import forked_cli
 from actgen.cell import IoSpec, load_cell
 from actgen.codegen.generator import config_from_cell
 from actgen.geometry import Pose
@@ -167,15 +166,9 @@ def test_an_axis_on_a_quadrant_boundary_is_in_both_quadrants_and_no_further():
 
 
 @pytest.mark.sim
-def test_the_demo_assembly_runs_on_the_irb1200_with_every_movej_under_confj_on():
-    done = forked_cli.run(
-        ["run", str(MODELS / "recipes" / "assembly.json"), "--cell", str(IRB_PATH)]
-        + ["--controller", "rapid", "--json"],
-        cwd=ROOT,
-        timeout=600,
-    )
-    report = json.loads(done.stdout)
-    assert done.returncode == 0, (report.get("robot_connections"), done.stderr[-2000:])
+def test_the_demo_assembly_runs_on_the_irb1200_with_every_movej_under_confj_on(vendor_run):
+    code, report, stderr = vendor_run(IRB_PATH.name)
+    assert code == 0, (report.get("robot_connections"), stderr[-2000:])
     assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6
     assert all(part["position_error_mm"] < 1.0 for part in report["parts"]), report["parts"]
     [session] = report["robot_connections"]

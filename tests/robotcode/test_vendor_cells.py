@@ -4,14 +4,12 @@ reach and joint limits are the data sheets', and the assembly runs on each."""
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 import pytest
 from lxml import etree
 
-import forked_cli
 from actgen.cell import load_cell
 from actgen.runtime.backends.robotprogram import OWN_ROBOT_CELLS, own_robot_cells
 
@@ -66,14 +64,11 @@ def test_every_language_has_its_own_vendors_robot_cell_with_the_same_tool():
 
 @pytest.mark.sim
 @pytest.mark.parametrize("cell", ["kr6_cell.yaml", "irb1200_cell.yaml"])
-def test_the_assembly_runs_on_the_vendor_robot(cell):
-    done = forked_cli.run(
-        ["run", str(ROOT / "activity_models" / "recipes" / "assembly.json"), "--cell", str(CELLS / cell), "--json"],
-        cwd=ROOT,
-        timeout=300,
-    )
-    report = json.loads(done.stdout)
-    assert done.returncode == 0, (report.get("message"), done.stderr[-2000:])
+def test_the_assembly_runs_on_the_vendor_robot(cell, vendor_run):
+    """Through the vendor's own language (KRL on the KR 6, RAPID on the IRB 1200) in the
+    interpreter: the run the configuration tests check too, read here for its placements."""
+    code, report, stderr = vendor_run(cell)
+    assert code == 0, (report.get("failure"), stderr[-2000:])
     assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6
     assert all(p["position_error_mm"] <= 1.0 and p["orientation_error_deg"] <= 1.0 for p in report["parts"])
     assert report["table_contacts"] == 0

@@ -208,6 +208,7 @@ class PcSide(Backend):
                     parts=judge_parts(self.recipe, self.library, parts_cell, data["parts"], self.statuses),
                     sim_seconds=data["sim_seconds"],
                     table_contacts=data["table_contacts"],
+                    final_part_poses=data.get("final_part_poses"),
                     cell_operations=[{k: op[k] for k in ("op", "path", "moved")} for op in data["operations"]],
                 )
                 if self.record:

@@ -9,7 +9,6 @@ every robot side for the comparison table of ``actgen demo``.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -157,8 +156,8 @@ def compare_controllers(
     interpreted program: one row each (``controller``, ``cell``, ``status``, ``skills``, ``parts``,
     ``sim_seconds``, ``wall_seconds``, ``device_ops``: the cell's motions and gripper operations).
     ``cells`` gives a language its own cell (its own robot; default ``cell_path``). With ``record``
-    each run writes its pictures and cell trace to ``record/<controller>`` and the row also has
-    ``final_part_poses`` (from the trace)."""
+    each run writes its pictures and cell trace to ``record/<controller>``. Every row has the
+    ``final_part_poses`` of its run's report (no record needed to compare where the parts ended)."""
 
     def folder(name: str) -> str | None:
         return None if record is None else str(Path(record) / name)
@@ -191,13 +190,7 @@ def compare_controllers(
         )
         for language in languages
     ]
-    rows = [dict(_row(name, report), cell=parsed[cell].cell) for name, cell, report in reports]
-    for row in rows if record is not None else ():
-        trace = Path(record) / row["controller"] / "cell_trace.json"
-        row["final_part_poses"] = (
-            json.loads(trace.read_text(encoding="utf-8"))["final_part_poses"] if trace.is_file() else None
-        )
-    return rows
+    return [dict(_row(name, report), cell=parsed[cell].cell) for name, cell, report in reports]
 
 
 def _row(controller: str, report: dict[str, Any]) -> dict[str, Any]:
@@ -210,4 +203,5 @@ def _row(controller: str, report: dict[str, Any]) -> dict[str, Any]:
         "wall_seconds": report.get("wall_seconds"),
         "device_ops": [(op["op"], op["moved"]) for op in report.get("cell_operations") or () if op["op"] in DEVICE_OPS],
         "robot_connections": report.get("robot_connections"),
+        "final_part_poses": report.get("final_part_poses"),
     }
