@@ -5,6 +5,7 @@ parses exactly as one built from the grammar, and a damaged, foreign or stale en
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import lark
@@ -29,6 +30,21 @@ PROGRAMS = {
 def cache(tmp_path, monkeypatch) -> Path:
     monkeypatch.setenv("ACTGEN_CACHE_DIR", str(tmp_path))
     return tmp_path
+
+
+@pytest.fixture(scope="module")
+def krl_built(tmp_path_factory) -> Path:
+    """A cache holding the KRL grammar's entry, built once: tests that need an entry to damage,
+    mismatch or sit beside another copy it instead of building the grammar again (~0.5 s each)."""
+    folder = tmp_path_factory.mktemp("krl-cache")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("ACTGEN_CACHE_DIR", str(folder))
+        lark_tables.parser(KRL.grammar_file)
+    return folder
+
+
+def with_krl_entry(cache: Path, krl_built: Path) -> None:
+    shutil.copytree(krl_built / lark_tables.FOLDER, cache / lark_tables.FOLDER)
 
 
 def entries(cache: Path) -> list[Path]:
@@ -60,8 +76,8 @@ def test_a_second_parser_is_loaded_from_the_entry_and_parses_as_lark_does(name, 
 
 
 @pytest.mark.parametrize("damage", ["not json {", '{"key": "another", "format": 1, "tables": {}}', '{"key": 3}'])
-def test_a_damaged_or_foreign_entry_is_ignored_and_rebuilt(damage, cache, monkeypatch):
-    lark_tables.parser(KRL.grammar_file)
+def test_a_damaged_or_foreign_entry_is_ignored_and_rebuilt(damage, cache, monkeypatch, krl_built):
+    with_krl_entry(cache, krl_built)
     [entry] = entries(cache)
     entry.write_text(damage if "another" not in damage else damage.replace("another", "0" * 40))
     parser = lark_tables.parser(KRL.grammar_file)
@@ -71,8 +87,8 @@ def test_a_damaged_or_foreign_entry_is_ignored_and_rebuilt(damage, cache, monkey
     lark_tables.parser(KRL.grammar_file)
 
 
-def test_an_entry_whose_key_does_not_match_is_not_used(cache, monkeypatch):
-    lark_tables.parser(KRL.grammar_file)
+def test_an_entry_whose_key_does_not_match_is_not_used(cache, monkeypatch, krl_built):
+    with_krl_entry(cache, krl_built)
     [entry] = entries(cache)
     stored = json.loads(entry.read_text())
     stored["key"] = "0" * 40
@@ -84,11 +100,15 @@ def test_an_entry_whose_key_does_not_match_is_not_used(cache, monkeypatch):
     assert built == [1] and json.loads(entry.read_text())["key"] == entry.stem
 
 
-def test_an_edited_grammar_gets_its_own_entry(cache, tmp_path):
+def test_an_edited_grammar_gets_its_own_entry(cache, tmp_path, krl_built, monkeypatch):
     edited = tmp_path / "grammar.lark"
     edited.write_text(KRL.grammar_file.read_text() + "\n// edited\n")
-    lark_tables.parser(KRL.grammar_file)
+    with_krl_entry(cache, krl_built)
+    [original] = entries(cache)
     lark_tables.parser(edited)
+    assert len(entries(cache)) == 2 and original in entries(cache)
+    no_grammar_building(monkeypatch)  # the original's entry is still the one it loads
+    lark_tables.parser(KRL.grammar_file)
     assert len(entries(cache)) == 2
 
 

@@ -255,5 +255,8 @@ def test_a_crash_of_the_cell_process_fails_that_run_only(library):
     assert "robot" in report["skills"][1]["message"] and "place" in report["skills"][1]["message"]
     assert report["parts"] is None and report["cell_error"]  # the cell is gone: no report from it
     assert "without a report" in report["robot_connections"][0]["ended"]
-    # ... and this process is fine: the next run in the same interpreter succeeds
-    assert run_via_controller(recipe, library, str(CELL), [str(MODELS)], seed=0)["status"] == "succeeded"
+    # ... and this process is fine: the next run in the same interpreter (a new cell process) succeeds;
+    # the one-skill scan recipe proves it as well as the whole assembly would
+    scan = load_recipe(str(MODELS / "recipes" / "scan_tracked.json"), library).raise_for_errors()
+    after = run_via_controller(scan, library, str(CELL), [str(MODELS)], seed=0)
+    assert after["status"] == "succeeded" and after["robot_connections"][0]["ended"] == "closed", after
