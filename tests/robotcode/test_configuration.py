@@ -16,7 +16,16 @@ from robotcode_helpers import PcServer, RecordingCell
 from actgen.cell import IoSpec, load_cell
 from actgen.codegen.generator import config_from_cell
 from actgen.geometry import Pose
-from actgen.geometry.kinematics import abb_confdata, arm_of, kuka_status, kuka_turn, pose_matrix, stretched_angle
+from actgen.geometry.kinematics import (
+    Chain,
+    abb_confdata,
+    arm_of,
+    kuka_status,
+    kuka_turn,
+    pose_matrix,
+    solve,
+    stretched_angle,
+)
 from actgen.languages import load_program
 from actgen.languages.krl.backend import work_status
 from actgen.library import Library
@@ -153,6 +162,22 @@ def test_a_target_beside_the_robot_is_solved_the_short_way():
     found = kr6.solutions(flange)
     assert {kuka_status(kr6.chain, q) for q in found} == {2, 6}
     assert all(abs(math.degrees(q[0]) + 90.0) < 0.5 for q in found)
+
+
+def test_a_target_beyond_the_links_reach_is_refused_without_a_search(monkeypatch):
+    """The solver refused a target 3 m away only after its seeds' 300 iterations each (seconds);
+    the links' lengths bound where the flange can be, so such a target is refused at once."""
+    arm = config_from_cell(KR6).arm.configurator().arm
+    home = np.asarray(arm.home, dtype=float)
+    at_home = arm.chain.flange_pose(home)
+    assert np.allclose(solve(arm.chain, at_home, home + 0.05), home, atol=1e-3)  # a reachable one is solved
+    far = at_home.copy()
+    far[:3, 3] = [2.0, 0.0, 0.4]  # 2 m from axis 1; the KR 6's links add up to about 1 m
+    frames = []
+    real = Chain.frames
+    monkeypatch.setattr(Chain, "frames", lambda chain, q: frames.append(1) or real(chain, q))
+    assert solve(arm.chain, far, home, iterations=300) is None and frames == []  # not one iteration
+    assert arm.solutions(far) == []
 
 
 @pytest.mark.sim

@@ -143,6 +143,16 @@ def load_chain(path: Path, flange_link: str, lenient: bool = False) -> Chain:
     return Chain(tuple(joints), pending)
 
 
+def beyond_reach(chain: Chain, target: np.ndarray) -> bool:
+    """True when no posture puts the flange at ``target``'s position: the joints rotate about their
+    own origins, so the origins keep their distances and the flange is never farther from axis 1's
+    origin than the sum of the link lengths after it."""
+    reach = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[1:]) + float(
+        np.linalg.norm(chain.flange[:3, 3])
+    )
+    return float(np.linalg.norm(target[:3, 3] - chain.joints[0].origin[:3, 3])) > reach + 1e-9
+
+
 def solve(
     chain: Chain,
     target: np.ndarray,
@@ -152,7 +162,10 @@ def solve(
     tolerance: float = 1e-5,
 ) -> np.ndarray | None:
     """Joint angles putting the flange at ``target`` (4x4), from ``seed`` by damped least squares
-    on the geometric Jacobian; None when it does not converge (or leaves ``limits``)."""
+    on the geometric Jacobian; None when it does not converge (or leaves ``limits``), at once for a
+    target farther from axis 1 than the links reach (a search of such a target took seconds)."""
+    if beyond_reach(chain, target):
+        return None
     q = np.array(seed, dtype=float)
     for _ in range(iterations):
         frames = chain.frames(q)
