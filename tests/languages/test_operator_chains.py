@@ -139,7 +139,7 @@ def both(language: Language, source: str) -> list:
 
 @pytest.mark.parametrize("language", [KRL, RAPID, URSCRIPT], ids=lambda lang: lang.name)
 def test_expressions_nest_by_the_languages_priorities(language):
-    @settings(max_examples=150, deadline=None)
+    @settings(max_examples=60, deadline=None)  # random deep trees; every operator pair is the exhaustive test below
     @given(trees(language))
     def check(tree):
         source, _ = text(language, tree)
