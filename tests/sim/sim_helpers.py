@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import json
 import textwrap
+import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import forked_cli
@@ -35,3 +37,47 @@ def run_isolated(code: str, timeout: float = 120.0) -> object:
             f"scenario process failed (exit {done.returncode}):\n{done.stdout[-2000:]}\n{done.stderr[-4000:]}"
         )
     return json.loads(lines[-1][len("RESULT ") :])
+
+
+# The demo recipe's recorded runs in text mode, one per route, shared by the tests that read them
+# (the skill-line streaming test, the demo placement and determinism tests, the generated
+# controller's report): the route's options, with the seed the readers need.
+STREAMED_ROUTES = {
+    "in-process": ["--seed", "5"],
+    "controller": ["--via-controller", "--seed", "7"],
+    "krl": ["--controller", "krl"],
+}
+
+
+@dataclass
+class Streamed:
+    """One ``actgen run RECIPE --record DIR`` as it streamed: stdout lines with their arrival
+    times, the exit code, stderr, the record folder and its ``summary.json`` (the run report)."""
+
+    lines: list[str]
+    arrived: list[float]
+    returncode: int
+    stderr: str
+    record: Path
+
+    @property
+    def summary(self) -> dict:
+        return json.loads((self.record / "summary.json").read_text())
+
+
+def stream_run(route: str, record: Path) -> Streamed:
+    """The demo recipe on ``route`` (``STREAMED_ROUTES``), recorded into ``record``."""
+    recipe = MODELS / "recipes" / "assembly.json"
+    command = ["run", recipe, "--cell", CELL, *STREAMED_ROUTES[route], "--record", record]
+    process = forked_cli.popen(command, cwd=ROOT)
+    lines, arrived = [], []
+    try:
+        for line in process.stdout:
+            lines.append(line)
+            arrived.append(time.monotonic())
+        process.wait(timeout=180)
+    finally:
+        process.kill()
+        err = process.stderr_text()
+        process.close()
+    return Streamed(lines, arrived, process.returncode, err, record)

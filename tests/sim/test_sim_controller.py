@@ -161,11 +161,12 @@ def test_pick_case_reports_the_vacuum_switch_as_its_ok_output(robot):
     assert empty  # the grip point lies 2 mm above the bare table
 
 
-def test_generated_controller_runs_the_demo_over_tcp(library, tmp_path):
-    recipe = load_recipe(str(MODELS / "recipes" / "assembly.json"), library).raise_for_errors()
-    report = run_via_controller(recipe, library, str(CELL), [str(MODELS)], seed=7, record=str(tmp_path))
+def test_generated_controller_runs_the_demo_over_tcp(streamed):
+    run = streamed("controller")  # --via-controller --seed 7 --record (the skill-line test reads it too)
+    assert run.returncode == 0, run.stderr
+    report = run.summary
     assert {"gantt.svg", "cell_trace.json", "capture_3_rgb.png", "end_scene_side.png"} <= set(report["recorded"])
-    assert all((tmp_path / name).is_file() for name in report["recorded"])
+    assert all((run.record / name).is_file() for name in report["recorded"])
     assert report["status"] == "succeeded", report
     for part in report["parts"]:
         assert part["position_error_mm"] <= 2.0 and part["orientation_error_deg"] <= 2.0

@@ -247,26 +247,16 @@ def test_recipe_make_refuses_localised_geometry_with_x_shorter_than_y(tmp_path):
     )
 
 
-@pytest.mark.parametrize("route", [[], ["--via-controller"], ["--controller", "krl"]])
-def test_each_skill_line_is_printed_as_the_skill_finishes(route, tmp_path):
-    record = tmp_path / "rec"
-    process = forked_cli.popen(["run", RECIPE, "--cell", CELL, *route, "--record", record], cwd=ROOT)
-    lines, arrived = [], []
-    try:
-        for line in process.stdout:
-            lines.append(line)
-            arrived.append(time.monotonic())
-        process.wait(timeout=180)
-    finally:
-        process.kill()
-        err = process.stderr_text()
-        process.close()
-    assert process.returncode == 0, err
+@pytest.mark.parametrize("route", ["in-process", "controller", "krl"], ids=["route0", "route1", "route2"])
+def test_each_skill_line_is_printed_as_the_skill_finishes(route, streamed):
+    run = streamed(route)  # the demo recipe in text mode with --record (sim_helpers.STREAMED_ROUTES)
+    lines, arrived = run.lines, run.arrived
+    assert run.returncode == 0, run.stderr
     assert [int(line.split()[0]) for line in lines[:6]] == [1, 2, 3, 4, 5, 6], lines
     assert re.match(r"\s+1\s+pick_localized\s+succeeded", lines[0])
     # printed at the end, all six lines would arrive together; the skills after the first take > 1 s
     assert arrived[5] - arrived[0] > 0.3, arrived
-    summary = json.loads((record / "summary.json").read_text())  # every route records its judged outcome
+    summary = run.summary  # every route records its judged outcome
     assert summary["status"] == "succeeded" and [p["within_tolerance"] for p in summary["parts"]] == [True] * 3
 
 

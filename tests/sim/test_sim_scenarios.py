@@ -22,10 +22,11 @@ def actgen_run(*extra: str) -> tuple[int, dict]:
 
 
 @pytest.fixture(scope="module")
-def demo_run(tmp_path_factory):
-    """One recorded demo run (seed 5), shared by the tolerance and the determinism test."""
-    folder = tmp_path_factory.mktemp("demo") / "rec"
-    return actgen_run("--seed", "5", "--record", str(folder)), folder
+def demo_run(streamed):
+    """One recorded demo run (seed 5, in process), shared by the tolerance and the determinism
+    test (and the skill-line test): its report is the record's ``summary.json``."""
+    run = streamed("in-process")
+    return (run.returncode, run.summary), run.record
 
 
 def test_demo_places_every_block_within_tolerance_without_touching_the_table(demo_run):
