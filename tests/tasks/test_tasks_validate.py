@@ -10,6 +10,7 @@ import sys
 
 from tasks_paths import ROOT, TASKS_RECIPE
 
+import forked_cli
 from actgen.recipe import check_recipe
 from actgen.recipe.source import Findings
 from actgen.recipe.tree import parse_tree, tree_to_json
@@ -127,10 +128,5 @@ def test_recipe_validate_cli_prints_the_problem_with_file_and_line(tmp_path, tas
         and 'element "$.tree.sequence[0].retry"' in proc.stderr
         and "Traceback" not in proc.stderr
     )
-    ok = subprocess.run(
-        [sys.executable, "-m", "actgen", "recipe", "validate", str(TASKS_RECIPE)],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    ok = forked_cli.run(["recipe", "validate", str(TASKS_RECIPE)], cwd=ROOT)  # the entry point ran above
     assert ok.returncode == 0 and "8 skill(s)" in ok.stdout
