@@ -256,6 +256,12 @@ class World:
         kwargs = {} if link_a is None else {"linkIndexA": link_a}
         return bool(_pb.getContactPoints(bodyA=body_a, bodyB=body_b, physicsClientId=self._id, **kwargs))
 
+    def contacts_of(self, body: int) -> set[int]:
+        """The other bodies touching ``body`` after the last step: one query for all of them (a
+        ``touching`` call per pair cost the two-robot world 15 queries a step, more than its physics)."""
+        points = _pb.getContactPoints(bodyA=body, physicsClientId=self._id)
+        return {b if a == body else a for _, a, b, *_ in points} - {body}
+
     def distance(self, body_a: int, link_a: int, body_b: int, limit: float) -> float | None:
         """Closest distance between a link and a body, or None when farther than ``limit``."""
         points = _pb.getClosestPoints(body_a, body_b, limit, linkIndexA=link_a, physicsClientId=self._id)

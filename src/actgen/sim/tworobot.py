@@ -76,14 +76,14 @@ class TwoRobotWorld:
         """Record this step's contacts; a robot touching the part its own cup holds is no contact."""
         names = sorted(self.scenes)
         for i, a in enumerate(names):
-            body_a = self.scenes[a].robot_body
+            near = self.world.contacts_of(self.scenes[a].robot_body)
             for b in names[i + 1 :]:
-                if self.world.touching(body_a, self.scenes[b].robot_body):
+                if self.scenes[b].robot_body in near:
                     _note(self.robot_contacts, f"{a}|{b}", clock)
-            if self.world.touching(body_a, self.table):
+            if self.table in near:
                 _note(self.table_contacts, a, clock)
             for part, body in self.parts.items():
-                if part != gripped.get(a) and self.world.touching(body_a, body):
+                if part != gripped.get(a) and body in near:
                     _note(self.part_contacts, f"{a}|{part}", clock)
 
     def close(self) -> None:
