@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
 from sim_helpers import CELL, MODELS, ROOT
 
+import forked_cli
 from actgen.cell import load_cell
 from actgen.errors import InputError, ModelError
 
@@ -46,23 +44,8 @@ def test_actgen_run_refuses_a_bad_cell_before_anything_runs(tmp_path):
     bad.parent.mkdir()
     bad.write_text(CELL.read_text().replace("urdf: kuka_iiwa/model.urdf", "urdf: no_such_robot/model.urdf"))
     record = tmp_path / "rec"
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "actgen",
-            "run",
-            str(MODELS / "recipes" / "assembly.json"),
-            "--cell",
-            str(bad),
-            "--record",
-            str(record),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=ROOT,
-    )
+    argv = ["run", str(MODELS / "recipes" / "assembly.json"), "--cell", str(bad), "--record", str(record)]
+    done = forked_cli.run(argv, cwd=ROOT, timeout=120)  # forked: test_sim_outcome's tcp:// test runs python -m actgen
     assert done.returncode == 2
     assert "cannot read robot URDF" in done.stderr and "Traceback" not in done.stderr
     assert not record.exists()  # no partial output
