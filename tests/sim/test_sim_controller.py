@@ -38,13 +38,15 @@ def library():
     return lib
 
 
-@pytest.fixture
-def robot(tmp_path, library):
-    """A PC-side server with the cell process connected to it as the robot."""
+@pytest.fixture(scope="module")
+def cell_process(tmp_path_factory, library):
+    """One cell process for the module's protocol tests: the robot side serves two connections
+    (one per test), then stands still; it ends when the service client hangs up."""
     program = lower(library)
-    table = tmp_path / "skill_table.json"
+    table = tmp_path_factory.mktemp("table") / "skill_table.json"
     table.write_text(json.dumps(table_json(program.signatures)))
     server = socket.create_server(("127.0.0.1", 0))
+    server.settimeout(30)
     cell = subprocess.Popen(
         [
             sys.executable,
@@ -60,6 +62,8 @@ def robot(tmp_path, library):
             str(table),
             "--language",
             "krl",
+            "--connections",
+            "2",
         ],
         stdout=subprocess.PIPE,
         text=True,
@@ -67,16 +71,21 @@ def robot(tmp_path, library):
         env={**os.environ, CELL_TOKEN_ENV: SERVICE_TOKEN},
     )
     ready = json.loads(cell.stdout.readline())
-    server.settimeout(30)
-    connection, _ = server.accept()
-    connection.settimeout(30)
-    pc = _Pc(connection, {s.name: s for s in program.signatures}, program.library_hash)
     service = CellClient("127.0.0.1", ready["service_port"], token=SERVICE_TOKEN)
-    yield pc, service
-    connection.close()
+    yield server, program, service
     service.close()
     server.close()
     cell.wait(timeout=30)
+
+
+@pytest.fixture
+def robot(cell_process):
+    """A PC-side connection from the cell process, connected to it as the robot (a new one per test)."""
+    server, program, service = cell_process
+    connection, _ = server.accept()
+    connection.settimeout(30)
+    yield _Pc(connection, {s.name: s for s in program.signatures}, program.library_hash), service
+    connection.close()
 
 
 class _Pc:
@@ -109,6 +118,7 @@ DOWN = [0.0, 1.0, 0.0, 0.0]
 def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     pc, service = robot
     pc.receive()
+    before = len(service.report()["operations"])  # the cell process serves both tests of the module
     assert (
         pc.raw
         == p.encode(p.hello(pc.library_hash), XML)
@@ -130,13 +140,13 @@ def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     assert outside.code == p.Status.BAD_VALUE  # outside the cell's workspace box
     backwards = pc.send(6, "move_ptp", {"target": {"position": [0.5, 0.0, 0.3], "quaternion": DOWN}, "speed": -0.5})
     assert (backwards.seq, backwards.code) == (6, p.Status.BAD_VALUE)  # a negative speed never reaches the cell
-    assert service.report()["operations"] == []
+    assert len(service.report()["operations"]) == before
     far = pc.send(7, "move_ptp", {"target": {"position": [1.08, 0.0, 0.3], "quaternion": DOWN}, "speed": 0.5})
     assert far.code == p.Status.DEVICE_ERROR  # inside the box, beyond the arm's reach
     assert service.report()["operations"][-1]["moved"] is False  # refused before any motion
     near = pc.send(8, "move_ptp", {"target": {"position": [0.5, 0.0, 0.3], "quaternion": DOWN}, "speed": 0.5})
     assert (near.type, near.seq, near.code, near.values) == (p.MessageType.REPLY, 8, p.Status.OK, ())
-    ops = service.report()["operations"]
+    ops = service.report()["operations"][before:]
     assert [o["op"] for o in ops] == ["move_ptp", "move_ptp"] and ops[-1]["moved"] is True
     pc.connection.sendall(
         b'<Frame><H T="1" S="9" C="4"/></Frame>'
@@ -145,7 +155,7 @@ def test_hello_and_replies_follow_the_protocol_byte_for_byte(robot):
     assert (bad.seq, bad.code) == (0, p.Status.MALFORMED)
     with pytest.raises(ConnectionError):
         pc.receive()
-    assert len(service.report()["operations"]) == 2  # nothing ran after the malformed frame
+    assert len(service.report()["operations"]) == before + 2  # nothing ran after the malformed frame
 
 
 def test_pick_case_reports_the_vacuum_switch_as_its_ok_output(robot):
