@@ -8,6 +8,7 @@ from robotcode_helpers import RecordingCell
 
 from actgen.cell import IoSpec
 from actgen.languages import load_program
+from actgen.languages.urscript.runtime import LOOP_GUARD
 from actgen.robotcode.device import RobotBridge
 from actgen.robotcode.errors import ProgramRefused
 from actgen.robotcode.program import ProgramRun
@@ -107,10 +108,10 @@ def test_urscript_loop_without_a_waiting_call_is_stopped_as_an_infinite_loop(tmp
     waiting = _write(
         tmp_path,
         "wait.script",
-        "def wait():\n  x = 0\n  while x < 20000:\n    x = x + 1\n    sync()\n  end\nend\nwait()\n",
-    )
+        f"def wait():\n  x = 0\n  while x < {LOOP_GUARD + 1000}:\n    x = x + 1\n    sync()\n  end\nend\nwait()\n",
+    )  # more iterations than the guard allows a loop that takes no time
     run, _ = _run(waiting)
-    assert run.error is None and run.interp.globals.values["x"] == 20000
+    assert run.error is None and run.interp.globals.values["x"] == LOOP_GUARD + 1000
 
 
 def test_urscript_reading_an_undefined_name_is_refused(tmp_path):
