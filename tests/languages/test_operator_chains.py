@@ -128,9 +128,17 @@ def without_lines(node):
     return A.Var(node.name, 0) if isinstance(node, A.Var) else A.Lit(node.value, 0)
 
 
+# Statements one after another in a language's program: many expressions parsed in one program.
+JOIN = {"krl": "\nx = ", "rapid": ";\nx := ", "urscript": "\n  x = "}
+
+
 def both(language: Language, source: str) -> list:
+    return parsed(language, language.program(source))
+
+
+def parsed(language: Language, program: str) -> list:
+    """The program's units by the interpreter's parser and by the generated-code check's."""
     module, file = PARSERS[language.name]
-    program = language.program(source)
     if module is krl:
         return [krl.parse_units(program, file), krl.parse_units_fast(program, file)]
     tree_path = module._Builder(file).transform(parse(module.LANGUAGE, program, file))
@@ -154,6 +162,7 @@ def test_expressions_nest_by_the_languages_priorities(language):
 def test_every_pair_of_operators_nests_by_priority(language):
     """Each operator beside each other one, on either side, alone and under NOT and minus."""
     a, b, c = ("var", "a"), ("var", "b"), ("var", "c")
+    trees = []
     for first in sorted(language.priority):
         for second in sorted(language.priority):
             shapes = [("bin", first, a, ("bin", second, b, c)), ("bin", second, ("bin", first, a, b), c)]
@@ -161,10 +170,14 @@ def test_every_pair_of_operators_nests_by_priority(language):
                 ("un", language.not_word, shapes[0]),
                 ("bin", first, ("un", "-", a), ("un", language.not_word, b)),
             ]
-            for tree in shapes:
-                source, _ = text(language, tree)
-                found = [without_lines(language.value(units)) for units in both(language, source)]
-                assert found == [built(language, tree)] * 2, source
+            trees += shapes
+    sources = [text(language, tree)[0] for tree in trees]
+    # one statement per expression in one program (a program per expression cost most of the time)
+    for units in parsed(language, language.program(JOIN[language.name].join(sources))):
+        body = units[0][2][0].body if language.name == "rapid" else units[0].body
+        assert len(body) == len(trees)
+        for source, tree, statement in zip(sources, trees, body):
+            assert without_lines(statement.value) == built(language, tree), source
 
 
 @pytest.mark.parametrize(

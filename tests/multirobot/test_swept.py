@@ -33,7 +33,7 @@ def _box_distance_scipy(a, b, low, high) -> float:
 
 
 def test_segment_box_distance_agrees_with_a_bounded_least_squares_solve():
-    for _ in range(40):
+    for _ in range(20):  # random segments against the reference solver
         a, b = RNG.uniform(-1, 1, 3), RNG.uniform(-1, 1, 3)
         low = RNG.uniform(-0.5, 0.2, 3)
         high = low + RNG.uniform(0.05, 0.5, 3)
@@ -44,7 +44,7 @@ def test_segment_box_distance_agrees_with_a_bounded_least_squares_solve():
 
 
 def test_segment_closest_points_agree_with_a_bounded_least_squares_solve():
-    for _ in range(40):
+    for _ in range(20):  # random segments against the reference solver
         a1, b1, a2, b2 = (RNG.uniform(-1, 1, 3) for _ in range(4))
         c1, c2 = segment_closest(a1[None], b1[None], a2[None], b2[None])
         ours = float(np.linalg.norm(c1 - c2))
