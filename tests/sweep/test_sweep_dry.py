@@ -21,6 +21,7 @@ from sweep_helpers import ALWAYS, MARKS, RECIPE, ROOT, VICTIM, kill_worker_once
 from actgen.cli import main
 from actgen.sweep import Sweep, parse_vary
 from actgen.sweep.sample import run_sample
+from one_process import run_here
 
 VARY = ["vacuum.failure=0.15"]
 
@@ -92,9 +93,7 @@ def test_worst_commands_reproduce_their_seed(dry_sweep):
     row = report["worst"][0]
     words = row["command"].split()
     assert words[:2] == ["actgen", "run"] and words[words.index("--seed") + 1] == str(row["seed"])
-    done = subprocess.run(
-        [sys.executable, "-m", "actgen", *words[1:], "--json"], capture_output=True, text=True, cwd=ROOT, timeout=120
-    )
+    done = run_here(*words[1:], "--json", cwd=ROOT)  # the command's answer, not its process (the Ctrl-C test runs one)
     assert json.loads(done.stdout)["status"] == row["status"]
 
 
@@ -102,7 +101,8 @@ def test_killed_worker_is_retried_and_reported(tmp_path, monkeypatch):
     monkeypatch.setenv(MARKS, str(tmp_path))
     monkeypatch.setenv(VICTIM, "2")
     sweep = Sweep(RECIPE, "dry", 6, 4, parse_vary(VARY), jobs=2, task=kill_worker_once)
-    ran = sweep.run()
+    with sweep.pooled():  # a kept pool (the envelope's) that breaks is replaced for the samples left
+        ran = sweep.run()
     assert (tmp_path / "killed-2").exists()  # the worker really died
     assert [s["index"] for s in ran["samples"]] == list(range(6)) and not ran["lost"]
     assert [r["index"] for r in ran["retried"]] and 2 in [r["index"] for r in ran["retried"]]
