@@ -13,11 +13,19 @@ import numpy as np
 import pytest
 from robotcode_helpers import PcServer, RecordingCell
 
-import forked_cli
 from actgen.cell import IoSpec, load_cell
 from actgen.codegen.generator import config_from_cell
 from actgen.geometry import Pose
-from actgen.geometry.kinematics import abb_confdata, arm_of, kuka_status, kuka_turn, pose_matrix, stretched_angle
+from actgen.geometry.kinematics import (
+    Chain,
+    abb_confdata,
+    arm_of,
+    kuka_status,
+    kuka_turn,
+    pose_matrix,
+    solve,
+    stretched_angle,
+)
 from actgen.languages import load_program
 from actgen.languages.krl.backend import work_status
 from actgen.library import Library
@@ -156,30 +164,30 @@ def test_a_target_beside_the_robot_is_solved_the_short_way():
     assert all(abs(math.degrees(q[0]) + 90.0) < 0.5 for q in found)
 
 
+def test_a_target_beyond_the_links_reach_is_refused_without_a_search(monkeypatch):
+    """The solver refused a target 3 m away only after its seeds' 300 iterations each (seconds);
+    the links' lengths bound where the flange can be, so such a target is refused at once."""
+    arm = config_from_cell(KR6).arm.configurator().arm
+    home = np.asarray(arm.home, dtype=float)
+    at_home = arm.chain.flange_pose(home)
+    assert np.allclose(solve(arm.chain, at_home, home + 0.05), home, atol=1e-3)  # a reachable one is solved
+    far = at_home.copy()
+    far[:3, 3] = [2.0, 0.0, 0.4]  # 2 m from axis 1; the KR 6's links add up to about 1 m
+    frames = []
+    real = Chain.frames
+    monkeypatch.setattr(Chain, "frames", lambda chain, q: frames.append(1) or real(chain, q))
+    assert solve(arm.chain, far, home, iterations=300) is None and frames == []  # not one iteration
+    assert arm.solutions(far) == []
+
+
 @pytest.mark.sim
-def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(tmp_path):
+def test_the_demo_assembly_runs_on_the_kr6_with_every_ptp_checked(vendor_run):
     """The whole assembly with the KRL program in its interpreter as the KR 6's controller (the
     cell process passes the arm, so every PTP goes through the Status check), at seed 8: in the
     old layout (block_1 at x 0.40) that start jitter put the first pick's descent through A5 = 0
     and the program stopped ("move_lin refused before any motion")."""
-
-    done = forked_cli.run(
-        [
-            "run",
-            str(MODELS / "recipes" / "assembly.json"),
-            "--cell",
-            str(MODELS / "cells" / "kr6_cell.yaml"),
-            "--controller",
-            "krl",
-            "--json",
-            "--seed",
-            "8",
-        ],
-        cwd=ROOT,
-        timeout=600,
-    )
-    report = json.loads(done.stdout)
-    assert done.returncode == 0, (report.get("failure"), report.get("robot_connections"), done.stderr[-2000:])
+    code, report, stderr = vendor_run("kr6_cell.yaml")
+    assert code == 0, (report.get("failure"), report.get("robot_connections"), stderr[-2000:])
     assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6
     assert report["robot_connections"][0]["motions"] > 0
 
