@@ -248,7 +248,8 @@ def _complete(
     try:
         out = child.read_all(deadline)
         code = child.wait(max(0.0, deadline - time.monotonic()))
-        return subprocess.CompletedProcess(child.args, code, out, child.stderr_text())
+        # args: the command line the fallback runs (python -m actgen ...), whichever way it ran
+        return subprocess.CompletedProcess(fallback, code, out, child.stderr_text())
     finally:
         child.kill()
         child.close()
