@@ -38,23 +38,8 @@ def sim_sweep():
     return sweep, sweep.run()
 
 
-def test_dry_sweep_is_the_same_on_ray_and_local(local_ray):
-    sweep = Sweep(RECIPE, "dry", 8, 3, parse_vary(["vacuum.failure=0.2"]), jobs=1)  # the engine is the point
-    local = sweep.run()
-    sweep.engine = "ray"
-    remote = sweep.run()
-    assert not remote["lost"] and len(remote["samples"]) == 8
-    assert {s["status"] for s in local["samples"]} == {"succeeded", "failed"}
-    assert _without_timing(remote["samples"]) == _without_timing(local["samples"])
-
-
-def test_pybullet_sample_is_the_same_on_ray(local_ray, sim_sweep):
-    sweep, local = sim_sweep
-    one = Sweep(RECIPE, CELL, 2, 21, parse_vary(SIM_VARY), engine="ray")
-    remote = one.run()
-    assert _without_timing(remote["samples"]) == _without_timing(local["samples"])
-
-
+# first, before the module's Ray cluster starts: its threads would make the command below fall back
+# from a fork of this process to a new interpreter (tests/forked_cli.py)
 def test_pybullet_sample_k_is_run_with_its_seed(sim_sweep, tmp_path):
     sweep, ran = sim_sweep
     sample = ran["samples"][1]
@@ -72,3 +57,20 @@ def test_pybullet_sample_k_is_run_with_its_seed(sim_sweep, tmp_path):
     assert single["sim_seconds"] == sample["sim_seconds"]
     # the variation really changed the run: without --vary the same seed ends elsewhere
     assert json.loads(plain.stdout)["parts"] != sample["parts"]
+
+
+def test_dry_sweep_is_the_same_on_ray_and_local(local_ray):
+    sweep = Sweep(RECIPE, "dry", 8, 3, parse_vary(["vacuum.failure=0.2"]), jobs=1)  # the engine is the point
+    local = sweep.run()
+    sweep.engine = "ray"
+    remote = sweep.run()
+    assert not remote["lost"] and len(remote["samples"]) == 8
+    assert {s["status"] for s in local["samples"]} == {"succeeded", "failed"}
+    assert _without_timing(remote["samples"]) == _without_timing(local["samples"])
+
+
+def test_pybullet_sample_is_the_same_on_ray(local_ray, sim_sweep):
+    sweep, local = sim_sweep
+    one = Sweep(RECIPE, CELL, 2, 21, parse_vary(SIM_VARY), engine="ray")
+    remote = one.run()
+    assert _without_timing(remote["samples"]) == _without_timing(local["samples"])
