@@ -143,6 +143,16 @@ def load_chain(path: Path, flange_link: str, lenient: bool = False) -> Chain:
     return Chain(tuple(joints), pending)
 
 
+def beyond_reach(chain: Chain, target: np.ndarray) -> bool:
+    """True when no posture puts the flange at ``target``'s position: the joints rotate about their
+    own origins, so the origins keep their distances and the flange is never farther from axis 1's
+    origin than the sum of the link lengths after it."""
+    reach = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[1:]) + float(
+        np.linalg.norm(chain.flange[:3, 3])
+    )
+    return float(np.linalg.norm(target[:3, 3] - chain.joints[0].origin[:3, 3])) > reach + 1e-9
+
+
 def solve(
     chain: Chain,
     target: np.ndarray,
@@ -152,7 +162,10 @@ def solve(
     tolerance: float = 1e-5,
 ) -> np.ndarray | None:
     """Joint angles putting the flange at ``target`` (4x4), from ``seed`` by damped least squares
-    on the geometric Jacobian; None when it does not converge (or leaves ``limits``)."""
+    on the geometric Jacobian; None when it does not converge (or leaves ``limits``), at once for a
+    target farther from axis 1 than the links reach (a search of such a target took seconds)."""
+    if beyond_reach(chain, target):
+        return None
     q = np.array(seed, dtype=float)
     for _ in range(iterations):
         frames = chain.frames(q)
@@ -164,14 +177,21 @@ def solve(
                 if any(not lo - 1e-9 <= a <= hi + 1e-9 for a, (lo, hi) in zip(q, limits)):
                     return None
             return q
-        jacobian = np.zeros((6, len(q)))
-        for i, frame in enumerate(frames[:-1]):
-            axis = frame[:3, :3] @ chain.joints[i].axis
-            jacobian[:3, i] = np.cross(axis, pose[:3, 3] - frame[:3, 3])
-            jacobian[3:, i] = axis
+        jacobian = _jacobian(chain, frames)
         damping = 1e-3
         q = q + jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping * np.eye(6), error)
     return None
+
+
+def _jacobian(chain: Chain, frames: list[np.ndarray]) -> np.ndarray:
+    """The geometric Jacobian (6 x joints) at ``frames``: the cross products of all joints in one
+    call (the solver's inner loop; one ``np.cross`` per joint cost more than the rest of it)."""
+    axes = np.array([frame[:3, :3] @ joint.axis for frame, joint in zip(frames, chain.joints)])
+    origins = np.array([frame[:3, 3] for frame in frames[:-1]])
+    jacobian = np.empty((6, len(axes)))
+    jacobian[:3] = np.cross(axes, frames[-1][:3, 3] - origins).T
+    jacobian[3:] = axes.T
+    return jacobian
 
 
 def solutions(
