@@ -9,9 +9,14 @@ STAMP := $(VENV)/.installed
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
+EXTRAS := .[sim,cad,opcua,cluster,test]
+
+# uv installs the same packages from the same index in half pip's time (parallel downloads and
+# unpacking; bytecode compiled, as pip does); where uv cannot be had or fails, pip does it all.
 $(STAMP): $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[sim,cad,opcua,cluster,test]'
+	$(BIN)/python -m pip install -q uv && $(BIN)/python -m uv pip install -q --python $(BIN)/python \
+		--compile-bytecode -e '$(EXTRAS)' \
+	|| { $(BIN)/python -m pip install -q --upgrade pip && $(BIN)/python -m pip install -q -e '$(EXTRAS)'; }
 	touch $(STAMP)
 
 # Both start many actgen interpreters (cell processes, robot programs, the CLI). Where the shell sets
