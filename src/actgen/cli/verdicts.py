@@ -18,7 +18,6 @@ Entries are JSON diagnostics in the loader cache's folder (``ACTGEN_CACHE_DIR``,
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 from pathlib import Path
@@ -96,35 +95,15 @@ def key(library: Library) -> str | None:
     return digest.hexdigest()
 
 
-def _entry(entry_key: str) -> Path:
-    folder = cache.cache_dir()
-    assert folder is not None  # key() was not None
-    return folder / "validate" / f"{entry_key}.json"
-
-
 def read(entry_key: str) -> list[Diagnostic] | None:
     """The stored diagnostics, or None (no entry, or one that does not decode exactly)."""
-    try:
-        data = json.loads(_entry(entry_key).read_bytes())
-        if data["key"] != entry_key or data["format"] != FORMAT:
-            raise ValueError("another entry")
-        codec = Codec("")
-        found = [codec.diagnostic(d) for d in data["diagnostics"]]
-    except OSError:
-        cache.STATS["miss"] += 1
-        return None
-    except (ValueError, KeyError, TypeError, AttributeError, IndexError, RecursionError):
-        cache.STATS["corrupt"] += 1
-        return None
-    cache.STATS["hit"] += 1
-    return found
+    codec = Codec("")
+    return cache.read_entry(
+        "validate", entry_key, FORMAT, "diagnostics", lambda body: [codec.diagnostic(d) for d in body]
+    )
 
 
 def write(entry_key: str, diagnostics: list[Diagnostic]) -> None:
     """Store ``diagnostics`` whole (a temporary file renamed into place); a failure only costs time."""
-    entry = _entry(entry_key)
     codec = Codec("")
-    text = json.dumps(
-        {"key": entry_key, "format": FORMAT, "diagnostics": [codec.diagnostic_data(d) for d in diagnostics]}
-    )
-    cache.store(entry, text)
+    cache.write_entry("validate", entry_key, FORMAT, "diagnostics", [codec.diagnostic_data(d) for d in diagnostics])

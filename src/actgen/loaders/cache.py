@@ -22,6 +22,7 @@ import os
 from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from actgen import __version__
 from actgen.errors import Diagnostic
@@ -153,6 +154,37 @@ def store(entry: Path, text: str) -> None:
         STATS["stored"] += 1
     except OSError:
         STATS["unstorable"] += 1
+
+
+CORRUPT = (ValueError, KeyError, TypeError, AttributeError, IndexError, RecursionError)  # a damaged entry
+
+
+def read_entry(kind: str, key: str, form: int, field: str, decode: Callable[[Any], Any]) -> Any | None:
+    """``decode(data[field])`` of the JSON entry ``kind/key`` written by ``write_entry`` in format ``form``;
+    None (and counted) when there is none, or when it is another entry or does not decode exactly
+    (``decode`` raises one of ``CORRUPT``): the caller computes afresh. The cache must be on."""
+    folder = cache_dir()
+    assert folder is not None  # the caller's key was made with the cache on
+    try:
+        data = json.loads((folder / kind / f"{key}.json").read_bytes())
+        if data["key"] != key or data["format"] != form:
+            raise ValueError("another entry")
+        found = decode(data[field])
+    except OSError:
+        STATS["miss"] += 1
+        return None
+    except CORRUPT:
+        STATS["corrupt"] += 1
+        return None
+    STATS["hit"] += 1
+    return found
+
+
+def write_entry(kind: str, key: str, form: int, field: str, body: Any) -> None:
+    """Store ``body`` (JSON data) under ``field`` in the entry ``kind/key``, whole; a failure only costs time."""
+    folder = cache_dir()
+    assert folder is not None
+    store(folder / kind / f"{key}.json", json.dumps({"key": key, "format": form, field: body}))
 
 
 def describe() -> str:

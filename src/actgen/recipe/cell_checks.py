@@ -111,32 +111,19 @@ def _code_stamp() -> str:
     return "\n".join(parts)
 
 
-def _entry(key: str) -> Path:
-    folder = cache.cache_dir()
-    assert folder is not None  # motion_key() was not None
-    return folder / "cellcheck" / f"{key}.json"
-
-
 def _read(key: str) -> list[Record] | None:
     """The stored findings, or None (no entry, or one that does not decode exactly)."""
-    try:
-        data = json.loads(_entry(key).read_bytes())
-        if data["key"] != key or data["format"] != FORMAT:
-            raise ValueError("another entry")
-        records = []
-        for parts, code, message, severity in data["findings"]:
-            if not all(isinstance(p, (str, int)) for p in parts) or not isinstance(code, str):
-                raise ValueError("not a finding")
-            records.append((list(parts), code, str(message), Severity(severity).value))
-    except OSError:
-        cache.STATS["miss"] += 1
-        return None
-    except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
-        cache.STATS["corrupt"] += 1
-        return None
-    cache.STATS["hit"] += 1
+    return cache.read_entry("cellcheck", key, FORMAT, "findings", _records)
+
+
+def _records(body: Any) -> list[Record]:
+    records = []
+    for parts, code, message, severity in body:
+        if not all(isinstance(p, (str, int)) for p in parts) or not isinstance(code, str):
+            raise ValueError("not a finding")
+        records.append((list(parts), code, str(message), Severity(severity).value))
     return records
 
 
 def _write(key: str, records: list[Record]) -> None:
-    cache.store(_entry(key), json.dumps({"key": key, "format": FORMAT, "findings": records}))
+    cache.write_entry("cellcheck", key, FORMAT, "findings", records)
