@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable, Collection
 
 from actgen.cli.output import print_json
 from actgen.cli.report import add_html_option, check_html_option, write_html_option
@@ -18,6 +19,7 @@ from actgen.gcpause import paused_gc
 from actgen.library import Library
 from actgen.model.elements import Layer
 from actgen.semantics import DEFAULT_MAX_STEPS, DEVICES, POLICIES, ExecutionResult, execute
+from actgen.semantics.executor import run_compiled
 from actgen.semantics.inputs import parse_assignment, read_inputs_file
 from actgen.semantics.trace import Event, EventKind
 
@@ -101,6 +103,16 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    from actgen.cli import simulate_plan
+
+    key = simulate_plan.key_of(args)
+    plan = simulate_plan.cached_plan(key, args.paths) if key is not None else None
+    if plan is not None:  # the compiled activity of an earlier run of the same files: no load
+        name, outputs, params, form = plan
+        result = run_compiled(
+            form, {}, params, DEVICES[args.devices](), args.seed, args.policy, args.max_steps, _standard_input()
+        )
+        return _report(args, result, outcome_of(result, outputs, set, args.devices))
     library = Library.load(args.paths)
     name = choose_activity(library, args.activity)
     library.raise_for_errors(activity=name)  # problems elsewhere in the library do not block this run
@@ -120,12 +132,18 @@ def _simulate(args: argparse.Namespace) -> int:
         max_steps=args.max_steps,
         console_input=_standard_input(),
     )
+    if key is not None:
+        simulate_plan.store_plan(key, library, name)
     outcome = judge(library, result, args.devices)
     if args.gantt:
         from actgen.diagrams.gantt import write_gantt
 
         write_gantt(result, args.gantt, lanes=[lane.name for lane in library.get(name).lanes])
     write_html_option(args, library, [name], simulations={name: result}, verify=False)
+    return _report(args, result, outcome)
+
+
+def _report(args: argparse.Namespace, result: ExecutionResult, outcome: dict) -> int:
     if args.json:
         print_json({**result.to_json(lazy_events=True), **outcome})
     else:
@@ -135,20 +153,30 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def judge(library: Library, result: ExecutionResult, devices: str) -> dict:
+    """``outcome_of`` the run, with the activity's outputs and the skills from ``library``."""
+    return outcome_of(
+        result,
+        library.get(result.activity).output_map,
+        lambda: {a.name for a in library.by_layer(Layer.SKILL)},
+        devices,
+    )
+
+
+def outcome_of(result: ExecutionResult, outputs: Collection[str], skills: Callable[[], set], devices: str) -> dict:
     """Whether the run did what the activity reports as success: a completed run whose ``ok``
-    output is not true has failed, and the first skill that reported ``ok`` not true is named."""
-    activity = library.get(result.activity)
+    output (one of ``outputs``) is not true has failed, and the first of ``skills()`` that
+    reported ``ok`` not true is named."""
     if not result.ok:
         return {"outcome": "failed", "failed_skill": None}
-    if "ok" not in activity.output_map or result.outputs.get("ok") is True:
+    if "ok" not in outputs or result.outputs.get("ok") is True:
         return {"outcome": "succeeded", "failed_skill": None}
-    skills = {a.name for a in library.by_layer(Layer.SKILL)}
+    skill_names = skills()
     failing = [
         e
         for e in sorted(_calls(result), key=lambda e: (e.end, -e.depth))
         if (e.outputs or {}).get("ok", True) is not True
     ]
-    first = next((e for e in failing if _callee(e.path) in skills), failing[0] if failing else None)
+    first = next((e for e in failing if _callee(e.path) in skill_names), failing[0] if failing else None)
     failed = (
         {"path": first.path, "skill": _callee(first.path), "ok": first.outputs.get("ok")}
         if first is not None and first.outputs is not None

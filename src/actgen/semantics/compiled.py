@@ -37,12 +37,7 @@ class CEdge:
     weight: int
     param: str | None  # $name source: the activity parameter it carries
     output: str | None  # $name target: the activity output it fills
-    edge: Edge  # the model's edge (its text is only needed in messages)
     test: Compiled | None = None  # the guard as a closure over the environment (compile_expr)
-
-    @property
-    def text(self) -> str:
-        return self.edge.describe()
 
 
 @dataclass(slots=True)
@@ -97,6 +92,10 @@ class CompiledActivity:
     def name(self) -> str:
         return self.activity.name
 
+    def edge_text(self, index: int) -> str:
+        """Edge ``index`` as messages name it (from the model: only a message needs it)."""
+        return self.activity.edges[index].describe()
+
 
 def _error(activity: Activity, code: str, message: str, loc: Any, element: str | None) -> ModelError:
     return ModelError([Diagnostic(code, message, loc or activity.loc, element)])
@@ -141,7 +140,7 @@ def _edges(activity: Activity, incoming: list[list[CEdge]], outgoing: list[list[
             and edge.source[0] != "$"
             and edge.target[0] != "$"
         ):
-            cedge = CEdge(number, source, target, None, edge.target_pin, None, False, edge.weight, None, None, edge)
+            cedge = CEdge(number, source, target, None, edge.target_pin, None, False, edge.weight, None, None)
             append(cedge)
             incoming[target].append(cedge)
             outgoing[source].append(number)
@@ -165,7 +164,6 @@ def _edges(activity: Activity, incoming: list[list[CEdge]], outgoing: list[list[
             weight=edge.weight,
             param=edge.source[1:] if source == NO_NODE else None,
             output=edge.target[1:] if target == NO_NODE else None,
-            edge=edge,
             test=compile_expr(guard) if guard is not None else None,
         )
         append(cedge)

@@ -57,15 +57,13 @@ class Run:
                  console: Console | None = None):
         self.activities = activities
         self.devices = devices
-        # the plain timing model, exactly (a subclass may answer otherwise): its answer is known
-        self.timing_only = devices.__class__ is DefaultDevices
+        self.timing_only = devices.__class__ is DefaultDevices  # exactly (a subclass may answer otherwise)
         self.console = console or Console()
         self.pick = POLICIES[policy]
         self.chaining = policy == "ordered"  # a step may run the node it alone made ready (steps.Step)
         self.rng = random.Random(seed)
         self.max_steps = max_steps
-        self.steps = 0
-        self.now = 0.0
+        self.steps, self.now = 0, 0.0
         self.ready: deque[tuple[Execution, int]] = deque()
         self.heap: list[tuple[float, int, Running]] = []
         self.seq = 0
@@ -78,9 +76,6 @@ class Run:
         self.env_templates: dict[str, dict[str, Any]] = {}
 
     # --- tokens ---------------------------------------------------------------------------------
-
-    def edges_of(self, execution: Execution) -> list:
-        return execution.compiled.edges
 
     def enqueue(self, execution: Execution, node: int) -> None:
         if not execution.queued[node]:
@@ -473,22 +468,30 @@ def execute(
     console_input: Iterable[str] | None = None,
 ) -> ExecutionResult:
     """Run activity ``name`` of ``library`` to its end and return the trace and outcome.
+    ``console_input``: the lines fUML ReadLine returns (read lazily); WriteLine's are ``result.console``.
+    Bad inputs (unknown activity or parameter, missing or mistyped input, unknown policy) raise
+    ``InputError``; everything that happens during the run is reported in the result's status."""
+    _check_options(policy, max_steps)
+    activity = library.get(name)
+    params = bind_inputs(activity, inputs)
+    return run_compiled(compiled(activity), library.activities, params, devices, seed, policy, max_steps, console_input)
 
-    ``console_input`` holds the lines fUML ReadLine returns (read lazily, one per ReadLine);
-    the lines WriteLine writes are ``result.console``. Bad inputs (unknown activity or
-    parameter, missing or mistyped input, unknown policy) raise ``InputError``; everything that
-    happens during the run is reported in the result's status."""
+
+def _check_options(policy: str, max_steps: int) -> None:  # (InputError)
     if policy not in POLICIES:
         raise InputError(f"unknown policy {policy!r}; known policies: {', '.join(POLICIES)}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
         raise InputError(f"max_steps must be a positive whole number, got {max_steps!r}")
-    activity = library.get(name)
-    params = bind_inputs(activity, inputs)
-    # A run allocates one event, token and record per step and frees little until it ends (cost
-    # per node grew 4x from 1,000 to 100,000 nodes with the collector running).
-    with paused_gc():
-        run = Run(library.activities, devices or DefaultDevices(), policy, seed, max_steps, Console(console_input))
-        root = Execution(compiled(activity), activity.name, None, None, 0)
+
+
+def run_compiled(form: CompiledActivity, activities: Mapping[str, Any], params: dict[str, Any],
+                 devices: DeviceHandler | None = None, seed: int = 0, policy: str = "ordered",
+                 max_steps: int = DEFAULT_MAX_STEPS, console_input: Iterable[str] | None = None) -> ExecutionResult:
+    """``execute`` of an activity already compiled, parameters bound (a plan from the cache)."""
+    _check_options(policy, max_steps)
+    with paused_gc():  # a run makes an event, token and record per step and frees little until it ends
+        run = Run(activities, devices or DefaultDevices(), policy, seed, max_steps, Console(console_input))
+        root = Execution(form, form.name, None, None, 0)
         try:
             run.start_execution(root, params, None)
             run.run(root)

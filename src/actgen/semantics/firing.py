@@ -37,7 +37,9 @@ def guard_holds(run: Run, execution: Execution, edge: CEdge, value: Any, has_val
         return bool(edge.test(env))
     except ExpressionError as exc:
         where = execution.compiled.activity.edges[edge.index].loc
-        raise RunFailure(f"{where}: guard of edge {edge.text} in {execution.path}: {exc}") from None
+        raise RunFailure(
+            f"{where}: guard of edge {execution.compiled.edge_text(edge.index)} in {execution.path}: {exc}"
+        ) from None
     finally:
         if previous is _ABSENT:
             del env["value"]
@@ -72,7 +74,7 @@ def block_token(execution: Execution, node: CNode, reason: str) -> None:
 def _passing(run: Run, execution: Execution, node: CNode, token: Token) -> list[int]:
     """Outgoing edges whose guards let ``token`` through (guards on non-decision edges); when
     every guard is false the token is stuck here, not silently dropped."""
-    edges = run.edges_of(execution)
+    edges = execution.compiled.edges
     passing = [e for e in node.outgoing if guard_holds(run, execution, edges[e], token.value, False)]
     if node.outgoing and not passing:
         block_token(execution, node, f"no outgoing guard holds (token value {token.value!r})")
@@ -110,7 +112,7 @@ def fire_decision(run: Run, execution: Execution, node: CNode) -> None:
         has_value, value = True, execution.take(node.decision_input).value
     elif node.decision_name is not None:
         has_value, value = True, execution.env.get(node.decision_name)
-    edges = run.edges_of(execution)
+    edges = execution.compiled.edges
     chosen = [
         e for e in node.outgoing if not edges[e].is_else and guard_holds(run, execution, edges[e], value, has_value)
     ]

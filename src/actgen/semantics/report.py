@@ -43,7 +43,9 @@ def _token_entries(run: Run, execution: Execution, reason: str | None) -> Iterat
         node = nodes[edge.target]
         why = reason or _waiting_reason(run, execution, node)
         tokens = f"{count} tokens" if count > 1 else "a token"
-        yield StuckToken(execution.node_path(node), node.id, node.lane, edge.text, f"{tokens}: {why}")
+        yield StuckToken(
+            execution.node_path(node), node.id, node.lane, execution.compiled.edge_text(edge.index), f"{tokens}: {why}"
+        )
     for index, why in execution.blocked:
         node = nodes[index]
         yield StuckToken(execution.node_path(node), node.id, node.lane, None, f"{node.kind.value} {node.id}: {why}")

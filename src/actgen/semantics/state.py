@@ -225,11 +225,10 @@ class Execution:
 
     def missing_inputs(self, node: CNode) -> list[str]:
         """The incoming edges that still lack a token, for deadlock reports."""
-        edges = self.compiled.edges
         missing = []
         for group in node.groups:
             if not any(self.live[e] >= group.weight for e in group.edges):
-                missing.append(" | ".join(edges[e].text for e in group.edges))
+                missing.append(" | ".join(self.compiled.edge_text(e) for e in group.edges))
         return missing
 
 
