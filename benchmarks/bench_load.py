@@ -6,8 +6,8 @@ both figures alike. Figures are CPU seconds of the process (or of the child comm
 line says wall; the peak is the child's maximum resident set size.
 
 Goals: 1000x50 library load + validate < 1 s; seq 100k ``simulate --json`` < 3 s end to end and
-< 300 MiB peak; a second run of a command takes
-the compiled library from the cache; the 11 MB indented-JSON model passes with a raised limit.
+< 300 MiB peak; a second run of a command takes the compiled activity from the cache (its plan:
+no load, no compile); the 11 MB indented-JSON model passes with a raised limit.
 Run: .venv/bin/python benchmarks/bench_load.py  (``validate`` of one small file: bench_startup.py)
 """
 
@@ -185,7 +185,10 @@ def bench_simulate(tmp: Path, env: dict) -> None:
     _wall, cpu, peak, done = actgen("simulate", str(model), "--json", env=env)
     assert done.returncode == 0, done.stderr[-2000:]
     line("simulate --json, second run (cache, CPU)", f"{cpu:.2f} s", f"{f_cpu:.2f} s", cpu / f_cpu, f"< {GOAL_SIMULATE_S} s", cpu < GOAL_SIMULATE_S)
+    line("  second run, peak memory", f"{peak:.0f} MiB", f"{f_peak:.0f} MiB", peak / f_peak, f"< {GOAL_SIMULATE_MIB:.0f} MiB",
+         peak < GOAL_SIMULATE_MIB)
     phases(model)
+    warm_phases(model, env["ACTGEN_CACHE_DIR"])
 
 
 def phases(model: Path) -> None:
@@ -238,6 +241,49 @@ def _phase_round(model: Path) -> dict[str, float]:
     timed("JSON output", print_json, payload, io.StringIO())
     compiled._COMPILED.clear()  # noqa: SLF001
     return spent
+
+
+def warm_phases(model: Path, cache: str) -> None:
+    """Where the CPU of the second ``simulate --json`` goes (its plan from the cache: no load), in
+    this process, least of 3 (reported, no goal)."""
+    import argparse
+    import gc
+    import io
+
+    from actgen.cli import simulate_plan
+    from actgen.cli.output import print_json
+    from actgen.gcpause import paused_gc
+    from actgen.semantics import DefaultDevices
+    from actgen.semantics.executor import run_compiled
+    from actgen.semantics.steps import steps_of
+
+    os.environ["ACTGEN_CACHE_DIR"] = cache
+    args = argparse.Namespace(paths=[str(model)], input=[], inputs=None, sample_inputs=False, gantt=None, html=None,
+                              devices="timing", activity=None)
+    best: dict[str, float] = {}
+    for _ in range(3):
+        spent: dict[str, float] = {}
+        with paused_gc(freeze=True):
+            start = time.process_time()
+            key = simulate_plan.key_of(args)
+            spent["key (read and hash the files)"] = time.process_time() - start
+            start = time.process_time()
+            _name, _outputs, params, form = simulate_plan.cached_plan(key, args.paths)
+            spent["read and decode the plan"] = time.process_time() - start
+            start = time.process_time()
+            steps_of(form)
+            spent["step closures"] = time.process_time() - start
+            start = time.process_time()
+            result = run_compiled(form, {}, params, DefaultDevices())
+            spent["run"] = time.process_time() - start
+            start = time.process_time()
+            print_json(result.to_json(lazy_events=True), io.StringIO())
+            spent["JSON output"] = time.process_time() - start
+        for label, seconds in spent.items():
+            best[label] = min(best.get(label, float("inf")), seconds)
+        gc.collect()
+    del os.environ["ACTGEN_CACHE_DIR"]
+    print("second run (CPU, in process, least of 3): " + ", ".join(f"{k} {v:.3f} s" for k, v in best.items()))
 
 
 def bench_big_json(tmp: Path, env: dict) -> None:

@@ -69,10 +69,10 @@ def store_plan(key: str, library: Library, name: str) -> None:
     if not library.ok:
         return
     activity = library.get(name)
-    params = bind_inputs(activity, {})  # the run had no inputs: its parameters' defaults
     try:
+        params = bind_inputs(activity, {})  # the run had no inputs: its parameters' defaults
         form = encode(compiled(activity), activity)
-    except CORRUPT:  # a value a plan cannot hold: not cached
+    except (ActgenError, *CORRUPT):  # a required parameter, or a value a plan cannot hold: not cached
         return
     if form is not None and plain(params):
         body = {"activity": name, "outputs": list(activity.output_map), "params": params, "form": form}

@@ -23,6 +23,7 @@ else is simply not cached.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from itertools import chain
 from math import isfinite
 from pathlib import Path
 from typing import Any
@@ -195,18 +196,19 @@ def decode(data: dict[str, Any], activity: PlanActivity) -> CompiledActivity:
     into = _column(data, "into", count, {int})
     _numbers(into, -1, len(edges))
     outgoing = list(map(tuple, _column(data, "outgoing", count, {list})))
-    _numbers((e for out in outgoing for e in out), 0, len(edges))
-    none, any_input = _NO_ARGS, ANY_INPUT_KINDS
+    _numbers(chain.from_iterable(outgoing), 0, len(edges))
+    none, any_input, builtin = _NO_ARGS, ANY_INPUT_KINDS, BUILTINS.get
     nodes = [
-        CNode(n, ids[n], kind, lanes[n], sequential[n], ops[n], BUILTINS.get(ops[n]) if kind is _ACTION and ops[n]
-              else None, None, None, none, none, durations[n], (), (InputGroup(None, (into[n],)),) if into[n] >= 0
-              else (), outgoing[n], None, None, ids[n], kind in any_input if kind is not _ACTION else False,
-              kind is _ACCEPT)
-        for n, kind in enumerate(kinds)
+        CNode(n, i, kind, lane, seq, op, builtin(op) if kind is _ACTION and op else None, None, None, none, none,
+              duration, (), (InputGroup(None, (edge,)),) if edge >= 0 else (), out, None, None, i,
+              kind in any_input if kind is not _ACTION else False, kind is _ACCEPT)
+        for n, (i, kind, lane, seq, op, duration, edge, out)
+        in enumerate(zip(ids, kinds, lanes, sequential, ops, durations, into, outgoing))
     ]  # fmt: skip
     _node_extra(nodes, data["extra"], len(edges))
     for node in nodes:  # as compiled._node sets it, from the node's final builtin, duration and lane
-        node.instant = node.builtin is not None and node.duration == 0.0 and (node.lane is None or not node.sequential)
+        if node.builtin is not None:
+            node.instant = node.duration == 0.0 and (node.lane is None or not node.sequential)
     form = CompiledActivity(activity=activity, nodes=nodes, edges=edges)  # type: ignore[arg-type]
     param_edges, roots, accepts, single = data["starts"]
     for numbers, high in ((param_edges, len(edges)), (roots, count), (accepts, count)):
