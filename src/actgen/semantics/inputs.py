@@ -12,8 +12,6 @@ from collections.abc import Mapping
 from typing import Any
 
 from actgen.errors import InputError
-from actgen.loaders.documents import read_yaml_mapping
-from actgen.loaders.yaml_tree import YamlTreeError, load_tree, plain
 from actgen.model.elements import Activity, Parameter
 from actgen.model.types import ValueType, parse_type, value_matches
 from actgen.suggest import did_you_mean
@@ -93,6 +91,8 @@ def parse_assignment(activity: Activity, text: str) -> tuple[str, Any]:
     expected = parse_type(param.type) or ValueType.ANY
     if expected is ValueType.STR:
         return name, raw
+    from actgen.loaders.yaml_tree import YamlTreeError, load_tree, plain  # PyYAML only for a value to read
+
     try:
         value = plain(load_tree(f"--input {name}", raw)) if raw.strip() else None
     except YamlTreeError:
@@ -108,6 +108,9 @@ def parse_assignment(activity: Activity, text: str) -> tuple[str, Any]:
 
 def read_inputs_file(path: str) -> dict[str, Any]:
     """A JSON or YAML mapping of parameter names to values."""
+    from actgen.loaders.documents import read_yaml_mapping
+    from actgen.loaders.yaml_tree import plain
+
     return plain(read_yaml_mapping(path, "inputs file (a mapping of parameter names to values)"))
 
 
