@@ -15,10 +15,10 @@ from actgen.cli import main
 from actgen.library import Library
 from actgen.loaders import cache
 from actgen.semantics import DefaultDevices, execute
-from actgen.semantics.compiled import CEdge, CNode, compile_activity
+from actgen.semantics.compiled import CEdge, CNode, compile_activity, compiled, remember
 from actgen.semantics.executor import run_compiled
 from actgen.semantics.inputs import bind_inputs
-from actgen.semantics.plan import PlanActivity, decode, encode
+from actgen.semantics.plan import PlanActivity, decode, encode, planned, signature
 
 # Every kind of node and edge a plan keeps: guards, else, a decision input, pins, arguments,
 # weights, an expression duration, a merge, a join, an object flow to the activity's output.
@@ -71,6 +71,50 @@ edges: [{from: both, to: b}]
 """
 
 
+CALLS = """
+activities:
+  - activity: grip
+    layer: primitive
+    parameters: [{name: force, type: float, default: 2.0}]
+    outputs: [{name: ok, type: bool}]
+    lanes: [robot]
+    nodes:
+      - {id: start, kind: initial, lane: robot}
+      - {id: close, kind: action, op: noop, duration: "force * 0.5", lane: robot, outputs: [{name: ok, type: bool}]}
+      - {id: done, kind: final, lane: robot}
+    edges:
+      - {from: start, to: close}
+      - {from: close, to: done}
+      - {from: close.ok, to: $ok}
+  - activity: take
+    layer: skill
+    outputs: [{name: ok, type: bool}]
+    lanes: [robot]
+    nodes:
+      - {id: start, kind: initial, lane: robot}
+      - {id: g, kind: call, behavior: grip, args: {force: 3.0}, lane: robot}
+      - {id: done, kind: final, lane: robot}
+    edges:
+      - {from: start, to: g}
+      - {from: g, to: done}
+      - {from: g.ok, to: $ok}
+  - activity: job
+    layer: task
+    outputs: [{name: ok, type: bool}]
+    lanes: [robot]
+    nodes:
+      - {id: start, kind: initial, lane: robot}
+      - {id: t1, kind: call, behavior: take, lane: robot}
+      - {id: t2, kind: call, behavior: take, lane: robot}
+      - {id: done, kind: final, lane: robot}
+    edges:
+      - {from: start, to: t1}
+      - {from: t1, to: t2}
+      - {from: t2, to: done}
+      - {from: t2.ok, to: $ok}
+"""
+
+
 def _write(tmp_path, text, name="m.yaml"):
     path = tmp_path / name
     path.write_text(textwrap.dedent(text))
@@ -109,20 +153,31 @@ def test_a_decoded_plan_is_the_compiled_form_field_by_field(model, text):
         form.param_edges, form.roots, form.root_accepts, form.single_action)  # fmt: skip
 
 
-def test_every_shipped_activity_a_plan_keeps_runs_the_same_from_it():
+def _from_plans(library, name):
+    """The activities a plan of ``name`` holds, decoded from JSON, their forms remembered."""
+    activities = {}
+    for callee in library.call_closure(name):
+        model = library.get(callee)
+        data = json.loads(json.dumps({**signature(model), "form": encode(compile_activity(model), model)}))
+        activities[callee] = planned(callee, data, lambda model=model: model)
+        remember(decode(data["form"], activities[callee]))
+    return activities
+
+
+def test_every_shipped_activity_runs_the_same_from_its_plan():
     library = Library.load(SHIPPED)
-    kept = 0
+    calls = 0
     for activity in library.activities.values():
-        _form, decoded = _round_trip(activity)
-        if decoded is None:
-            assert any(n.kind.value == "call" for n in activity.nodes)
-            continue
+        activities = _from_plans(library, activity.name)
+        calls += len(activities) > 1
         inputs = sample_inputs(library, activity.name, {})  # any values: both runs get the same
-        kept += 1
-        expected = execute(library, activity.name, inputs, devices=DefaultDevices())
-        got = run_compiled(decoded, {}, bind_inputs(activity, inputs), DefaultDevices())
-        assert got.to_json() == expected.to_json(), activity.name
-    assert kept >= 10
+        for policy in ("ordered", "random"):
+            expected = execute(library, activity.name, inputs, devices=DefaultDevices(), policy=policy, seed=3)
+            form = compiled(activities[activity.name])
+            assert form.activity is activities[activity.name]  # the decoded form, not a compile
+            got = run_compiled(form, activities, bind_inputs(activity, inputs), DefaultDevices(), 3, policy)
+            assert got.to_json() == expected.to_json(), activity.name
+    assert calls >= 5
 
 
 def _simulate(capsys, *argv):
@@ -142,6 +197,16 @@ def test_a_second_run_comes_from_the_plan_with_the_same_bytes(tmp_path, capsys, 
     assert _simulate(capsys, path)[:2] == first[:2]
 
 
+def test_a_task_and_what_it_calls_run_from_the_plan(tmp_path, capsys):
+    path = _write(tmp_path, CALLS)
+    first = _simulate(capsys, path)
+    second = _simulate(capsys, path)
+    assert second[2] == {"hit": 1} and second[:2] == first[:2]
+    data = json.loads(first[1])
+    assert data["makespan"] == 3.0 and data["executions"]["job/take#2/grip/close"] == 1  # force 3.0 from the call
+    assert data["failed_skill"] == {"path": "job/take", "skill": "take", "ok": None}  # the skills came with the plan
+
+
 def test_a_message_that_needs_the_model_is_the_same_from_the_plan(tmp_path, capsys):
     path = _write(tmp_path, DEADLOCK)
     first = _simulate(capsys, path)
@@ -158,20 +223,30 @@ def test_an_edited_file_misses(tmp_path, capsys):
     assert stats.get("miss", 0) >= 1 and json.loads(out)["makespan"] == 4.0  # was 1.0
 
 
+def _form_with(entry, column, value):
+    """``entry`` with ``column`` of its plan's form replaced by ``value``."""
+    entry["plan"]["forms"]["stuck"]["form"][column] = value
+    return json.dumps(entry)
+
+
+def _plan_with(entry, field, value):
+    entry["plan"][field] = value
+    return json.dumps(entry)
+
+
 @pytest.mark.parametrize(
     "damage",
     [
         lambda entry: "not json",
-        lambda entry: json.dumps({**entry, "plan": {**entry["plan"], "activity": 3}}),
-        lambda entry: json.dumps(
-            {**entry, "plan": {**entry["plan"], "form": {**entry["plan"]["form"], "into": [99] * 5}}}
-        ),
-        lambda entry: json.dumps(
-            {**entry, "plan": {**entry["plan"], "form": {**entry["plan"]["form"], "kind": ["x"] * 5}}}
-        ),
-        lambda entry: json.dumps(
-            {**entry, "plan": {**entry["plan"], "form": {**entry["plan"]["form"], "source": [1]}}}
-        ),
+        lambda entry: _plan_with(entry, "activity", 3),
+        lambda entry: _plan_with(entry, "activity", "other"),
+        lambda entry: _plan_with(entry, "skills", [1]),
+        lambda entry: _form_with(entry, "into", [99] * 5),
+        lambda entry: _form_with(entry, "kind", ["x"] * 5),
+        lambda entry: _form_with(entry, "source", [1]),
+        lambda entry: _form_with(entry, "outgoing", [[-2]] * 5),
+        lambda entry: _form_with(entry, "extra", {"guard": {"0": "("}}),
+        lambda entry: _form_with(entry, "extra", {"edge": {"1": [None, None, False, 0, None, None]}}),
     ],
 )
 def test_a_damaged_plan_is_ignored_and_rebuilt(tmp_path, capsys, monkeypatch, damage):

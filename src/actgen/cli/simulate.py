@@ -19,6 +19,7 @@ from actgen.gcpause import paused_gc
 from actgen.library import Library
 from actgen.model.elements import Layer
 from actgen.semantics import DEFAULT_MAX_STEPS, DEVICES, POLICIES, ExecutionResult, execute
+from actgen.semantics.compiled import compiled
 from actgen.semantics.executor import run_compiled
 from actgen.semantics.inputs import parse_assignment, read_inputs_file
 from actgen.semantics.trace import Event, EventKind
@@ -108,11 +109,12 @@ def _simulate(args: argparse.Namespace) -> int:
     key = simulate_plan.key_of(args)
     plan = simulate_plan.cached_plan(key, args.paths) if key is not None else None
     if plan is not None:  # the compiled activity of an earlier run of the same files: no load
-        name, outputs, params, form = plan
+        form = compiled(plan.activities[plan.name])
+        devices = DEVICES[args.devices]()
         result = run_compiled(
-            form, {}, params, DEVICES[args.devices](), args.seed, args.policy, args.max_steps, _standard_input()
+            form, plan.activities, plan.params, devices, args.seed, args.policy, args.max_steps, _standard_input()
         )
-        return _report(args, result, outcome_of(result, outputs, set, args.devices))
+        return _report(args, result, outcome_of(result, plan.outputs, lambda: plan.skills, args.devices))
     library = Library.load(args.paths)
     name = choose_activity(library, args.activity)
     library.raise_for_errors(activity=name)  # problems elsewhere in the library do not block this run

@@ -326,6 +326,13 @@ _COMPILED: dict[int, CompiledActivity] = {}
 _COMPILED_LIMIT = 1024
 
 
+def remember(form: CompiledActivity) -> None:
+    """Keep ``form`` as the compiled form of its activity (one decoded from a plan)."""
+    if len(_COMPILED) >= _COMPILED_LIMIT:
+        _COMPILED.clear()
+    _COMPILED[id(form.activity)] = form
+
+
 def compiled(activity: Activity) -> CompiledActivity:
     """The compiled form of ``activity``, compiled on first use."""
     entry = _COMPILED.get(id(activity))

@@ -14,10 +14,10 @@ the same either way.
 
 Safe like the load cache: JSON, never pickle, so an entry can at worst describe a model; an entry
 that does not decode into exactly the columns expected (types, lengths, edge and node numbers in
-range) is counted corrupt and ignored (``loaders.cache.read_entry``). Plans are kept only for the
-shape they were made for: one activity without calls, whose literal arguments and parameter
-values (their defaults: a plan is only for a run given no inputs) are plain JSON values; anything
-else is simply not cached.
+range) is counted corrupt and ignored (``loaders.cache.read_entry``). A plan holds the activity
+run and every activity it calls; it is kept only when their literal arguments, parameter defaults
+and the values the run starts with (a plan is only for a run given no inputs) are plain JSON
+values; anything else is simply not cached.
 """
 
 from __future__ import annotations
@@ -42,12 +42,24 @@ _ACTION, _ACCEPT = NodeKind.ACTION, NodeKind.ACCEPT
 _fingerprint: str | None = None
 
 
-class PlanActivity:
-    """The activity a plan was compiled from, as the run sees it: its name, and the model
-    itself (``load``) only if something asks for more (a message's edge or location)."""
+class PlanParameter:
+    """A parameter or output of a planned activity, as a call reads it."""
 
-    def __init__(self, name: str, load: Callable[[], Activity]):
+    __slots__ = ("name", "has_default", "default")
+
+    def __init__(self, name: str, has_default: bool = False, default: Any = None):
+        self.name, self.has_default, self.default = name, has_default, default
+
+
+class PlanActivity:
+    """The activity a plan was compiled from, as the run sees it: its name, parameters and
+    outputs (what a call reads), and the model itself (``load``) only if something asks for more
+    (a message's edge or location)."""
+
+    def __init__(self, name: str, load: Callable[[], Activity], parameters=(), outputs=()):
         self.name = name
+        self.parameters: list[PlanParameter] = list(parameters)
+        self.outputs: list[PlanParameter] = list(outputs)
         self._load = load
         self._model: Activity | None = None
 
@@ -57,6 +69,23 @@ class PlanActivity:
         if self._model is None:
             self._model = self._load()
         return getattr(self._model, attribute)
+
+
+def signature(activity: Activity) -> dict[str, Any] | None:
+    """What a call reads of ``activity`` (its parameters with their defaults, its outputs) as
+    JSON data; None when a default is not a plain JSON value."""
+    parameters = [[p.name, p.has_default, p.default if p.has_default else None] for p in activity.parameters]
+    if not plain(parameters):
+        return None
+    return {"parameters": parameters, "outputs": [p.name for p in activity.outputs]}
+
+
+def planned(name: str, data: dict[str, Any], load: Callable[[], Activity]) -> PlanActivity:
+    """The ``PlanActivity`` of ``signature``'s ``data`` (ValueError when it is not that)."""
+    parameters, outputs = data["parameters"], data["outputs"]
+    if not set(map(type, outputs)) <= _TEXT or not all(len(p) == 3 and p[0].__class__ is str for p in parameters):
+        raise ValueError("a plan signature is not what a plan holds")
+    return PlanActivity(name, load, [PlanParameter(*p) for p in parameters], map(PlanParameter, outputs))
 
 
 def _code_fingerprint() -> str:
@@ -101,12 +130,10 @@ def plain(value: Any, depth: int = 0) -> bool:
 
 def encode(form: CompiledActivity, activity: Activity) -> dict[str, Any] | None:
     """The plan of ``form`` (compiled from ``activity``) as JSON data; None for a shape plans
-    do not keep (calls, arguments that are not plain JSON). Columns hold what every
+    do not keep (arguments that are not plain JSON). Columns hold what every
     node and edge has; the rest (pins, arguments, guards, ...) is kept only where a node or edge
     has it, under its number."""
     nodes, edges = form.nodes, form.edges
-    if any(n.kind is NodeKind.CALL for n in nodes):
-        return None
     extra: dict[str, dict[str, Any]] = {}
     into, durations = [], []
     for n in nodes:
