@@ -271,3 +271,14 @@ def test_commands_that_read_the_model_or_inputs_load_it(tmp_path, capsys, monkey
         assert main(argv) == 0
         capsys.readouterr()
         assert len(loads) - before == (0 if argv == ["simulate", path] and before else 1), argv
+
+
+def test_a_lower_size_limit_still_refuses_a_file_the_caches_hold(tmp_path, capsys):
+    """Neither the plan nor the file's own entry (which took it under the old limit) lets it in."""
+    path = _write(tmp_path, RICH)
+    assert main(["simulate", path, "--json", "--max-bytes", "1M"]) == 0
+    assert main(["simulate", path, "--json", "--max-bytes", "1M"]) == 0  # from the plan
+    capsys.readouterr()
+    assert main(["simulate", path, "--json", "--max-bytes", "100"]) == 2
+    captured = capsys.readouterr()
+    assert "--max-bytes" in captured.err and captured.out == ""

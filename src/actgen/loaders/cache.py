@@ -29,6 +29,7 @@ from actgen.errors import Diagnostic
 from actgen.loaders.base import LoadResult
 from actgen.loaders.cache_codec import Codec
 from actgen.loaders.digest import blake2b
+from actgen.loaders.limited import max_model_bytes
 
 FORMAT = 1
 ENV_DIR = "ACTGEN_CACHE_DIR"
@@ -80,7 +81,7 @@ def entry_key(path: str, data: bytes) -> str:
 def cached(path: str, data: bytes, build: Callable[[], Checked]) -> Checked:
     """The checked result of ``path`` from the cache, else ``build()`` stored for next time."""
     folder = cache_dir()
-    if folder is None:
+    if folder is None or len(data) > max_model_bytes():  # over today's limit: the loader refuses it
         return build()
     key = entry_key(path, data)
     entry = folder / key[:2] / f"{key}.json"

@@ -95,7 +95,10 @@ def _code_fingerprint() -> str:
     if _fingerprint is None:
         package = Path(__file__).resolve().parents[1]
         parts = [__version__, str(FORM)]
-        for path in sorted([*package.glob("*.py"), *package.glob("[lms]*/*.py"), *package.glob("cli/simulate.py")]):
+        modules = [*package.glob("*.py"), package / "cli" / "simulate.py", package / "cli" / "simulate_plan.py"]
+        for folder in ("loaders", "model", "semantics"):
+            modules += package.glob(f"{folder}/*.py")
+        for path in sorted(modules):
             info = path.stat()
             parts.append(f"{path.relative_to(package)}:{info.st_size}:{info.st_mtime_ns}")
         _fingerprint = blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
