@@ -254,6 +254,7 @@ def warm_phases(model: Path, cache: str) -> None:
     from actgen.cli.output import print_json
     from actgen.gcpause import paused_gc
     from actgen.semantics import DefaultDevices
+    from actgen.semantics.compiled import compiled
     from actgen.semantics.executor import run_compiled
     from actgen.semantics.steps import steps_of
 
@@ -268,13 +269,14 @@ def warm_phases(model: Path, cache: str) -> None:
             key = simulate_plan.key_of(args)
             spent["key (read and hash the files)"] = time.process_time() - start
             start = time.process_time()
-            _name, _outputs, params, form = simulate_plan.cached_plan(key, args.paths)
+            plan = simulate_plan.cached_plan(key, args.paths)
+            form = compiled(plan.activities[plan.name])
             spent["read and decode the plan"] = time.process_time() - start
             start = time.process_time()
             steps_of(form)
             spent["step closures"] = time.process_time() - start
             start = time.process_time()
-            result = run_compiled(form, {}, params, DefaultDevices())
+            result = run_compiled(form, plan.activities, plan.params, DefaultDevices())
             spent["run"] = time.process_time() - start
             start = time.process_time()
             print_json(result.to_json(lazy_events=True), io.StringIO())
