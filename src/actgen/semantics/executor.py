@@ -29,7 +29,7 @@ from actgen.semantics.inputs import bind_inputs
 from actgen.semantics.report import build_result, leftovers
 from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token, check_duration
 from actgen.semantics.steps import finish_plain, steps_of
-from actgen.semantics.trace import Event, EventKind, ExecutionResult, Status, StuckToken
+from actgen.semantics.trace import EventKind, ExecutionResult, Row, Status, StuckToken
 
 DEFAULT_MAX_STEPS = 1_000_000
 _ACTION = EventKind.ACTION  # enum member lookups are slow in the hot path
@@ -70,7 +70,7 @@ class Run:
         self.lanes: dict[str, LaneState] = {}
         self.signals: dict[str, deque[int | None]] = {}
         self.accepts: dict[str, list[tuple[Execution, int]]] = {}
-        self.events: list[Event] = []
+        self.events: list[Row] = []  # trace.EventRows rows: start, end (1), ..., after (10), cancelled, outputs
         self.executions: list[Execution] = []
         self.stuck: list[StuckToken] = []
         self.env_templates: dict[str, dict[str, Any]] = {}
@@ -111,8 +111,8 @@ class Run:
         best, best_end = None, -1.0
         events = self.events
         for cause in causes:
-            if cause is not None and events[cause].end > best_end:
-                best, best_end = cause, events[cause].end
+            if cause is not None and events[cause][1] > best_end:
+                best, best_end = cause, events[cause][1]
         return best
 
     def take_inputs(self, execution: Execution, node: CNode) -> tuple[dict[str, Any], int | None]:
@@ -194,11 +194,8 @@ class Run:
             return
         self.steps += 1
         if self.steps > self.max_steps:
-            raise RunFailure(
-                f"stopped after {self.max_steps} steps (max_steps) at {execution.node_path(node)}: the run does not "
-                "end; "
-                "raise --max-steps if the model really needs more"
-            )
+            raise RunFailure(f"stopped after {self.max_steps} steps (max_steps) at {execution.node_path(node)}: the "
+                             "run does not end; raise --max-steps if the model really needs more")
         if not node.groups and not node.is_accept:
             execution.active -= 1  # a start node's implicit token
         execution.counts[index] += 1
@@ -265,8 +262,8 @@ class Run:
             return
         index = execution.call_node
         node = parent.compiled.nodes[index]
-        self.events[execution.call_event].end = self.now
-        self.events[execution.call_event].outputs = dict(execution.outputs)
+        events, at = self.events, execution.call_event  # the call's row: its end and the callee's outputs
+        events[at] = (events[at][0], self.now, *events[at][2:12], dict(execution.outputs))
         parent.busy[index] = False
         parent.active -= 1
         parent.children.pop(index, None)
@@ -306,12 +303,13 @@ class Run:
             current.running.clear()
             if current is not execution:
                 current.done = True
-                self.events[current.call_event].end = self.now
+                row = self.events[current.call_event]
+                self.events[current.call_event] = (row[0], self.now, *row[2:])
             current.children.clear()
         for running in started:
-            event = self.events[running.event]
-            if event.end > self.now:
-                event.end, event.cancelled = self.now, True
+            row = self.events[running.event]
+            if row[1] > self.now:
+                self.events[running.event] = (row[0], self.now, *row[2:11], True, row[12])
             self.release_lane(running)
 
     # --- actions --------------------------------------------------------------------------------
@@ -325,8 +323,8 @@ class Run:
         except BuiltinError as exc:
             raise RunFailure(f"{path}: {node.op}: {exc}") from None
         events = self.events
-        events.append(Event(self.now, self.now, node.lane, node.id, path, execution.compiled.activity.name,
-                            _ACTION, execution.action_label or node.label, node.op, execution.depth, cause))
+        events.append((self.now, self.now, node.lane, node.id, path, execution.compiled.activity.name,
+                       _ACTION, execution.action_label or node.label, node.op, execution.depth, cause, False, None))
         execution.last_cause = len(events) - 1
         self.produce(execution, node, outputs, node.pins, execution.last_cause)
 
@@ -371,12 +369,12 @@ class Run:
         after = running.cause
         if node.lane is not None and node.sequential:
             last = self.lanes[node.lane].last_event  # Run.latest of (after, last), without the call
-            if last is not None and self.events[last].end > (self.events[after].end if after is not None else -1.0):
+            if last is not None and self.events[last][1] > (self.events[after][1] if after is not None else -1.0):
                 after = last
         label = execution.action_label or node.label
         self.events.append(
-            Event(self.now, self.now + duration, node.lane, node.id, path, execution.compiled.activity.name,
-                  _ACTION, label, node.op, execution.depth, after)
+            (self.now, self.now + duration, node.lane, node.id, path, execution.compiled.activity.name,
+             _ACTION, label, node.op, execution.depth, after, False, None)
         )
         running.event = len(self.events) - 1
         running.outputs = outputs
@@ -451,8 +449,8 @@ class Run:
         execution.active += 1
         execution.children[node.index] = child
         self.events.append(
-            Event(self.now, self.now, node.lane, node.id, path, execution.compiled.name, EventKind.CALL, node.label,
-                  name, execution.depth)
+            (self.now, self.now, node.lane, node.id, path, execution.compiled.name, EventKind.CALL, node.label,
+             name, execution.depth, None, False, None)
         )
         child.call_event = len(self.events) - 1
         self.start_execution(child, params, cause)

@@ -15,7 +15,7 @@ from actgen.model.elements import NodeKind
 from actgen.model.expr import ExpressionError, Literal
 from actgen.semantics.compiled import CEdge, CNode
 from actgen.semantics.state import Execution, RunFailure, Token
-from actgen.semantics.trace import Event, EventKind
+from actgen.semantics.trace import EventKind
 
 if TYPE_CHECKING:
     from actgen.semantics.executor import Run
@@ -148,7 +148,7 @@ def fire_call(run: Run, execution: Execution, node: CNode) -> None:
 
 def _instant(run: Run, execution: Execution, node: CNode, kind: EventKind, cause: int | None) -> None:
     run.events.append(
-        Event(
+        (
             run.now,
             run.now,
             node.lane,
@@ -160,8 +160,10 @@ def _instant(run: Run, execution: Execution, node: CNode, kind: EventKind, cause
             node.signal,
             execution.depth,
             cause,
+            False,
+            None,
         )
-    )
+    )  # an event row (trace.EventRows)
 
 
 def fire_send(run: Run, execution: Execution, node: CNode) -> None:

@@ -9,15 +9,18 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from itertools import compress
-from operator import attrgetter
+from operator import attrgetter, itemgetter
 from typing import TYPE_CHECKING
 
 from actgen.model.elements import NodeKind
 from actgen.semantics.compiled import CNode
 from actgen.semantics.state import Execution
-from actgen.semantics.trace import ExecutionResult, Status, StuckToken, critical_chain
+from actgen.semantics.trace import EventRows, ExecutionResult, Status, StuckToken, critical_chain
 
-_ID, _END = attrgetter("id"), attrgetter("end")  # in C: a generator over a long trace costs 1 ms per 15,000 events
+_ID, _END = (
+    attrgetter("id"),
+    itemgetter(1),
+)  # (an event row's end)  # in C: a generator over a long trace costs 1 ms per 15,000 events
 
 if TYPE_CHECKING:
     from actgen.semantics.executor import Run
@@ -131,11 +134,11 @@ def build_result(run: Run, root: Execution, status: Status | None, message: str)
         activity=root.compiled.name,
         status=status,
         makespan=max(map(_END, run.events), default=0.0),
-        events=run.events,
+        events=EventRows(run.events),  # made into Event objects only if read
         executions=executions,
         outputs=dict(root.outputs),
         stuck=run.stuck,
-        critical_path=[run.events[i].path for i in chain],
+        critical_path=[run.events[i][4] for i in chain],
         message=message,
         steps=run.steps,
         critical_events=chain,

@@ -22,7 +22,7 @@ from actgen.semantics.compiled import NO_NODE, CNode, CompiledActivity
 from actgen.semantics.console import CONSOLE_OPS
 from actgen.semantics.firing import block_token, guard_holds, offer_shared
 from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token
-from actgen.semantics.trace import Event, EventKind
+from actgen.semantics.trace import EventKind
 
 if TYPE_CHECKING:
     from actgen.semantics.executor import Run
@@ -146,13 +146,13 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
                 if lane is not None:
                     lane.holder = running
                     last = lane.last_event
-                    if last is not None and events[last].end > (events[cause].end if cause is not None else -1.0):
+                    if last is not None and events[last][1] > (events[cause][1] if cause is not None else -1.0):
                         cause = last
                 now = run.now
                 end = now + node.duration
-                events.append(Event(now, end, lane_name, node.id, f"{execution.path}/{node.id}",
-                                    execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
-                                    node.op, execution.depth, cause))  # fmt: skip
+                events.append((now, end, lane_name, node.id, f"{execution.path}/{node.id}",
+                               execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
+                               node.op, execution.depth, cause, False, None))  # fmt: skip (an event row)
                 running.event = len(events) - 1
                 run.seq += 1
                 heappush(run.heap, (end, run.seq, running))
@@ -278,8 +278,8 @@ def _instant_step(compiled: CompiledActivity, node: CNode, inputs: tuple[int, ..
                 raise RunFailure(f"{path}: {op}: {exc}") from None
         events = run.events
         now = run.now
-        events.append(Event(now, now, lane, node_id, path, activity_name, _ACTION,
-                            execution.action_label or label, op, execution.depth, cause))
+        events.append((now, now, lane, node_id, path, activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, cause, False, None))
         cause = execution.last_cause = len(events) - 1
         if env_pins:
             env = execution.env
@@ -335,8 +335,8 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
             execution.active += 1  # take counted it off; the token put below is still one
         events = run.events
         now = run.now
-        events.append(Event(now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
-                            execution.action_label or label, op, execution.depth, token.cause))
+        events.append((now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, token.cause, False, None))
         cause = execution.last_cause = len(events) - 1
         queue = queues[out]
         if queue is None:

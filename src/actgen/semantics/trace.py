@@ -86,6 +86,32 @@ class StuckToken:
         return f"{self.path}{lane}{edge}: {self.reason}"
 
 
+Row = tuple  # an event as a run records it: ``Event``'s fields, in order (``EventRows``)
+
+
+class EventRows:
+    """A run's events as it recorded them: one tuple of ``Event``'s thirteen fields per event, in
+    field order (a tuple costs a sixth of an ``Event`` to make). ``ExecutionResult.events`` turns
+    them into ``Event`` objects when first read; ``to_json`` writes them without."""
+
+    __slots__ = ("rows",)
+
+    def __init__(self, rows: list[Row]):
+        self.rows = rows
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def events(self) -> list[Event]:
+        return [Event(*row) for row in self.rows]
+
+
+def as_row(event: Event) -> Row:
+    """An ``Event`` as an ``EventRows`` row."""
+    return (event.start, event.end, event.lane, event.node, event.path, event.activity, event.kind, event.label,
+            event.op, event.depth, event.after, event.cancelled, event.outputs)  # fmt: skip
+
+
 @dataclass
 class ExecutionResult:
     activity: str
@@ -111,7 +137,7 @@ class ExecutionResult:
     def to_json(self, lazy_events: bool = False) -> dict[str, Any]:
         """The result as JSON data; ``lazy_events``: the events as an iterator of dicts, made as
         the writer takes them (a 100,000-event trace is never held twice)."""
-        events = EventStream(self.events)
+        events = EventStream(self.__dict__["events"])  # the run's rows, unless already read as events
         return {
             "activity": self.activity,
             "status": self.status.value,
@@ -127,15 +153,34 @@ class ExecutionResult:
         }
 
 
+def _events(result: ExecutionResult) -> list[Event]:
+    """``ExecutionResult.events``: a run's rows become ``Event`` objects when first read."""
+    events = result.__dict__["events"]
+    if events.__class__ is EventRows:
+        events = result.__dict__["events"] = events.events()
+    return events
+
+
+def _set_events(result: ExecutionResult, events: list[Event] | EventRows) -> None:
+    result.__dict__["events"] = events
+
+
+# After the dataclass is made: its ``__init__`` (and ``replace``) assign ``events`` through this.
+_EVENTS = property(_events, _set_events, doc="The run's events, in the order they started.")
+ExecutionResult.events = _EVENTS  # type: ignore[assignment]
+
+
 class EventStream:
     """The events of a result as ``Event.to_json`` dicts, made as a writer takes them; or, through
     ``encoded``, the same items as JSON text made by the standard library's own C string and
     number encoders, for a writer that takes text (a dict per event, then encoding it, cost four
     times as much). A stream is read one way, once."""
 
-    def __init__(self, events: list[Event]):
+    def __init__(self, events: list[Event] | EventRows):
+        rows = events.rows if events.__class__ is EventRows else None
+        self._rows = rows
         self._events = events
-        self._items = (e.to_json() for e in events)
+        self._items = (_row_json(r) for r in rows) if rows is not None else (e.to_json() for e in events)
 
     def __iter__(self) -> EventStream:
         return self
@@ -146,35 +191,46 @@ class EventStream:
     def encoded(self, size: int) -> Iterator[str]:
         """The items as comma-separated JSON text, ``size`` events a piece. A piece whose times
         are all finite floats writes them as their ``repr``, as ``json`` does, without a call."""
-        events, text, string = self._events, _string, encode_basestring_ascii
+        rows, events, text, string = self._rows, self._events, _string, encode_basestring_ascii
         for start in range(0, len(events), size):
-            piece = events[start : start + size]
-            if _plain_times(piece):
+            piece = (
+                rows[start : start + size] if rows is not None else [as_row(e) for e in events[start : start + size]]
+            )
+            if _plain_times(piece):  # row: start, end, lane, node, path, activity, kind, ..., cancelled (11)
                 yield ",".join(
                     [
-                        f'{{"start":{e.start!r},"end":{e.end!r},"lane":{text(e.lane)},"node":{string(e.node)},'
-                        f'"path":{string(e.path)},"kind":"{e.kind._value_}"{_CANCELLED if e.cancelled else ""}}}'
+                        f'{{"start":{e[0]!r},"end":{e[1]!r},"lane":{text(e[2])},"node":{string(e[3])},'
+                        f'"path":{string(e[4])},"kind":"{e[6]._value_}"{_CANCELLED if e[11] else ""}}}'
                         for e in piece
                     ]
                 )
                 continue
             yield ",".join(
                 [
-                    f'{{"start":{_number(e.start)},"end":{_number(e.end)},"lane":{text(e.lane)},"node":{text(e.node)},'
-                    f'"path":{text(e.path)},"kind":"{e.kind._value_}"{_CANCELLED if e.cancelled else ""}}}'
+                    f'{{"start":{_number(e[0])},"end":{_number(e[1])},"lane":{text(e[2])},"node":{text(e[3])},'
+                    f'"path":{text(e[4])},"kind":"{e[6]._value_}"{_CANCELLED if e[11] else ""}}}'
                     for e in piece
                 ]
             )
+
+
+def _row_json(row: Row) -> dict[str, Any]:
+    """``Event.to_json`` of a row."""
+    data: dict[str, Any] = {"start": row[0], "end": row[1], "lane": row[2], "node": row[3], "path": row[4],
+                            "kind": row[6].value}  # fmt: skip
+    if row[11]:
+        data["cancelled"] = True
+    return data
 
 
 _CANCELLED = ',"cancelled":true'
 _FLOATS = {float}
 
 
-def _plain_times(events: list[Event]) -> bool:
+def _plain_times(rows: list[Row]) -> bool:
     """Whether every start and end is a finite ``float`` (their sum is finite: NaN, an infinity
     or an overflow make it not; the slow path then decides each)."""
-    starts, ends = [e.start for e in events], [e.end for e in events]
+    starts, ends = [r[0] for r in rows], [r[1] for r in rows]
     return set(map(type, starts)) | set(map(type, ends)) <= _FLOATS and isfinite(sum(starts) + sum(ends))
 
 
@@ -194,22 +250,23 @@ def _number(value: float) -> str:
 _INFINITY = float("inf")
 
 
-def critical_chain(events: list[Event]) -> list[int]:
+def critical_chain(events: list[Event] | list[Row]) -> list[int]:
     """Indices of the chain of action events, each starting when the one before it ended, that
-    ends last (a node in a loop appears once per firing)."""
+    ends last (a node in a loop appears once per firing). ``events``: events or their rows."""
+    rows = [as_row(e) for e in events] if events and events[0].__class__ is not tuple else events
     action = EventKind.ACTION  # an enum member lookup per event would double the cost
     last: int | None = None
     last_end = 0.0
-    for index, event in enumerate(events):
-        if event.kind is action and (last is None or event.end > last_end):
-            last, last_end = index, event.end
+    for index, row in enumerate(rows):  # row: end (1), kind (6), after (10)
+        if row[6] is action and (last is None or row[1] > last_end):
+            last, last_end = index, row[1]
     chain: list[int] = []
     seen: set[int] = set()
     while last is not None and last not in seen:
         seen.add(last)
-        if events[last].kind is EventKind.ACTION:
+        if rows[last][6] is action:
             chain.append(last)
-        last = events[last].after
+        last = rows[last][10]
     chain.reverse()
     return chain
 
