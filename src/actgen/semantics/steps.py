@@ -92,10 +92,13 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     duration without ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer
     is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
     ``begin`` for that case, the same lane, event and completion."""
-    inputs = _plain_inputs(node)
-    if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not _ACTION_NODE:
+    groups = node.groups  # _plain_inputs for its one shape here: one control edge of weight 1
+    if len(groups) != 1 or node.decision_input is not None or node.kind is not _ACTION_NODE:
         return None
-    into, index, duration = inputs[0], node.index, node.duration
+    group = groups[0]
+    if group.pin is not None or group.weight != 1 or len(group.edges) != 1:
+        return None
+    into, index, duration = group.edges[0], node.index, node.duration
     unasked = (
         node.builtin is None
         and node.op not in CONSOLE_OPS
@@ -150,9 +153,23 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
                         cause = last
                 now = run.now
                 end = now + node.duration
-                events.append((now, end, lane_name, node.id, f"{execution.path}/{node.id}",
-                               execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
-                               node.op, execution.depth, cause, False, None))  # fmt: skip (an event row)
+                events.append(
+                    (
+                        now,
+                        end,
+                        lane_name,
+                        node.id,
+                        f"{execution.path}/{node.id}",
+                        execution.compiled.activity.name,
+                        _ACTION,
+                        execution.action_label or node.label,
+                        node.op,
+                        execution.depth,
+                        cause,
+                        False,
+                        None,
+                    )
+                )  # fmt: skip (an event row)
                 running.event = len(events) - 1
                 run.seq += 1
                 heappush(run.heap, (end, run.seq, running))
@@ -278,8 +295,23 @@ def _instant_step(compiled: CompiledActivity, node: CNode, inputs: tuple[int, ..
                 raise RunFailure(f"{path}: {op}: {exc}") from None
         events = run.events
         now = run.now
-        events.append((now, now, lane, node_id, path, activity_name, _ACTION,
-                       execution.action_label or label, op, execution.depth, cause, False, None))
+        events.append(
+            (
+                now,
+                now,
+                lane,
+                node_id,
+                path,
+                activity_name,
+                _ACTION,
+                execution.action_label or label,
+                op,
+                execution.depth,
+                cause,
+                False,
+                None,
+            )
+        )
         cause = execution.last_cause = len(events) - 1
         if env_pins:
             env = execution.env
@@ -335,8 +367,23 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
             execution.active += 1  # take counted it off; the token put below is still one
         events = run.events
         now = run.now
-        events.append((now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
-                       execution.action_label or label, op, execution.depth, token.cause, False, None))
+        events.append(
+            (
+                now,
+                now,
+                lane,
+                node_id,
+                f"{execution.path}/{node_id}",
+                activity_name,
+                _ACTION,
+                execution.action_label or label,
+                op,
+                execution.depth,
+                token.cause,
+                False,
+                None,
+            )
+        )
         cause = execution.last_cause = len(events) - 1
         queue = queues[out]
         if queue is None:
@@ -430,7 +477,8 @@ def _decision(compiled: CompiledActivity, node: CNode) -> Offer:
         if decision_name is not None:
             has_value, value = True, execution.env.get(decision_name)
         chosen: list[int] | tuple[int, ...] = [
-            e.index for e in branches if guard_holds(run, execution, e, value, has_value)]
+            e.index for e in branches if guard_holds(run, execution, e, value, has_value)
+        ]
         chosen = chosen or otherwise
         if not chosen:
             block_token(execution, node, f"no branch guard holds (decision value {value!r})")
@@ -486,7 +534,12 @@ def steps_of(compiled: CompiledActivity) -> list[Step]:
     steps = compiled.steps
     if steps is None:
         steps = compiled.steps = []
+        append, specialised = steps.append, SPECIALISED
         for node in compiled.nodes:
-            builder = SPECIALISED.get(node.kind)
-            steps.append((builder and builder(compiled, node)) or _general(node))
+            if node.kind is _ACTION_NODE:  # the commonest kind, without hashing the enum member
+                step = _instant_action(compiled, node) if node.instant else _timed_action(compiled, node)
+            else:
+                builder = specialised.get(node.kind)
+                step = builder and builder(compiled, node)
+            append(step or _general(node))
     return steps
