@@ -535,11 +535,8 @@ def steps_of(compiled: CompiledActivity) -> list[Step]:
     if steps is None:
         steps = compiled.steps = []
         append, specialised = steps.append, SPECIALISED
+        action = specialised.get(_ACTION_NODE)  # the commonest kind's builder, not an enum hash per node
         for node in compiled.nodes:
-            if node.kind is _ACTION_NODE:  # the commonest kind, without hashing the enum member
-                step = _instant_action(compiled, node) if node.instant else _timed_action(compiled, node)
-            else:
-                builder = specialised.get(node.kind)
-                step = builder and builder(compiled, node)
-            append(step or _general(node))
+            builder = action if node.kind is _ACTION_NODE else specialised.get(node.kind)
+            append((builder and builder(compiled, node)) or _general(node))
     return steps
