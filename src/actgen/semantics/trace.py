@@ -192,6 +192,7 @@ class EventStream:
         """The items as comma-separated JSON text, ``size`` events a piece. A piece whose times
         are all finite floats writes them as their ``repr``, as ``json`` does, without a call."""
         rows, events, text, string = self._rows, self._events, _string, encode_basestring_ascii
+        lanes = _Texts()  # a lane's JSON text, made once per lane name (a dict lookup, not a call, per event)
         for start in range(0, len(events), size):
             piece = (
                 rows[start : start + size] if rows is not None else [as_row(e) for e in events[start : start + size]]
@@ -199,7 +200,7 @@ class EventStream:
             if _plain_times(piece):  # row: start, end, lane, node, path, activity, kind, ..., cancelled (11)
                 yield ",".join(
                     [
-                        f'{{"start":{e[0]!r},"end":{e[1]!r},"lane":{text(e[2])},"node":{string(e[3])},'
+                        f'{{"start":{e[0]!r},"end":{e[1]!r},"lane":{lanes[e[2]]},"node":{string(e[3])},'
                         f'"path":{string(e[4])},"kind":"{e[6]._value_}"{_CANCELLED if e[11] else ""}}}'
                         for e in piece
                     ]
@@ -232,6 +233,14 @@ def _plain_times(rows: list[Row]) -> bool:
     or an overflow make it not; the slow path then decides each)."""
     starts, ends = [r[0] for r in rows], [r[1] for r in rows]
     return set(map(type, starts)) | set(map(type, ends)) <= _FLOATS and isfinite(sum(starts) + sum(ends))
+
+
+class _Texts(dict):
+    """JSON text of strings (or null), each made on first use."""
+
+    def __missing__(self, value: str | None) -> str:
+        text = self[value] = _string(value)
+        return text
 
 
 def _string(value: str | None) -> str:
