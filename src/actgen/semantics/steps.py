@@ -153,23 +153,9 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
                         cause = last
                 now = run.now
                 end = now + node.duration
-                events.append(
-                    (
-                        now,
-                        end,
-                        lane_name,
-                        node.id,
-                        f"{execution.path}/{node.id}",
-                        execution.compiled.activity.name,
-                        _ACTION,
-                        execution.action_label or node.label,
-                        node.op,
-                        execution.depth,
-                        cause,
-                        False,
-                        None,
-                    )
-                )  # fmt: skip (an event row)
+                events.append((now, end, lane_name, node.id, f"{execution.path}/{node.id}",  # an event row
+                               execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
+                               node.op, execution.depth, cause, False, None))  # fmt: skip
                 running.event = len(events) - 1
                 run.seq += 1
                 heappush(run.heap, (end, run.seq, running))
@@ -295,23 +281,8 @@ def _instant_step(compiled: CompiledActivity, node: CNode, inputs: tuple[int, ..
                 raise RunFailure(f"{path}: {op}: {exc}") from None
         events = run.events
         now = run.now
-        events.append(
-            (
-                now,
-                now,
-                lane,
-                node_id,
-                path,
-                activity_name,
-                _ACTION,
-                execution.action_label or label,
-                op,
-                execution.depth,
-                cause,
-                False,
-                None,
-            )
-        )
+        events.append((now, now, lane, node_id, path, activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, cause, False, None))
         cause = execution.last_cause = len(events) - 1
         if env_pins:
             env = execution.env
@@ -367,23 +338,8 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
             execution.active += 1  # take counted it off; the token put below is still one
         events = run.events
         now = run.now
-        events.append(
-            (
-                now,
-                now,
-                lane,
-                node_id,
-                f"{execution.path}/{node_id}",
-                activity_name,
-                _ACTION,
-                execution.action_label or label,
-                op,
-                execution.depth,
-                token.cause,
-                False,
-                None,
-            )
-        )
+        events.append((now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, token.cause, False, None))
         cause = execution.last_cause = len(events) - 1
         queue = queues[out]
         if queue is None:
@@ -477,8 +433,7 @@ def _decision(compiled: CompiledActivity, node: CNode) -> Offer:
         if decision_name is not None:
             has_value, value = True, execution.env.get(decision_name)
         chosen: list[int] | tuple[int, ...] = [
-            e.index for e in branches if guard_holds(run, execution, e, value, has_value)
-        ]
+            e.index for e in branches if guard_holds(run, execution, e, value, has_value)]
         chosen = chosen or otherwise
         if not chosen:
             block_token(execution, node, f"no branch guard holds (decision value {value!r})")
