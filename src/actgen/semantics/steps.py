@@ -92,11 +92,9 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     duration without ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer
     is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
     ``begin`` for that case, the same lane, event and completion."""
-    groups = node.groups  # _plain_inputs for its one shape here: one control edge of weight 1
-    if len(groups) != 1 or node.decision_input is not None or node.kind is not _ACTION_NODE:
-        return None
-    group = groups[0]
-    if group.pin is not None or group.weight != 1 or len(group.edges) != 1:
+    groups = node.groups if node.decision_input is None and node.kind is _ACTION_NODE else ()
+    group = groups[0] if len(groups) == 1 else None
+    if group is None or group.pin is not None or group.weight != 1 or len(group.edges) != 1:  # (_plain_inputs')
         return None
     into, index, duration = group.edges[0], node.index, node.duration
     unasked = (
