@@ -14,7 +14,7 @@ import hashlib
 import re
 from collections import Counter
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +31,7 @@ ID_PATTERN = re.compile(
 )
 
 
+@lru_cache(maxsize=8192)  # names repeat across instances (parts, assemblies): 3 regex runs per id
 def safe_name(name: str) -> str:
     """A name as an id segment: letters, digits, ``_ . -``; long ones shortened with a hash."""
     safe = _UNSAFE.sub("_", name) or "unnamed"
@@ -95,13 +96,21 @@ class Assembly:
 
 def location_matrix(location: Any) -> np.ndarray:
     """A TopLoc_Location (millimetres) as a 4x4 matrix in metres."""
-    trsf = location.Transformation()
-    matrix = np.eye(4)
-    for row in range(3):
-        for col in range(4):
-            matrix[row, col] = trsf.Value(row + 1, col + 1)
-    matrix[:3, 3] *= occt.MM
-    return matrix
+    return _matrices([location])[0]
+
+
+def _matrices(locations: list[Any]) -> np.ndarray:
+    """TopLoc_Locations (millimetres) as (N, 4, 4) matrices in metres, in one array: twelve
+    ``Value`` calls per location into one flat list, instead of a numpy matrix filled per entry."""
+    values = []
+    for location in locations:
+        value = location.Transformation().Value
+        values += [value(row, col) for row in (1, 2, 3) for col in (1, 2, 3, 4)]
+    matrices = np.zeros((len(locations), 4, 4))
+    matrices[:, :3, :] = np.array(values, dtype=float).reshape(-1, 3, 4)
+    matrices[:, 3, 3] = 1.0
+    matrices[:, :3, 3] *= occt.MM
+    return matrices
 
 
 @dataclass
@@ -114,28 +123,60 @@ class _Leaf:
     part_label: Any
 
 
-def _instance_names(labels: list[Any], part_names: list[str]) -> list[str]:
-    """Instance names of sibling components; an unnamed one is called after its part and index."""
-    return [occt.label_name(label) or f"{part}-{k}" for k, (label, part) in enumerate(zip(labels, part_names), start=1)]
+@dataclass(frozen=True)
+class _Component:
+    """One component of an assembly as OCCT holds it; read once per assembly, however often the
+    assembly is instanced (a 100-part row used 20 times is read once, not 20 times)."""
+
+    name: str
+    target: Any  # the referred label: a part or a sub-assembly
+    target_name: str
+    is_assembly: bool
+    location: Any  # relative to the assembly, millimetres
 
 
-def _walk(tool_cls: Any, label: Any, assembly: str, path: tuple[str, ...], location: Any, out: list[_Leaf]) -> None:
-    occ = occt.ocp()
-    components = occ.Sequence_TDF_Label()
-    tool_cls.GetComponents_s(label, components, False)
-    labels = [components.Value(i) for i in range(1, components.Length() + 1)]
-    referred = []
-    for component in labels:
-        target = occ.TDF_Label()
-        tool_cls.GetReferredShape_s(component, target)
-        referred.append(target)
-    names = _instance_names(labels, [occt.label_name(r) or "part" for r in referred])
-    for component, target, name in zip(labels, referred, names):
-        here = location.Multiplied(tool_cls.GetLocation_s(component))
-        if tool_cls.IsAssembly_s(target):
-            _walk(tool_cls, target, occt.label_name(target) or "assembly", path + (name,), here, out)
-        else:
-            out.append(_Leaf(occt.label_name(target) or "part", name, assembly, path + (name,), here, target))
+class _Reader:
+    """The assembly walk with what repeats cached: components per assembly, names per label."""
+
+    def __init__(self) -> None:
+        self.occ = occt.ocp()
+        self.tool = self.occ.XCAFDoc_ShapeTool
+        self.components: dict[int, tuple[_Component, ...]] = {}
+        self.referred: dict[int, tuple[str, bool]] = {}  # top-level label tag -> name, is assembly
+
+    def of(self, label: Any) -> tuple[_Component, ...]:
+        key = label.Tag()  # assemblies are top-level shape labels: their tags are unique
+        if key not in self.components:
+            self.components[key] = self._read(label)
+        return self.components[key]
+
+    def _read(self, label: Any) -> tuple[_Component, ...]:
+        occ, tool = self.occ, self.tool
+        sequence = occ.Sequence_TDF_Label()
+        tool.GetComponents_s(label, sequence, False)
+        found = []
+        for k in range(1, sequence.Length() + 1):
+            component, target = sequence.Value(k), occ.TDF_Label()
+            tool.GetReferredShape_s(component, target)
+            tag = target.Tag()
+            if tag not in self.referred:
+                self.referred[tag] = (occt.label_name(target), bool(tool.IsAssembly_s(target)))
+            name, is_assembly = self.referred[tag]
+            # an unnamed instance is called after its part and its index among the siblings
+            instance = occt.label_name(component) or f"{name or 'part'}-{k}"
+            found.append(_Component(instance, target, name, is_assembly, tool.GetLocation_s(component)))
+        return tuple(found)
+
+    def walk(self, label: Any, assembly: str, path: tuple[str, ...], location: Any, out: list[_Leaf]) -> None:
+        for component in self.of(label):
+            here = location.Multiplied(component.location)
+            where = path + (component.name,)
+            if component.is_assembly:
+                self.walk(component.target, component.target_name or "assembly", where, here, out)
+            else:
+                out.append(
+                    _Leaf(component.target_name or "part", component.name, assembly, where, here, component.target)
+                )
 
 
 def read_assembly(path: str | Path) -> Assembly:
@@ -157,10 +198,11 @@ def assembly_of(document: Any, source: str) -> Assembly:
         )
     leaves: list[_Leaf] = []
     stem = Path(source).stem or "assembly"
+    reader = _Reader()
     for root in roots:
         name = occt.label_name(root)
         if tool_cls.IsAssembly_s(root):
-            _walk(tool_cls, root, name or stem, (), occ.TopLoc_Location(), leaves)
+            reader.walk(root, name or stem, (), occ.TopLoc_Location(), leaves)
         else:  # a loose part next to the assembly: its own instance in the file's assembly
             part = name or "part"
             leaves.append(_Leaf(part, part, stem, (part,), occ.TopLoc_Location(), root))
@@ -176,23 +218,16 @@ def _instances(leaves: list[_Leaf]) -> list[Instance]:
     ]
     seen: Counter[str] = Counter()
     repeated = Counter(ids)
-    result = []
-    for leaf, part_id in zip(leaves, ids):
+    unique = []
+    for part_id in ids:
         if repeated[part_id] > 1:
             seen[part_id] += 1
             part, rest = part_id.split("/", 1)
             instance, assembly = rest.split("|", 1)
             part_id = f"{part}/{instance}-{seen[part_id]}|{assembly}"
-        result.append(
-            Instance(
-                part_id,
-                leaf.part,
-                leaf.instance,
-                leaf.assembly,
-                leaf.path,
-                location_matrix(leaf.location),
-                leaf.part_label,
-                leaf.location,
-            )
-        )
-    return result
+        unique.append(part_id)
+    matrices = _matrices([leaf.location for leaf in leaves])
+    return [
+        Instance(part_id, leaf.part, leaf.instance, leaf.assembly, leaf.path, matrix, leaf.part_label, leaf.location)
+        for part_id, leaf, matrix in zip(unique, leaves, matrices)
+    ]

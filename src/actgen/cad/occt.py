@@ -25,6 +25,7 @@ from typing import Any
 from actgen.atomic import staged_file
 from actgen.cad.prescan import prescan_step
 from actgen.errors import ActgenError, InputError
+from actgen.gcpause import paused_gc
 
 MM = 0.001  # OCCT works in millimetres; actgen in metres
 # (module, names) pulled into one namespace; the only list of OCP names actgen uses.
@@ -63,16 +64,19 @@ def ocp() -> SimpleNamespace:
     """The OCP classes actgen uses, imported on first call; messages muted."""
     names: dict[str, Any] = {}
     try:
-        for module_name, wanted in _IMPORTS.items():
-            module = importlib.import_module(module_name)
-            for name in wanted:
-                names[name] = getattr(module, name)
+        # the import makes ~100,000 objects that live as long as the process: the collector, run
+        # again and again over them during the import, cost a fifth of its CPU time
+        with paused_gc(settle=True):
+            for module_name, wanted in _IMPORTS.items():
+                module = importlib.import_module(module_name)
+                for name in wanted:
+                    names[name] = getattr(module, name)
     except ImportError as exc:
         raise ActgenError(
             f"OpenCascade is not available ({exc}); install the CAD extra: pip install 'actgen[cad]' "
             "(needs the system libraries libgl1 and libx11-6)"
         ) from None
-    occ = SimpleNamespace(**names)
+    occ = SimpleNamespace(**names, NAME_GUID=names["TDataStd_Name"].GetID_s())
     for printer in occ.Message.DefaultMessenger_s().Printers():
         printer.SetTraceLevel(occ.Message_Gravity.Message_Fail)
     return occ
@@ -101,7 +105,7 @@ def dimtol_tool(document: Any) -> Any:
 def label_name(label: Any) -> str:
     """The name of a label, or "" (checked first: ``FindAttribute`` on a missing one segfaults)."""
     occ = ocp()
-    guid = occ.TDataStd_Name.GetID_s()
+    guid = occ.NAME_GUID
     if not label.IsAttribute(guid):
         return ""
     attribute = occ.TDataStd_Name()

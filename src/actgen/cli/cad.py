@@ -78,9 +78,16 @@ def run(args: argparse.Namespace) -> int:
 
 def _parts(args: argparse.Namespace) -> int:
     from actgen.cad.assembly import read_assembly
-    from actgen.cad.geometry import cad_parts, parts_to_json
+    from actgen.cad.geometry import cad_parts
+    from actgen.gcpause import paused_gc
 
-    parts = cad_parts(read_assembly(args.step))
+    with paused_gc(freeze=True):  # thousands of instances live until the command ends: no cycles to find
+        return _print_parts(args, cad_parts(read_assembly(args.step)))
+
+
+def _print_parts(args: argparse.Namespace, parts: list[Any]) -> int:
+    from actgen.cad.geometry import parts_to_json
+
     if args.json:  # compact: the C encoder; indenting 2,000 parts with faces costs seconds
         sys.stdout.write(json.dumps({"file": args.step, "parts": parts_to_json(parts)}) + "\n")
         return 0
