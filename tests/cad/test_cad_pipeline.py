@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pytest
 import yaml
-from cad_helpers import CELL, MODELS, SESSION, TASK, run_actgen
+from cad_helpers import CELL, MODELS, SESSION, TASK, batch, cli, run_actgen
 
 BLOCKS = ["block/block_1|assembly", "block/block_2|assembly", "block/block_3|assembly"]
 PLATE = "plate/base_plate|assembly"
@@ -160,11 +160,15 @@ def test_a_cad_session_states_part_tolerances_for_the_derived_recipe(tmp_path):
     bad = tmp_path / "bad.session.yaml"
     bad.write_text(text + "\ntolerances:\n  plate/base_plate|assembly: {position_mm: 1}\n")
     step = SESSION.parent / "assembly.annotated.step"
-    made = run_actgen("recipe", "make", "--step", step, "--session", good, "--out", tmp_path / "good.json")
+    made, refused = batch(  # one fork of the OpenCascade process for both commands
+        [
+            cli("recipe", "make", "--step", step, "--session", good, "--out", tmp_path / "good.json"),
+            cli("recipe", "make", "--step", step, "--session", bad, "--out", tmp_path / "bad.json"),
+        ]
+    )
     assert made.returncode == 0, made.stderr
     assert json.loads((tmp_path / "good.json").read_text())["tolerances"] == {
         "block/block_3|assembly": {"orientation_deg": 5.0}
     }
-    refused = run_actgen("recipe", "make", "--step", step, "--session", bad, "--out", tmp_path / "bad.json")
     assert refused.returncode == 2 and not (tmp_path / "bad.json").exists()
     assert "no skill of the recipe places" in refused.stderr
