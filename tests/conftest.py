@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 from pathlib import Path
 
@@ -13,6 +14,13 @@ import forked_cli
 from actgen.library import Library
 
 SHIPPED_MODELS = Path(__file__).resolve().parents[1] / "activity_models"
+
+# Started in the background by a shell without job control (``make test &`` in a script, nohup),
+# the suite begins with SIGINT ignored and every command it starts inherits that, so the Ctrl-C
+# tests (exit 130) met runs that could not be interrupted and ran to their end. With Python's own
+# handler here, the commands start with the default disposition, as from a terminal.
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(scope="session", autouse=True)

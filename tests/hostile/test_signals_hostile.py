@@ -33,6 +33,13 @@ def test_sigterm_to_a_controller_run_cleans_up_and_exits_143(tmp_path):
     assert not list(tmp_path.glob("actgen-virtual-*"))
 
 
+def test_the_commands_the_suite_starts_can_be_interrupted():
+    """Even when the suite itself was started with SIGINT ignored (in the background, tests/conftest.py)."""
+    code = "import signal; print(signal.getsignal(signal.SIGINT) is signal.default_int_handler)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.stdout.strip() == "True", done.stderr
+
+
 # The run under a driver that notes each cell process's pid and, for the early phases, presses
 # Ctrl-C itself at that exact moment (to its process group, as a terminal does; the cell process
 # has its own session): "spawn" just after the cell process is forked, inside Popen (where an
