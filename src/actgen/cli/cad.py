@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -73,6 +74,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # before numpy is imported: its OpenBLAS would start a thread per core that spins about 0.1 s
+    # of CPU before it sleeps (a third of numpy's import); the CAD commands multiply 3x3 and Nx3
+    # arrays, far too small for threads to pay
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     return HANDLERS[args.cad_command](args)
 
 
