@@ -220,7 +220,7 @@ def _zygote() -> _Zygote:
 
 def run_actgen(*argv: object, timeout: float = 120.0, fresh: bool = False) -> subprocess.CompletedProcess:
     """One actgen command in a process of its own: forked from the test process (tests/forked_cli.py),
-    or with ``fresh`` as a user runs it, ``python -m actgen`` (the CAD family's one such test)."""
+    or with ``fresh`` as a user runs it, ``python -m actgen`` (the CAD family's one such test: ``cad parts``)."""
     if not fresh:
         return forked_cli.run(argv, cwd=ROOT, timeout=timeout)
     return subprocess.run(

@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pytest
 import yaml
-from cad_helpers import CELL, MODELS, SESSION, TASK, batch, cli, run_actgen
+from cad_helpers import CAD, CELL, MODELS, SESSION, TASK, batch, cli, run_actgen
 
 BLOCKS = ["block/block_1|assembly", "block/block_2|assembly", "block/block_3|assembly"]
 PLATE = "plate/base_plate|assembly"
@@ -23,6 +23,14 @@ def _cell() -> dict:
 @pytest.fixture(scope="module")
 def parts_report(demo) -> dict:
     return demo["runs"]["parts"].json()
+
+
+def test_cad_parts_as_a_user_runs_it_lists_the_shipped_assembly(parts_report):
+    """The CAD family's one ``python -m actgen`` (a fresh interpreter, as a user starts it): the
+    shipped STEP file lists the parts the demo batch lists for the file make_assembly.py writes."""
+    done = run_actgen("cad", "parts", CAD / "assembly.step", "--json", timeout=300, fresh=True)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["parts"] == parts_report["parts"]
 
 
 def test_parts_lists_every_instance_with_pose_box_and_faces(parts_report):

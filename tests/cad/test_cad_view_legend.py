@@ -7,18 +7,14 @@ from __future__ import annotations
 import re
 
 import pytest
-from cad_helpers import CAD, SESSION, run_actgen
 
 pytestmark = pytest.mark.cad
 
 
-def test_view_has_a_legend_few_ticks_and_labels_on_white(tmp_path):
-    picture = tmp_path / "view.svg"
-    done = run_actgen(
-        "cad", "view", CAD / "assembly.annotated.step", "--session", SESSION, "--out", picture, timeout=300, fresh=True
-    )
+def test_view_has_a_legend_few_ticks_and_labels_on_white(demo):
+    done = demo["runs"]["view_svg"]  # the shipped annotated file with its session (the demo batch)
     assert done.returncode == 0, done.stderr
-    svg = picture.read_text(encoding="utf-8")
+    svg = demo["svg"].read_text(encoding="utf-8")
     texts = [t.strip() for t in re.findall(r"<text[^>]*>([^<]*)</text>", svg)]
     for entry in ("selected vertex", "sampled feature point", "frame x axis", "frame y axis", "frame z axis"):
         assert entry in texts
