@@ -11,7 +11,6 @@ import yaml
 from tests.cad.cad_helpers import batch
 from tests.cad.cad_helpers import cli as cad_cli
 
-import forked_cli
 from actgen.cell import load_cell
 from actgen.cli import main
 from actgen.errors import ModelError
@@ -252,7 +251,7 @@ def test_step_geometry_gives_the_same_poses_as_the_inline_geometry(tmp_path, ass
         "--step",
         str(MODELS / "cad" / "assembly.step"),
     ]
-    done = forked_cli.run(command, timeout=300)
+    (done,) = batch([cad_cli(*command)], timeout=300)  # a fork of the session's OpenCascade process
     assert done.returncode == 0, done.stderr
     pick, place = json.loads(out.read_text())["skills"]
     start = spec_pose(PARTS["block_1"].start)
@@ -299,7 +298,7 @@ def test_the_annotated_step_route_and_the_authoring_session_agree(tmp_path, asse
         pytest.fail("the shipped CAD files are missing")
     out = tmp_path / "cad.json"
     command = ["recipe", "make", str(session), "--step", str(step), "--out", str(out)]
-    done = forked_cli.run(command, timeout=300)
+    (done,) = batch([cad_cli(*command)], timeout=300)  # a fork of the session's OpenCascade process
     assert done.returncode == 0, done.stderr
     derived = json.loads(out.read_text())["skills"]
     assert [s["type"] for s in derived] == [s["type"] for s in assembly["skills"]]
