@@ -7,8 +7,10 @@ times the whole command (process start, OCP import, read, ids, poses, boxes, fac
 user runs it, best of two. The goal is judged on the command's CPU seconds (user + system of
 the child): on the shared 2-core machine the wall time is 2-5x that whenever others run, and on
 an idle one wall and CPU agree. The floor, measured the same way in the same run, is a fresh
-python that only imports OCP: no implementation can go under it (OCP is one 150 MB extension
-module whose init registers all 324 submodules, so importing fewer names saves nothing).
+python that only imports OCP, as any script does (OCP is one 150 MB extension module whose init
+registers all 324 submodules, so importing fewer names saves nothing); ``cad parts`` pauses the
+cyclic collector over that import (a tenth of it), so on the nested file it can come out at the
+floor or just under it.
 """
 
 from __future__ import annotations
