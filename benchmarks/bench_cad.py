@@ -49,7 +49,9 @@ def build(path: Path, nested: bool) -> float:
             builder.add(top, row, f"row_{r}", translation(0.0, 0.15 * r, 0.0))
     else:
         for k in range(ROWS * PER_ROW):
-            builder.add(top, kinds[k % len(kinds)], f"item_{k}", translation(0.12 * (k % PER_ROW), 0.15 * (k // PER_ROW), 0.0))
+            builder.add(
+                top, kinds[k % len(kinds)], f"item_{k}", translation(0.12 * (k % PER_ROW), 0.15 * (k // PER_ROW), 0.0)
+            )
     builder.write(path)
     return time.perf_counter() - start
 
@@ -84,10 +86,18 @@ def main() -> None:
             runs = [timed_parts(path) for _ in range(2)]
         wall, cpu, count = min(r[0] for r in runs), min(r[1] for r in runs), runs[0][2]
         shape = f"{ROWS} x {PER_ROW} nested" if nested else "flat"
-        print(f"{shape}: {count} instances of 4 prototypes, {size_mb:.1f} MB STEP (built in {build_seconds:.2f} s); "
-              f"wall best {wall:.2f} s of {[round(r[0], 2) for r in runs]}")
-        goal(f"cad parts --json, {count} instances ({shape}), CPU incl. the OCP import", f"{cpu:.2f} s",
-             f"{floor_cpu:.2f} s (python + import OCP)", cpu / floor_cpu, f"< {GOAL_SECONDS:.0f} s", cpu < GOAL_SECONDS and count == ROWS * PER_ROW)
+        print(
+            f"{shape}: {count} instances of 4 prototypes, {size_mb:.1f} MB STEP (built in {build_seconds:.2f} s); "
+            f"wall best {wall:.2f} s of {[round(r[0], 2) for r in runs]}"
+        )
+        goal(
+            f"cad parts --json, {count} instances ({shape}), CPU incl. the OCP import",
+            f"{cpu:.2f} s",
+            f"{floor_cpu:.2f} s (python + import OCP)",
+            cpu / floor_cpu,
+            f"< {GOAL_SECONDS:.0f} s",
+            cpu < GOAL_SECONDS and count == ROWS * PER_ROW,
+        )
 
 
 if __name__ == "__main__":
