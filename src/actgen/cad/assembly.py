@@ -110,6 +110,7 @@ def _matrices(locations: list[Any]) -> np.ndarray:
     matrices[:, :3, :] = np.array(values, dtype=float).reshape(-1, 3, 4)
     matrices[:, 3, 3] = 1.0
     matrices[:, :3, 3] *= occt.MM
+    matrices.flags.writeable = False  # each instance holds a view of this one array
     return matrices
 
 
