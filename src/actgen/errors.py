@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 from enum import Enum
-from pathlib import Path
+
+from actgen.records import Record, frozen
 
 
 class Severity(str, Enum):
@@ -19,13 +19,22 @@ class Severity(str, Enum):
     NOTE = "note"  # information about a choice actgen made; never a problem to fix
 
 
-@dataclass(frozen=True, slots=True)  # slots: a model of 100,000 nodes holds one per element
-class SourceLocation:
+@frozen
+class SourceLocation(Record):
     """Where an element came from: a file, a line (1-based) and, for XMI, the element id."""
 
-    file: str = ""
-    line: int | None = None
-    xmi_id: str | None = None
+    __slots__ = FIELDS = ("file", "line", "xmi_id")  # slots: a model of 100,000 nodes holds one per element
+    file: str
+    line: int | None
+    xmi_id: str | None
+
+    def __new__(cls, file: str = "", line: int | None = None, xmi_id: str | None = None) -> SourceLocation:
+        self = _new(_FillLocation)
+        self.file = file
+        self.line = line
+        self.xmi_id = xmi_id
+        self.__class__ = cls
+        return self
 
     def __str__(self) -> str:
         if self.line is not None and self.file:
@@ -33,17 +42,44 @@ class SourceLocation:
         return self.file
 
 
-@dataclass(frozen=True)
-class Diagnostic:
+_new = object.__new__
+_FillLocation = SourceLocation._Fill
+_NOWHERE = SourceLocation()
+
+
+@frozen
+class Diagnostic(Record):
     """One problem found in a model, with a stable code tests and tools can match on."""
 
+    __slots__ = FIELDS = ("code", "message", "location", "element", "severity", "activity", "hint")
     code: str
     message: str
-    location: SourceLocation = field(default_factory=SourceLocation)
-    element: str | None = None
-    severity: Severity = Severity.ERROR
-    activity: str | None = None  # the activity it was found in, when known (scopes checks)
-    hint: str | None = None  # how to fix it, when a rule knows
+    location: SourceLocation
+    element: str | None
+    severity: Severity
+    activity: str | None  # the activity it was found in, when known (scopes checks)
+    hint: str | None  # how to fix it, when a rule knows
+
+    def __new__(
+        cls,
+        code: str,
+        message: str,
+        location: SourceLocation | None = _NOWHERE,
+        element: str | None = None,
+        severity: Severity = Severity.ERROR,
+        activity: str | None = None,
+        hint: str | None = None,
+    ) -> Diagnostic:
+        self = _new(_FillDiagnostic)
+        self.code = code
+        self.message = message
+        self.location = location
+        self.element = element
+        self.severity = severity
+        self.activity = activity
+        self.hint = hint
+        self.__class__ = cls
+        return self
 
     def format(self) -> str:
         where = str(self.location) or "actgen"  # never "<unknown>": no file means a whole-run problem
@@ -62,6 +98,9 @@ class Diagnostic:
             "element": self.element,
             **({"hint": self.hint} if self.hint else {}),
         }
+
+
+_FillDiagnostic = Diagnostic._Fill
 
 
 class ActgenError(Exception):
@@ -113,7 +152,7 @@ def source_line(location: SourceLocation) -> str | None:
     if not location.file or location.line is None:
         return None
     try:
-        with Path(location.file).open("rb") as handle:
+        with open(location.file, "rb") as handle:  # (not pathlib: validate's start-up does without it)
             for number, raw in enumerate(handle, start=1):
                 if number == location.line:
                     return printable(raw.decode("utf-8", errors="replace").rstrip("\r\n")[:200])

@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Iterable, Iterator, Sequence
-from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from actgen.errors import Diagnostic, InputError, ModelError, Severity, SourceLocation, has_errors
@@ -35,12 +34,24 @@ ALLOWED_CALLEES: dict[Layer, frozenset[Layer]] = {
 }
 
 
-@dataclass
 class Library:
-    activities: dict[str, Activity] = field(default_factory=dict)
-    diagnostics: list[Diagnostic] = field(default_factory=list)
-    files: list[str] = field(default_factory=list)
-    failed_files: list[str] = field(default_factory=list)  # files with load errors (activities lost)
+    """Activities by name, every diagnostic of loading and checking them, and the files read."""
+
+    def __init__(
+        self,
+        activities: dict[str, Activity] | None = None,
+        diagnostics: list[Diagnostic] | None = None,
+        files: list[str] | None = None,
+        failed_files: list[str] | None = None,
+    ):
+        self.activities: dict[str, Activity] = {} if activities is None else activities
+        self.diagnostics: list[Diagnostic] = [] if diagnostics is None else diagnostics
+        self.files: list[str] = [] if files is None else files
+        self.failed_files: list[str] = [] if failed_files is None else failed_files  # load errors: activities lost
+
+    def __repr__(self) -> str:
+        counts = f"{len(self.activities)} activities, {len(self.diagnostics)} diagnostics, {len(self.files)} files"
+        return f"Library({counts})"
 
     # --- access -------------------------------------------------------------------------------
 
@@ -95,7 +106,7 @@ class Library:
         return seen
 
     def _record(self, owner: str, diagnostics: Iterable[Diagnostic]) -> None:
-        self.diagnostics.extend(d if d.activity else replace(d, activity=owner) for d in diagnostics)
+        self.diagnostics.extend(d if d.activity else d.replace(activity=owner) for d in diagnostics)
 
     # --- building -----------------------------------------------------------------------------
 
@@ -175,7 +186,7 @@ class Library:
         self._add_standard_behaviours()
         calls: list[Diagnostic] = []
         for activity in self.activities.values():
-            calls.extend(d if d.activity else replace(d, activity=activity.name) for d in check_calls(self, activity))
+            calls.extend(d if d.activity else d.replace(activity=activity.name) for d in check_calls(self, activity))
             unresolved = frozenset(n.id for n in activity.calls() if self.callee(n) is None)
             self._record(activity.name, check_guard_names(activity, self.call_outputs(activity), unresolved))
         self.diagnostics.extend(fold_cascade(self, calls))

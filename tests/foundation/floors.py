@@ -10,6 +10,7 @@ FLOORS: dict[str, int] = {
     "suggest": 0,
     "linktoken": 0,
     "gcpause": 0,
+    "records": 0,  # the frozen records of the metamodel and the diagnostics (no dataclasses at start-up)
     "graphs": 0,
     "lazy": 0,
     # 1: the metamodel

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from actgen.catalogue.feeds import Feeds
@@ -378,15 +378,12 @@ def check_names(ctx: _Context) -> Iterator[Diagnostic]:
     for name in sorted(ctx.library.activities):
         ident = identifier(f"act_{name}")
         if ident in seen:
-            yield replace(
-                _diag(
-                    "identifier-clash",
-                    f"activities {seen[ident]!r} and {name!r} both become the Python function {ident}",
-                    ctx.library.activities[name],
-                    "rename one of them (names that differ only in punctuation collide)",
-                ),
-                activity=name,
-            )
+            yield _diag(
+                "identifier-clash",
+                f"activities {seen[ident]!r} and {name!r} both become the Python function {ident}",
+                ctx.library.activities[name],
+                "rename one of them (names that differ only in punctuation collide)",
+            ).replace(activity=name)
         seen.setdefault(ident, name)
 
 
@@ -401,6 +398,6 @@ def check(library: Library, deployment: Deployment | None = None) -> list[Diagno
     for name in sorted(library.activities):
         activity = library.activities[name]
         for rule in RULES:
-            found.extend(d if d.activity else replace(d, activity=name) for d in rule(ctx, activity))
+            found.extend(d if d.activity else d.replace(activity=name) for d in rule(ctx, activity))
     found.extend(check_names(ctx))
     return found

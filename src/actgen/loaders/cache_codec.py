@@ -22,9 +22,8 @@ from actgen.model.elements import (
     Parameter,
     Pin,
 )
-from actgen.model.records import fast_builder
 
-_NEW_LOCATION = fast_builder(SourceLocation)  # one per line of a big file: the records' fast builders
+_NEW_LOCATION = SourceLocation  # one per line of a big file
 _NODE_KINDS = {kind.value: kind for kind in NodeKind}
 _EDGE_KINDS = {kind.value: kind for kind in EdgeKind}
 
@@ -106,7 +105,7 @@ class Codec:
         parameters = tuple(self.parameter(p) for p in data["parameters"])
         outputs = tuple(self.parameter(p) for p in data["outputs"])
         lanes = tuple(Lane(name, concurrent, doc, loc(where)) for name, concurrent, doc, where in data["lanes"])
-        node, edge, node_kinds, edge_kinds = Node.build, Edge.build, _NODE_KINDS, _EDGE_KINDS  # KeyError: ignored
+        node, edge, node_kinds, edge_kinds = Node, Edge, _NODE_KINDS, _EDGE_KINDS  # KeyError: ignored
         nodes = tuple(
             node(
                 node_id,

@@ -30,7 +30,6 @@ from actgen.loaders.yaml_keys import (
 )
 from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, plain, read_text
 from actgen.model.elements import Activity, Edge, EdgeKind, Lane, Layer, Node, NodeKind, Parameter, Pin
-from actgen.model.records import fast_builder
 from actgen.model.wellformed import MAX_DURATION_S
 
 _NODE_KEY_SET = frozenset(NODE_KEYS)
@@ -39,9 +38,8 @@ _EDGE_KEY_SET = frozenset(EDGE_KEYS)
 _KINDS = {kind.value: kind for kind in NodeKind}  # Enum(value) costs a microsecond a node
 _TEXT_KEYS = ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
 _TEXT_TYPES = frozenset({str, type(None)})
-_NEW_NODE, _NEW_LOCATION = Node.build, fast_builder(SourceLocation)
-# the fast paths pass a NodeKind, a tuple of pins, an EdgeKind: what __post_init__ would make
-_PLAIN_NODE, _PLAIN_EDGE = fast_builder(Node, post_init=False), fast_builder(Edge, post_init=False)
+_NEW_NODE, _NEW_LOCATION = Node, SourceLocation
+_PLAIN_NODE, _PLAIN_EDGE = Node, Edge
 _CONTROL = EdgeKind.CONTROL
 _ID_MATCH = ID_PATTERN.match
 

@@ -3,25 +3,22 @@
 It knows nothing of files, YAML, XMI or devices; loaders build it, and every element keeps the
 source location it came from so that every error and finding can point at it.
 
-The records are frozen dataclasses, not pydantic models: the loaders check every value with its
-file and line before building one, so a second validation only cost time (7 us a node, the
-largest share of loading 100,000 nodes) and the pydantic import (a third of ``validate`` of one
-small file). ``model_copy`` and ``model_fields`` keep the names code written against the
-pydantic records uses.
+The records are hand-written frozen records (``actgen.records``), not pydantic models or
+dataclasses: the loaders check every value with its file and line before building one, so a
+second validation only cost time, and a dataclass's ``__init__`` and class making cost more
+(``object.__setattr__`` per field; ``dataclasses`` and ``inspect`` at import). ``model_copy``
+and ``model_fields`` keep the names code written against the pydantic records uses.
 """
 
 from __future__ import annotations
 
-import copy
-import dataclasses
-from dataclasses import dataclass, field
 from enum import Enum
 from functools import cached_property
 from operator import attrgetter
-from typing import Any, ClassVar
+from typing import Any
 
 from actgen.errors import SourceLocation
-from actgen.model.records import fast_builder
+from actgen.records import Record, frozen
 
 _NOWHERE = SourceLocation()
 _ID, _SOURCE, _TARGET = attrgetter("id"), attrgetter("source"), attrgetter("target")
@@ -74,132 +71,187 @@ class EdgeKind(str, Enum):
     OBJECT = "object"
 
 
-class _Frozen:
-    """What the records share: a changed copy, and the names of their fields."""
-
-    __slots__ = ()
-    model_fields: ClassVar[dict[str, dataclasses.Field]]
-
-    def model_copy(self, update: dict[str, Any] | None = None, deep: bool = False) -> Any:
-        """A copy with ``update`` applied (a new record: cached tables such as ``node_map`` are
-        built again for it)."""
-        source = copy.deepcopy(self) if deep else self
-        return dataclasses.replace(source, **(update or {}))
-
-
-def _record(cls: type) -> type:
-    """A frozen dataclass with ``model_fields``; ``slots`` (and a fast ``build``) unless it caches
-    tables."""
-    slots = not any(isinstance(v, cached_property) for v in vars(cls).values())
-    made = dataclass(frozen=True, slots=slots)(cls)
-    made.model_fields = {f.name: f for f in dataclasses.fields(made)}
-    if slots:
-        made.build = _LazyBuilder()
-    return made
-
-
-class _LazyBuilder:
-    """``Record.build``, made by ``fast_builder`` on first use and then kept on the class: making
-    it is an ``exec`` per record class, which a command that builds no records (``validate`` from
-    the cache) would pay at import."""
-
-    def __get__(self, instance: object, owner: type) -> type:
-        builder = fast_builder(owner)
-        owner.build = builder  # the class attribute replaces this descriptor
-        return builder
+_new = object.__new__
 
 
 def _tuple(value: Any) -> tuple:
     return value if value.__class__ is tuple else tuple(value)
 
 
-@_record
-class Parameter(_Frozen):
+@frozen
+class Parameter(Record):
     """A start-time input or an output of an activity (the ports on its border in the paper)."""
 
+    __slots__ = FIELDS = ("name", "type", "default", "has_default", "unit", "range", "doc", "loc")
     name: str
-    type: str = "any"
-    default: Any = None
-    has_default: bool = False
-    unit: str | None = None
-    range: tuple[float, float] | None = None  # declared [low, high] of a number (the verifier's domain)
-    doc: str = ""
-    loc: SourceLocation = _NOWHERE
+    type: str
+    default: Any
+    has_default: bool
+    unit: str | None
+    range: tuple[float, float] | None  # declared [low, high] of a number (the verifier's domain)
+    doc: str
+    loc: SourceLocation
 
-    def __post_init__(self) -> None:
-        if self.range is not None and self.range.__class__ is not tuple:
-            object.__setattr__(self, "range", tuple(self.range))
+    def __new__(
+        cls,
+        name: str,
+        type: str = "any",  # noqa: A002 - the field's name in the model format
+        default: Any = None,
+        has_default: bool = False,
+        unit: str | None = None,
+        range: tuple[float, float] | None = None,  # noqa: A002
+        doc: str = "",
+        loc: SourceLocation = _NOWHERE,
+    ) -> Parameter:
+        self = _new(_FillParameter)
+        self.name, self.type, self.default, self.has_default = name, type, default, has_default
+        self.unit, self.range = unit, range if range is None or range.__class__ is tuple else tuple(range)
+        self.doc, self.loc = doc, loc
+        self.__class__ = cls
+        return self
 
 
-@_record
-class Pin(_Frozen):
+@frozen
+class Pin(Record):
     """An output pin of an action node: a value the device operation produces."""
 
+    __slots__ = FIELDS = ("name", "type", "range", "loc")
     name: str
-    type: str = "any"
-    range: tuple[float, float] | None = None
-    loc: SourceLocation = _NOWHERE
+    type: str
+    range: tuple[float, float] | None
+    loc: SourceLocation
 
-    def __post_init__(self) -> None:
-        if self.range is not None and self.range.__class__ is not tuple:
-            object.__setattr__(self, "range", tuple(self.range))
+    def __new__(
+        cls,
+        name: str,
+        type: str = "any",  # noqa: A002
+        range: tuple[float, float] | None = None,  # noqa: A002
+        loc: SourceLocation = _NOWHERE,
+    ) -> Pin:
+        self = _new(_FillPin)
+        self.name, self.type, self.loc = name, type, loc
+        self.range = range if range is None or range.__class__ is tuple else tuple(range)
+        self.__class__ = cls
+        return self
 
 
-@_record
-class Lane(_Frozen):
+@frozen
+class Lane(Record):
     """A swimlane: one lifeline (task controller, robot, vision). Sequential unless concurrent."""
 
+    __slots__ = FIELDS = ("name", "concurrent", "doc", "loc")
     name: str
-    concurrent: bool = False
-    doc: str = ""
-    loc: SourceLocation = _NOWHERE
+    concurrent: bool
+    doc: str
+    loc: SourceLocation
+
+    def __new__(cls, name: str, concurrent: bool = False, doc: str = "", loc: SourceLocation = _NOWHERE) -> Lane:
+        self = _new(_FillLane)
+        self.name, self.concurrent, self.doc, self.loc = name, concurrent, doc, loc
+        self.__class__ = cls
+        return self
 
 
-@_record
-class Node(_Frozen):
+@frozen
+class Node(Record):
+    """One node of an activity; ``kind`` may be given as its text (it becomes the enum)."""
+
+    __slots__ = FIELDS = (
+        "id", "kind", "name", "lane", "behavior", "op", "args", "duration", "signal", "outputs", "decision_input",
+        "doc", "loc",
+    )  # fmt: skip
     id: str
     kind: NodeKind
-    name: str = ""
-    lane: str | None = None
-    behavior: str | None = None
-    op: str | None = None
-    args: dict[str, Any] = field(default_factory=dict)
-    duration: float | str | None = None
-    signal: str | None = None
-    outputs: tuple[Pin, ...] = ()
-    decision_input: str | None = None
-    doc: str = ""
-    loc: SourceLocation = _NOWHERE
+    name: str
+    lane: str | None
+    behavior: str | None
+    op: str | None
+    args: dict[str, Any]
+    duration: float | str | None
+    signal: str | None
+    outputs: tuple[Pin, ...]
+    decision_input: str | None
+    doc: str
+    loc: SourceLocation
 
-    def __post_init__(self) -> None:
-        if self.kind.__class__ is not NodeKind:
-            object.__setattr__(self, "kind", NodeKind(self.kind))
-        if self.outputs.__class__ is not tuple:
-            object.__setattr__(self, "outputs", tuple(self.outputs))
+    def __new__(
+        cls,
+        id: str,  # noqa: A002
+        kind: NodeKind | str,
+        name: str = "",
+        lane: str | None = None,
+        behavior: str | None = None,
+        op: str | None = None,
+        args: dict[str, Any] | None = None,
+        duration: float | str | None = None,
+        signal: str | None = None,
+        outputs: tuple[Pin, ...] = (),
+        decision_input: str | None = None,
+        doc: str = "",
+        loc: SourceLocation = _NOWHERE,
+    ) -> Node:
+        self = _new(_FillNode)
+        self.id = id
+        self.kind = kind if kind.__class__ is NodeKind else NodeKind(kind)
+        self.name = name
+        self.lane = lane
+        self.behavior = behavior
+        self.op = op
+        self.args = {} if args is None else args  # one dict each, as a default factory gives
+        self.duration = duration
+        self.signal = signal
+        self.outputs = outputs if outputs.__class__ is tuple else tuple(outputs)
+        self.decision_input = decision_input
+        self.doc = doc
+        self.loc = loc
+        self.__class__ = cls
+        return self
 
     @property
     def label(self) -> str:
         return self.name or self.id
 
 
-@_record
-class Edge(_Frozen):
+@frozen
+class Edge(Record):
     """A control or object flow. ``source``/``target`` are node ids, or ``$name`` for the
     activity's own parameters (as a source) and outputs (as a target)."""
 
+    __slots__ = FIELDS = ("source", "target", "source_pin", "target_pin", "guard", "weight", "kind", "name", "loc")
     source: str
     target: str
-    source_pin: str | None = None
-    target_pin: str | None = None
-    guard: str | None = None
-    weight: int = 1
-    kind: EdgeKind = EdgeKind.CONTROL
-    name: str = ""
-    loc: SourceLocation = _NOWHERE
+    source_pin: str | None
+    target_pin: str | None
+    guard: str | None
+    weight: int
+    kind: EdgeKind
+    name: str
+    loc: SourceLocation
 
-    def __post_init__(self) -> None:
-        if self.kind.__class__ is not EdgeKind:
-            object.__setattr__(self, "kind", EdgeKind(self.kind))
+    def __new__(
+        cls,
+        source: str,
+        target: str,
+        source_pin: str | None = None,
+        target_pin: str | None = None,
+        guard: str | None = None,
+        weight: int = 1,
+        kind: EdgeKind | str = EdgeKind.CONTROL,
+        name: str = "",
+        loc: SourceLocation = _NOWHERE,
+    ) -> Edge:
+        self = _new(_FillEdge)
+        self.source = source
+        self.target = target
+        self.source_pin = source_pin
+        self.target_pin = target_pin
+        self.guard = guard
+        self.weight = weight
+        self.kind = kind if kind.__class__ is EdgeKind else EdgeKind(kind)
+        self.name = name
+        self.loc = loc
+        self.__class__ = cls
+        return self
 
     @property
     def is_else(self) -> bool:
@@ -211,30 +263,53 @@ class Edge(_Frozen):
         return f"{source} -> {target}"
 
 
+_FillParameter, _FillPin, _FillLane = Parameter._Fill, Pin._Fill, Lane._Fill
+_FillNode, _FillEdge = Node._Fill, Edge._Fill
+
+
 def is_boundary_ref(endpoint: str) -> bool:
     """True for ``$name`` endpoints that mean the activity's own parameter or output."""
     return endpoint.startswith("$")
 
 
-@_record
-class Activity(_Frozen):
+@frozen
+class Activity(Record):
+    """An activity: its parameters, lanes, nodes and edges (tables over them made on first use)."""
+
+    FIELDS = ("name", "layer", "doc", "parameters", "outputs", "lanes", "nodes", "edges", "loc")  # no slots: caches
     name: str
     layer: Layer
-    doc: str = ""
-    parameters: tuple[Parameter, ...] = ()
-    outputs: tuple[Parameter, ...] = ()
-    lanes: tuple[Lane, ...] = ()
-    nodes: tuple[Node, ...] = ()
-    edges: tuple[Edge, ...] = ()
-    loc: SourceLocation = _NOWHERE
+    doc: str
+    parameters: tuple[Parameter, ...]
+    outputs: tuple[Parameter, ...]
+    lanes: tuple[Lane, ...]
+    nodes: tuple[Node, ...]
+    edges: tuple[Edge, ...]
+    loc: SourceLocation
 
-    def __post_init__(self) -> None:
-        if self.layer.__class__ is not Layer:
-            object.__setattr__(self, "layer", Layer(self.layer))
-        for name in ("parameters", "outputs", "lanes", "nodes", "edges"):
-            value = getattr(self, name)
-            if value.__class__ is not tuple:
-                object.__setattr__(self, name, tuple(value))
+    def __init__(
+        self,
+        name: str,
+        layer: Layer | str,
+        doc: str = "",
+        parameters: tuple[Parameter, ...] = (),
+        outputs: tuple[Parameter, ...] = (),
+        lanes: tuple[Lane, ...] = (),
+        nodes: tuple[Node, ...] = (),
+        edges: tuple[Edge, ...] = (),
+        loc: SourceLocation = _NOWHERE,
+    ) -> None:
+        self.__dict__.update(
+            name=name,
+            layer=layer if layer.__class__ is Layer else Layer(layer),
+            doc=doc,
+            parameters=_tuple(parameters),
+            outputs=_tuple(outputs),
+            lanes=_tuple(lanes),
+            nodes=_tuple(nodes),
+            edges=_tuple(edges),
+            loc=loc,
+        )
 
     @cached_property
     def node_map(self) -> dict[str, Node]:

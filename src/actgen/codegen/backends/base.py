@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -50,7 +50,7 @@ def located(exc: CodegenError, where: SourceLocation | str, element: str | None)
         return exc
     loc = codegen_error("", where).diagnostics[0].location
     return CodegenError(
-        [d if d.location.file else replace(d, location=loc, element=d.element or element) for d in exc.diagnostics]
+        [d if d.location.file else d.replace(location=loc, element=d.element or element) for d in exc.diagnostics]
     )
 
 

@@ -9,7 +9,7 @@ Templates receive one ``CaseView`` per selector case and call the filters define
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from actgen.catalogue.operations import OPERATIONS
@@ -124,7 +124,7 @@ class RobotBackend:
         try:
             return self.names.ident(f"v{case_id}_{name}", f"{node} ({name})", where)
         except CodegenError as exc:
-            raise CodegenError([replace(d, element=node) for d in exc.diagnostics]) from None
+            raise CodegenError([d.replace(element=node) for d in exc.diagnostics]) from None
 
     # --- filters ----------------------------------------------------------------------------
 
