@@ -28,13 +28,11 @@ class SourceLocation(Record):
     line: int | None
     xmi_id: str | None
 
-    def __new__(cls, file: str = "", line: int | None = None, xmi_id: str | None = None) -> SourceLocation:
-        self = _new(_FillLocation)
+    def _fill(self, file: str = "", line: int | None = None, xmi_id: str | None = None) -> None:
         self.file = file
         self.line = line
         self.xmi_id = xmi_id
-        self.__class__ = cls
-        return self
+        self.__class__ = SourceLocation
 
     def __str__(self) -> str:
         if self.line is not None and self.file:
@@ -42,8 +40,6 @@ class SourceLocation(Record):
         return self.file
 
 
-_new = object.__new__
-_FillLocation = SourceLocation._Fill
 _NOWHERE = SourceLocation()
 
 
@@ -60,8 +56,8 @@ class Diagnostic(Record):
     activity: str | None  # the activity it was found in, when known (scopes checks)
     hint: str | None  # how to fix it, when a rule knows
 
-    def __new__(
-        cls,
+    def _fill(
+        self,
         code: str,
         message: str,
         location: SourceLocation | None = _NOWHERE,
@@ -69,8 +65,7 @@ class Diagnostic(Record):
         severity: Severity = Severity.ERROR,
         activity: str | None = None,
         hint: str | None = None,
-    ) -> Diagnostic:
-        self = _new(_FillDiagnostic)
+    ) -> None:
         self.code = code
         self.message = message
         self.location = location
@@ -78,8 +73,7 @@ class Diagnostic(Record):
         self.severity = severity
         self.activity = activity
         self.hint = hint
-        self.__class__ = cls
-        return self
+        self.__class__ = Diagnostic
 
     def format(self) -> str:
         where = str(self.location) or "actgen"  # never "<unknown>": no file means a whole-run problem
@@ -98,9 +92,6 @@ class Diagnostic(Record):
             "element": self.element,
             **({"hint": self.hint} if self.hint else {}),
         }
-
-
-_FillDiagnostic = Diagnostic._Fill
 
 
 class ActgenError(Exception):

@@ -4,10 +4,12 @@ A frozen dataclass costs twice on the load path: its ``__init__`` sets each fiel
 ``object.__setattr__`` (0.3 us a field: most of building 100,000 nodes), and making the classes
 at import (``dataclasses`` and the ``inspect`` it pulls, plus an ``exec`` per generated method)
 was a quarter of ``actgen validate`` of one small file. A record here is a class with
-``__slots__`` named in ``FIELDS`` and a hand-written ``__new__`` that fills a twin class of the
-same layout with plain attribute stores and then hands the object over (``__class__``
-assignment); ``frozen`` gives the class dataclass behaviour: equality and hash over the fields,
-the same ``repr``, ``replace``, ``copy``/``pickle`` and refused assignment.
+``__slots__`` named in ``FIELDS`` and a hand-written ``_fill`` that stores each field with a plain
+attribute store; ``frozen`` makes ``cls.build``, a twin class of the same layout whose ``__init__``
+is ``_fill`` and that hands the object over to ``cls`` at its end (``__class__`` assignment): the
+loaders' builder, as fast as a plain class. ``cls(...)`` goes through it too, and the class gets
+dataclass behaviour: equality and hash over the fields, the same ``repr``, ``replace``,
+``copy``/``pickle`` and refused assignment.
 """
 
 from __future__ import annotations
@@ -62,14 +64,40 @@ def _refuse(self: Any, name: str, value: Any = None) -> None:
     raise AttributeError(f"cannot assign to field {name!r} of a frozen {type(self).__name__}")
 
 
+def _construct(cls: type, *args: Any, **kwargs: Any) -> Any:
+    """``Record(...)``: the twin fills the fields and hands the object over."""
+    return cls.build(*args, **kwargs)
+
+
 def frozen(cls: type) -> type:
-    """Finish a record class: assignment refused, ``model_fields`` and ``__match_args__`` set,
-    and ``cls._Fill``: a twin of ``cls``'s layout whose attributes can be stored, for ``__new__``
-    (``object.__new__(cls._Fill)``, the stores, then ``__class__ = cls``)."""
+    """Finish a record class: assignment refused, ``model_fields`` and ``__match_args__`` set; for
+    a slotted record with ``_fill``, ``cls.build`` (the twin, see above) and ``cls(...)`` through it."""
     cls.model_fields = dict.fromkeys(cls.FIELDS)
     cls.__match_args__ = cls.FIELDS
-    if "__slots__" in vars(cls) and vars(cls)["__slots__"]:
-        cls._Fill = type(f"_Fill{cls.__name__}", cls.__bases__, {"__slots__": cls.__slots__})
+    fill = vars(cls).get("_fill")
+    if fill is not None:
+        cls.build = type(f"_Build{cls.__name__}", cls.__bases__, {"__slots__": cls.__slots__, "__init__": fill})
+        cls.__new__ = _construct
     cls.__setattr__ = _refuse
     cls.__delattr__ = _refuse
     return cls
+
+
+class cached:  # noqa: N801 - used as a decorator, like functools.cached_property
+    """``functools.cached_property`` without its lock (3.11 takes one on every first use: a third
+    of what an activity's small tables cost): computed on first use, then read from the
+    instance's ``__dict__`` (a non-data descriptor, so the stored value shadows it)."""
+
+    def __init__(self, function: Any):
+        self.function = function
+        self.name = function.__name__
+        self.__doc__ = function.__doc__
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, instance: Any, owner: type | None = None) -> Any:
+        if instance is None:
+            return self
+        value = instance.__dict__[self.name] = self.function(instance)
+        return value

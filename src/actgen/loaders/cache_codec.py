@@ -23,7 +23,7 @@ from actgen.model.elements import (
     Pin,
 )
 
-_NEW_LOCATION = SourceLocation  # one per line of a big file
+_NEW_LOCATION = SourceLocation.build  # one per line of a big file: the records' fast builders
 _NODE_KINDS = {kind.value: kind for kind in NodeKind}
 _EDGE_KINDS = {kind.value: kind for kind in EdgeKind}
 
@@ -105,7 +105,7 @@ class Codec:
         parameters = tuple(self.parameter(p) for p in data["parameters"])
         outputs = tuple(self.parameter(p) for p in data["outputs"])
         lanes = tuple(Lane(name, concurrent, doc, loc(where)) for name, concurrent, doc, where in data["lanes"])
-        node, edge, node_kinds, edge_kinds = Node, Edge, _NODE_KINDS, _EDGE_KINDS  # KeyError: ignored
+        node, edge, node_kinds, edge_kinds = Node.build, Edge.build, _NODE_KINDS, _EDGE_KINDS  # KeyError: ignored
         nodes = tuple(
             node(
                 node_id,

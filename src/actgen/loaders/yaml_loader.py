@@ -14,6 +14,7 @@ from typing import Any
 
 from actgen.errors import Diagnostic, SourceLocation
 from actgen.loaders.base import LoadResult
+from actgen.loaders.yaml_columns import all_plain, chain_edges, is_node_id, plain_edges, plain_nodes
 from actgen.loaders.yaml_keys import (
     ACTIVITY_KEYS,
     EDGE_KEYS,
@@ -38,8 +39,8 @@ _EDGE_KEY_SET = frozenset(EDGE_KEYS)
 _KINDS = {kind.value: kind for kind in NodeKind}  # Enum(value) costs a microsecond a node
 _TEXT_KEYS = ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
 _TEXT_TYPES = frozenset({str, type(None)})
-_NEW_NODE, _NEW_LOCATION = Node, SourceLocation
-_PLAIN_NODE, _PLAIN_EDGE = Node, Edge
+_NEW_NODE, _NEW_LOCATION = Node.build, SourceLocation.build  # the records' fast builders (actgen.records)
+_PLAIN_NODE, _PLAIN_EDGE = Node.build, Edge.build
 _CONTROL = EdgeKind.CONTROL
 _ID_MATCH = ID_PATTERN.match
 
@@ -220,6 +221,11 @@ class _Shape:
         """The nodes; one of text values only is built here (most of a big model), any other
         by ``checked_node``, with every check and its message."""
         items = self.sequence(data.get("nodes"), "nodes", data.line_of("nodes"), element)
+        if all_plain(items):  # one-line items only (a big model): column by column when all are plain
+            built = plain_nodes(items, items.item_lines, self.path)
+            if built is not None:
+                items.clear()  # the tree is read once
+                return built
         found: list[Node] = []
         append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):
@@ -362,6 +368,10 @@ class _Shape:
             lines = chain.item_lines  # YList.line_of, without a call per edge
             if len(lines) < len(chain):
                 lines = [chain.line_of(index) for index in range(len(chain))]
+            built = chain_edges(chain, locations, path, lines)
+            if built is not None:
+                found.extend(built)
+                continue
             for source, target, line in zip(chain, islice(chain, 1, None), lines):
                 if not isinstance(source, str) or not isinstance(target, str):
                     self.error("bad-value", "'flow' entries must be node ids", line, element)
@@ -374,6 +384,11 @@ class _Shape:
 
     def edges(self, data: YMap, element: str | None) -> list[Edge]:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
+        if all_plain(items):
+            built = plain_edges(items, items.item_lines, self.path)
+            if built is not None:
+                items.clear()
+                return built
         found: list[Edge] = []
         append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):
@@ -387,17 +402,7 @@ class _Shape:
                         continue
                 line = entry.line
             source, target = entry.get("from"), entry.get("to")
-            if (
-                len(entry) == 2
-                and source.__class__ is str
-                and target.__class__ is str
-                and source
-                and target
-                and "." not in source
-                and "$" not in source
-                and "." not in target
-                and "$" not in target
-            ):  # the common edge, node to node: what checked_edge would find
+            if len(entry) == 2 and is_node_id(source) and is_node_id(target):  # node to node: as checked_edge finds it
                 loc = locations.get(line)
                 if loc is None:
                     loc = locations[line] = _NEW_LOCATION(path, line)

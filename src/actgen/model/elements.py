@@ -13,15 +13,14 @@ and ``model_fields`` keep the names code written against the pydantic records us
 from __future__ import annotations
 
 from enum import Enum
-from functools import cached_property
 from operator import attrgetter
 from typing import Any
 
 from actgen.errors import SourceLocation
-from actgen.records import Record, frozen
+from actgen.records import Record, cached, frozen
 
 _NOWHERE = SourceLocation()
-_ID, _SOURCE, _TARGET = attrgetter("id"), attrgetter("source"), attrgetter("target")
+_ID, _SOURCE, _TARGET, _KIND = attrgetter("id"), attrgetter("source"), attrgetter("target"), attrgetter("kind")
 
 ELSE_GUARD = "else"
 
@@ -71,9 +70,6 @@ class EdgeKind(str, Enum):
     OBJECT = "object"
 
 
-_new = object.__new__
-
-
 def _tuple(value: Any) -> tuple:
     return value if value.__class__ is tuple else tuple(value)
 
@@ -92,8 +88,8 @@ class Parameter(Record):
     doc: str
     loc: SourceLocation
 
-    def __new__(
-        cls,
+    def _fill(
+        self,
         name: str,
         type: str = "any",  # noqa: A002 - the field's name in the model format
         default: Any = None,
@@ -102,13 +98,11 @@ class Parameter(Record):
         range: tuple[float, float] | None = None,  # noqa: A002
         doc: str = "",
         loc: SourceLocation = _NOWHERE,
-    ) -> Parameter:
-        self = _new(_FillParameter)
+    ) -> None:
         self.name, self.type, self.default, self.has_default = name, type, default, has_default
         self.unit, self.range = unit, range if range is None or range.__class__ is tuple else tuple(range)
         self.doc, self.loc = doc, loc
-        self.__class__ = cls
-        return self
+        self.__class__ = Parameter
 
 
 @frozen
@@ -121,18 +115,16 @@ class Pin(Record):
     range: tuple[float, float] | None
     loc: SourceLocation
 
-    def __new__(
-        cls,
+    def _fill(
+        self,
         name: str,
         type: str = "any",  # noqa: A002
         range: tuple[float, float] | None = None,  # noqa: A002
         loc: SourceLocation = _NOWHERE,
-    ) -> Pin:
-        self = _new(_FillPin)
+    ) -> None:
         self.name, self.type, self.loc = name, type, loc
         self.range = range if range is None or range.__class__ is tuple else tuple(range)
-        self.__class__ = cls
-        return self
+        self.__class__ = Pin
 
 
 @frozen
@@ -145,11 +137,9 @@ class Lane(Record):
     doc: str
     loc: SourceLocation
 
-    def __new__(cls, name: str, concurrent: bool = False, doc: str = "", loc: SourceLocation = _NOWHERE) -> Lane:
-        self = _new(_FillLane)
+    def _fill(self, name: str, concurrent: bool = False, doc: str = "", loc: SourceLocation = _NOWHERE) -> None:
         self.name, self.concurrent, self.doc, self.loc = name, concurrent, doc, loc
-        self.__class__ = cls
-        return self
+        self.__class__ = Lane
 
 
 @frozen
@@ -174,8 +164,8 @@ class Node(Record):
     doc: str
     loc: SourceLocation
 
-    def __new__(
-        cls,
+    def _fill(
+        self,
         id: str,  # noqa: A002
         kind: NodeKind | str,
         name: str = "",
@@ -189,8 +179,7 @@ class Node(Record):
         decision_input: str | None = None,
         doc: str = "",
         loc: SourceLocation = _NOWHERE,
-    ) -> Node:
-        self = _new(_FillNode)
+    ) -> None:
         self.id = id
         self.kind = kind if kind.__class__ is NodeKind else NodeKind(kind)
         self.name = name
@@ -204,8 +193,7 @@ class Node(Record):
         self.decision_input = decision_input
         self.doc = doc
         self.loc = loc
-        self.__class__ = cls
-        return self
+        self.__class__ = Node
 
     @property
     def label(self) -> str:
@@ -228,8 +216,8 @@ class Edge(Record):
     name: str
     loc: SourceLocation
 
-    def __new__(
-        cls,
+    def _fill(
+        self,
         source: str,
         target: str,
         source_pin: str | None = None,
@@ -239,8 +227,7 @@ class Edge(Record):
         kind: EdgeKind | str = EdgeKind.CONTROL,
         name: str = "",
         loc: SourceLocation = _NOWHERE,
-    ) -> Edge:
-        self = _new(_FillEdge)
+    ) -> None:
         self.source = source
         self.target = target
         self.source_pin = source_pin
@@ -250,8 +237,7 @@ class Edge(Record):
         self.kind = kind if kind.__class__ is EdgeKind else EdgeKind(kind)
         self.name = name
         self.loc = loc
-        self.__class__ = cls
-        return self
+        self.__class__ = Edge
 
     @property
     def is_else(self) -> bool:
@@ -261,10 +247,6 @@ class Edge(Record):
         source = f"{self.source}.{self.source_pin}" if self.source_pin else self.source
         target = f"{self.target}.{self.target_pin}" if self.target_pin else self.target
         return f"{source} -> {target}"
-
-
-_FillParameter, _FillPin, _FillLane = Parameter._Fill, Pin._Fill, Lane._Fill
-_FillNode, _FillEdge = Node._Fill, Edge._Fill
 
 
 def is_boundary_ref(endpoint: str) -> bool:
@@ -311,17 +293,17 @@ class Activity(Record):
             loc=loc,
         )
 
-    @cached_property
+    @cached
     def node_map(self) -> dict[str, Node]:
         return dict(zip(map(_ID, self.nodes), self.nodes))  # (the last node of an id; made in C)
 
-    @cached_property
+    @cached
     def index_of(self) -> dict[str, int]:
         """Each node id's position in ``nodes`` (of the last node with that id, as ``node_map``):
         the integer graphs of the reachability checks and of the executor's compiled form."""
         return dict(zip(map(_ID, self.nodes), range(len(self.nodes))))  # (made in C)
 
-    @cached_property
+    @cached
     def edge_ends(self) -> tuple[list[int | None], list[int | None]]:
         """Each edge's source and target position in ``nodes`` (``index_of``; None for a
         ``$name`` or an unknown id), made in C: the integer graph the single-activity checks walk
@@ -329,15 +311,20 @@ class Activity(Record):
         where = self.index_of.get
         return list(map(where, map(_SOURCE, self.edges))), list(map(where, map(_TARGET, self.edges)))
 
-    @cached_property
+    @cached
+    def kinds(self) -> list[NodeKind]:
+        """Each node's kind, in node order (made in C): what the single-activity checks pick by."""
+        return list(map(_KIND, self.nodes))
+
+    @cached
     def lane_map(self) -> dict[str, Lane]:
         return {lane.name: lane for lane in self.lanes}
 
-    @cached_property
+    @cached
     def parameter_map(self) -> dict[str, Parameter]:
         return {p.name: p for p in self.parameters}
 
-    @cached_property
+    @cached
     def output_map(self) -> dict[str, Parameter]:
         return {p.name: p for p in self.outputs}
 
@@ -350,14 +337,14 @@ class Activity(Record):
     def outgoing(self, node_id: str) -> list[Edge]:
         return self._outgoing.get(node_id, [])
 
-    @cached_property
+    @cached
     def _incoming(self) -> dict[str, list[Edge]]:
         table: dict[str, list[Edge]] = {}
         for edge in self.edges:
             table.setdefault(edge.target, []).append(edge)
         return table
 
-    @cached_property
+    @cached
     def _outgoing(self) -> dict[str, list[Edge]]:
         table: dict[str, list[Edge]] = {}
         for edge in self.edges:
@@ -367,7 +354,7 @@ class Activity(Record):
     def calls(self) -> list[Node]:
         return list(self._calls)
 
-    @cached_property
+    @cached
     def _calls(self) -> tuple[Node, ...]:  # asked for by every library check: one walk of the nodes
         call = NodeKind.CALL
         return tuple(n for n in self.nodes if n.kind is call)

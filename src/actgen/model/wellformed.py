@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from itertools import compress, repeat
-from operator import attrgetter, is_
+from operator import is_
 from typing import TYPE_CHECKING
 
 from actgen.errors import Diagnostic, Severity
@@ -23,7 +23,6 @@ if TYPE_CHECKING:
 
     from actgen.model.expr import Expr
 
-_KIND = attrgetter("kind")
 MAX_DURATION_S = 1e6  # about 11.6 days: a node's nominal time; NaN, Inf and 1e400 are refused
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
@@ -268,7 +267,7 @@ def _neighbours(activity: Activity) -> tuple[list[list[int]], list[list[int]]]:
 
 def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
     index_of, nodes = activity.index_of, activity.nodes
-    kinds = list(map(_KIND, nodes))
+    kinds = activity.kinds
     accepts = _of_kind(nodes, kinds, NodeKind.ACCEPT)
     roots = [index_of[i] for i in _roots(activity, _of_kind(nodes, kinds, NodeKind.INITIAL), accepts)]
     if not roots:

@@ -1,0 +1,122 @@
+"""A big model's runs of one-line nodes and edges built column by column, the checks made in C.
+
+Most of a big model is nodes and edges of text values only, read in bulk as plain dicts
+(``yaml_lines``). Checked and built one at a time they cost a dozen Python steps each (100,000
+nodes: 0.3 s before any record exists). Here each key's values are taken as one column
+(``map(dict.get, ...)``), each rule of the per-item path is checked once over a whole column (the
+set of key names, the set of value types, one pattern over all ids joined), and the records are
+made by ``map`` over the columns. Anything a rule would refuse returns None and the caller takes
+the per-item path, which names each problem with its line: same records, same diagnostics.
+"""
+
+from __future__ import annotations
+
+import re
+from itertools import islice, repeat
+
+from actgen.errors import SourceLocation
+from actgen.loaders.yaml_keys import NODE_KEYS
+from actgen.model.elements import Edge, EdgeKind, Node, NodeKind
+
+_KINDS = {kind.value: kind for kind in NodeKind}
+_PLAIN_NODE_KEYS = frozenset(NODE_KEYS) - {"args", "outputs"}
+_TEXT_TYPES = frozenset({str, type(None)})
+_DURATION_TYPES = frozenset({float, type(None)})
+_STR = frozenset({str})
+_EDGE_KEYS = frozenset({"from", "to"})
+# yaml_keys.ID_PATTERN over ids joined by newlines (a bulk-read value holds no newline)
+_IDS = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_\-]*(?:\n[A-Za-z0-9_][A-Za-z0-9_\-]*)*")
+_NODE, _EDGE, _LOCATION = Node.build, Edge.build, SourceLocation.build
+_CONTROL = EdgeKind.CONTROL
+_GET = dict.get
+
+
+def all_plain(items: list) -> bool:
+    """Whether every item is a plain dict (a one-line mapping of the bulk read)."""
+    return bool(items) and set(map(type, items)) == {dict}
+
+
+def _column(items: list[dict], key: str, keys: set[str]) -> list | repeat:
+    return list(map(_GET, items, repeat(key))) if key in keys else repeat(None)
+
+
+def _texts(column: list | repeat) -> bool:
+    return column.__class__ is repeat or _TEXT_TYPES.issuperset(map(type, column))
+
+
+def _or_empty(column: list | repeat) -> list | repeat:
+    """``value or ""`` over a column of texts and Nones."""
+    if column.__class__ is repeat:
+        return repeat("")
+    return [value or "" for value in column] if None in column else column
+
+
+def plain_nodes(items: list[dict], lines: list[int], path: str) -> list[Node] | None:
+    """The nodes of ``items`` (all plain dicts, ``lines`` their lines) when every one is a node of
+    text values only that the per-item path would build as is; None otherwise."""
+    keys = set().union(*items)
+    if not _PLAIN_NODE_KEYS.issuperset(keys) or "id" not in keys or "kind" not in keys:
+        return None
+    ids = _column(items, "id", keys)
+    kinds = list(map(_KINDS.get, map(_GET, items, repeat("kind"))))
+    if None in kinds or not _STR.issuperset(map(type, ids)) or not _IDS.fullmatch("\n".join(ids)):
+        return None
+    name, lane, behavior, op, signal, decision_input, doc = (
+        _column(items, key, keys) for key in ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
+    )
+    if not all(map(_texts, (name, lane, behavior, op, signal, decision_input, doc))):
+        return None
+    duration = _column(items, "duration", keys)
+    if duration.__class__ is not repeat and not _DURATION_TYPES.issuperset(map(type, duration)):
+        return None
+    locations = map(_LOCATION, repeat(path), lines)
+    return list(
+        map(
+            _NODE, ids, kinds, _or_empty(name), lane, behavior, op, iter(dict, None), duration, signal,
+            repeat(()), decision_input, _or_empty(doc), locations,
+        )
+    )  # fmt: skip
+
+
+def plain_edges(items: list[dict], lines: list[int], path: str) -> list[Edge] | None:
+    """The edges of ``items`` (all plain dicts) when every one is ``{from: a, to: b}`` between two
+    nodes (no pin, no ``$name``, nothing else); None otherwise."""
+    if set().union(*items) != _EDGE_KEYS or sum(map(len, items)) != 2 * len(items):
+        return None
+    sources = list(map(_GET, items, repeat("from")))
+    targets = list(map(_GET, items, repeat("to")))
+    if not _STR.issuperset(map(type, sources)) or not _STR.issuperset(map(type, targets)):
+        return None
+    ends = "\n".join(sources) + "\n" + "\n".join(targets)
+    if "." in ends or "$" in ends or "" in sources or "" in targets:
+        return None
+    return _edges(sources, targets, map(_LOCATION, repeat(path), lines))
+
+
+def is_node_id(end: object) -> bool:
+    """Whether an edge end names a node alone: text, not empty, no ``node.pin``, no ``$name``."""
+    return end.__class__ is str and end != "" and "." not in end and "$" not in end  # type: ignore[operator]
+
+
+def chain_edges(chain: list, loc_of: dict[int, SourceLocation], path: str, lines: list[int]) -> list[Edge] | None:
+    """The edges of one ``flow`` chain of node ids (each to the next, at the line of its source);
+    None when an entry is not text (the per-item path names it). ``loc_of``: locations by line."""
+    if not _STR.issuperset(map(type, chain)):
+        return None
+    count = len(chain) - 1
+    if count < 1:
+        return []
+    first = lines[0]
+    if lines[count - 1] == first and len(set(lines[:count])) == 1:  # a one-line chain: one location
+        loc = loc_of.get(first)
+        if loc is None:
+            loc = loc_of[first] = _LOCATION(path, first)
+        locations: object = repeat(loc, count)
+    else:
+        locations = map(_LOCATION, repeat(path), lines[:count])
+    return _edges(chain, islice(chain, 1, None), locations)
+
+
+def _edges(sources, targets, locations) -> list[Edge]:
+    none = repeat(None)
+    return list(map(_EDGE, sources, targets, none, none, none, repeat(1), repeat(_CONTROL), repeat(""), locations))
