@@ -14,7 +14,9 @@ dataclass behaviour: equality and hash over the fields, the same ``repr``, ``rep
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any, ClassVar
 
 
 class Record:

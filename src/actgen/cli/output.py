@@ -11,10 +11,13 @@ import json
 import sys
 from collections.abc import Iterable, Iterator
 from itertools import islice
-from typing import Any, TextIO
 
 from actgen.errors import Diagnostic, printable
 from actgen.loaders.limited import read_limited
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any, TextIO
 
 _BATCH = 4096
 _pretty = False  # set once per command from the global --pretty option

@@ -16,13 +16,16 @@ from __future__ import annotations
 import argparse
 from collections import Counter
 from pathlib import Path
-from typing import Any
 
 from actgen.cli import verdicts
 from actgen.cli.output import print_diagnostics, print_json
 from actgen.errors import Diagnostic, Severity, has_errors
 from actgen.gcpause import paused_gc
 from actgen.library import Library
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -22,13 +22,16 @@ import os
 from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 from actgen import __version__
 from actgen.errors import Diagnostic
 from actgen.loaders.base import LoadResult
 from actgen.loaders.cache_codec import Codec
 from actgen.loaders.digest import blake2b
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any
 
 FORMAT = 1
 ENV_DIR = "ACTGEN_CACHE_DIR"

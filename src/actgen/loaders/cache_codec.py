@@ -8,8 +8,6 @@ ignored.
 
 from __future__ import annotations
 
-from typing import Any
-
 from actgen.errors import Diagnostic, Severity, SourceLocation
 from actgen.model.elements import (
     Activity,
@@ -22,6 +20,10 @@ from actgen.model.elements import (
     Parameter,
     Pin,
 )
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any
 
 _NEW_LOCATION = SourceLocation.build  # one per line of a big file: the records' fast builders
 _NODE_KINDS = {kind.value: kind for kind in NodeKind}

@@ -14,10 +14,13 @@ from __future__ import annotations
 
 from enum import Enum
 from operator import attrgetter
-from typing import Any
 
 from actgen.errors import SourceLocation
 from actgen.records import Record, cached, frozen
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any
 
 _NOWHERE = SourceLocation()
 _ID, _SOURCE, _TARGET, _KIND = attrgetter("id"), attrgetter("source"), attrgetter("target"), attrgetter("kind")

@@ -8,7 +8,10 @@ from __future__ import annotations
 
 import math
 from enum import Enum
-from typing import Any
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 class ValueType(str, Enum):

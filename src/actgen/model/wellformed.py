@@ -11,13 +11,13 @@ from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from itertools import compress, repeat
 from operator import is_
-from typing import TYPE_CHECKING
 
 from actgen.errors import Diagnostic, Severity
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
 from actgen.model.types import known_type_names, parse_type, value_matches
 from actgen.suggest import did_you_mean
 
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
 if TYPE_CHECKING:
     from types import ModuleType
 
