@@ -19,6 +19,7 @@ from yaml.constructor import ConstructorError, SafeConstructor
 
 from actgen.errors import ActgenError, ControlSignal, Diagnostic, SourceLocation
 from actgen.loaders.yaml_lines import MARK, Run, find_runs
+from actgen.loaders.yaml_simple import simple_root
 
 try:  # the C parser is 5-10 times faster on big files
     from yaml import CSafeLoader as _Loader
@@ -287,6 +288,9 @@ def parse_tree(path: str, text: str, one_line_items: bool = True, plain_items: b
     found = find_runs(text) if one_line_items else None
     runs = found[1].decode(dict if plain_items else YMap, YList, _Typing) if found is not None else None
     if found is not None and runs is not None:
+        root = simple_root(found[0], runs, YMap, YList, _plain_value)  # a generated file's top lines, no libyaml
+        if root is not None:
+            return root
         try:
             tree = _Tree(path, runs)
             root = _parse(tree, found[0])
