@@ -99,10 +99,10 @@ def test_an_activity_caches_tables_and_a_copy_builds_them_afresh():
 
 def test_validate_starts_without_dataclasses():
     """The start-up share the records saved: the metamodel, the diagnostics and the loaders come
-    without ``dataclasses`` (and the ``inspect`` it imports)."""
+    without ``dataclasses`` (and the ``inspect`` it imports), and no module on that path needs ``typing``."""
     code = (
         "import sys; import actgen.library, actgen.loaders.cache_codec, actgen.cli.validate; "
-        "print(sorted(m for m in ('dataclasses', 'inspect') if m in sys.modules))"
+        "print(sorted(m for m in ('dataclasses', 'inspect', 'typing') if m in sys.modules))"
     )
     found = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert found.stdout.strip() == "[]", found.stdout + found.stderr
