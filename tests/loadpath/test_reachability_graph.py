@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from actgen.errors import SourceLocation
+from actgen.model import wellformed
 from actgen.model.elements import Activity, Edge, Layer, Node, NodeKind
 from actgen.model.wellformed import check_reachability
 
@@ -125,3 +126,52 @@ def test_an_id_that_accepts_two_signals_can_finish_through_either_sender():
         [("start", "tell"), ("start", "ask"), ("hear", "done")],
     )  # fmt: skip
     assert [(d.code, d.element) for d in check_reachability(activity)] == []
+
+
+# A model written in flow order (each node but a root fed by an earlier one, each but a final
+# feeding a later one) is found all reached and all finishing without a walk (``_in_flow_order``);
+# the same findings as the walks, whatever extra edges, kinds and signals it holds.
+ordered = st.integers(min_value=2, max_value=9).flatmap(
+    lambda size: st.tuples(
+        st.lists(st.tuples(st.sampled_from(KINDS), st.sampled_from(["s1", "s2", None])), min_size=size,
+                 max_size=size),
+        st.lists(st.integers(0, size - 1), min_size=size, max_size=size),
+        st.lists(st.tuples(st.integers(0, size - 1), st.integers(0, size - 1)), max_size=6),
+        st.booleans(),
+    )
+)  # fmt: skip
+
+
+def _ordered_activity(kinds, picks, extra, finishing) -> Activity:
+    size = len(kinds)
+    nodes = [(f"n{i}", NodeKind.INITIAL if i == 0 else kind, signal) for i, (kind, signal) in enumerate(kinds)]
+    nodes[-1] = (f"n{size - 1}", NodeKind.FINAL, None)
+    edges = [(f"n{pick % i}", f"n{i}") for i, pick in enumerate(picks) if i]  # from an earlier node
+    if finishing:  # and to a later one
+        edges += [(f"n{i}", f"n{i + 1 + pick % (size - 1 - i)}") for i, pick in enumerate(picks[:-1])]
+    return _activity(nodes, edges + [(f"n{a}", f"n{b}") for a, b in extra])
+
+
+@settings(max_examples=300, deadline=None)
+@given(ordered)
+def test_a_model_in_flow_order_finds_what_the_walks_find(shape):
+    activity = _ordered_activity(*shape)
+    found = [(d.code, d.element, d.location.line) for d in check_reachability(activity)]
+    assert found == _expected(activity)
+
+
+def test_the_flow_order_shortcut_is_taken_and_refused_where_it_should_be():
+    chain = _ordered_activity([(NodeKind.ACTION, None)] * 4, [0, 0, 1, 2], [], True)
+    roots, finals = [chain.index_of["n0"]], [chain.index_of["n3"]]
+    assert wellformed._in_flow_order(chain, roots, finals) == (True, True)  # noqa: SLF001
+    looped = _activity(
+        [
+            ("s", NodeKind.INITIAL, None),
+            ("b", NodeKind.ACTION, None),
+            ("a", NodeKind.ACTION, None),
+            ("e", NodeKind.FINAL, None),
+        ],
+        [("s", "a"), ("a", "b"), ("b", "e")],
+    )  # fmt: skip  (b is fed by a later node: the walk decides)
+    assert wellformed._in_flow_order(looped, [0], [3]) == (False, False)  # noqa: SLF001
+    assert list(check_reachability(looped)) == []

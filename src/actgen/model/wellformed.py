@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from itertools import compress, repeat
-from operator import is_
+from operator import is_, lt
 
 from actgen.errors import Diagnostic, Severity
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
@@ -265,6 +265,23 @@ def _neighbours(activity: Activity) -> tuple[list[list[int]], list[list[int]]]:
     return successors, predecessors
 
 
+def _in_flow_order(activity: Activity, roots: list[int], finals: list[int]) -> tuple[bool, bool]:
+    """(every node reached, every node can finish), when it shows without a walk: a model written
+    in flow order, where each node but a root has an edge from an earlier node and each but a
+    final an edge to a later one (by induction over the positions: all reached, all finish).
+    Found in C, one comparison per edge; (False, False) when an edge end is not a node."""
+    sources, targets = activity.edge_ends
+    if None in sources or None in targets:
+        return False, False
+    forward = list(map(lt, sources, targets))
+    count = len(activity.nodes)
+    reached = set(compress(targets, forward))
+    reached.update(roots)
+    finishing = set(compress(sources, forward))
+    finishing.update(finals)
+    return len(reached) == count, len(finishing) == count
+
+
 def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
     index_of, nodes = activity.index_of, activity.nodes
     kinds = activity.kinds
@@ -272,17 +289,22 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
     roots = [index_of[i] for i in _roots(activity, _of_kind(nodes, kinds, NodeKind.INITIAL), accepts)]
     if not roots:
         return
+    ends = _of_kind(nodes, kinds, NodeKind.FINAL) + _of_kind(nodes, kinds, NodeKind.FLOW_FINAL)  # (walk: any order)
+    finals = [index_of[n.id] for n in ends]
+    all_reached, all_finish = _in_flow_order(activity, roots, finals)
+    if all_reached and (all_finish or not finals):
+        if not finals:
+            yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
+        return  # (signal links only add to what is reached)
     forward, backward = _signal_links(index_of, accepts, _of_kind(nodes, kinds, NodeKind.SEND))
     successors, predecessors = _neighbours(activity)
-    reached = _reach(roots, successors, forward)
+    reached = bytearray(b"\x01") * len(nodes) if all_reached else _reach(roots, successors, forward)
     if reached.count(1) < len(activity.nodes):
         for node in activity.nodes:
             if not reached[index_of[node.id]]:
                 yield _diag(
                     "unreachable", f"{node.kind.value} node cannot be reached from an initial node", node.loc, node.id
                 )
-    ends = _of_kind(nodes, kinds, NodeKind.FINAL) + _of_kind(nodes, kinds, NodeKind.FLOW_FINAL)  # (walk: any order)
-    finals = [index_of[n.id] for n in ends]
     if not finals:
         yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
         return
