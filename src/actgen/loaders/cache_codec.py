@@ -8,8 +8,6 @@ ignored.
 
 from __future__ import annotations
 
-from typing import Any
-
 from actgen.errors import Diagnostic, Severity, SourceLocation
 from actgen.model.elements import (
     Activity,
@@ -22,9 +20,12 @@ from actgen.model.elements import (
     Parameter,
     Pin,
 )
-from actgen.model.records import fast_builder
 
-_NEW_LOCATION = fast_builder(SourceLocation)  # one per line of a big file: the records' fast builders
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any
+
+_NEW_LOCATION = SourceLocation.build  # one per line of a big file: the records' fast builders
 _NODE_KINDS = {kind.value: kind for kind in NodeKind}
 _EDGE_KINDS = {kind.value: kind for kind in EdgeKind}
 
