@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -73,14 +74,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # before numpy is imported: its OpenBLAS would start a thread per core that spins about 0.1 s
+    # of CPU before it sleeps (a third of numpy's import); the CAD commands multiply 3x3 and Nx3
+    # arrays, far too small for threads to pay
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     return HANDLERS[args.cad_command](args)
 
 
 def _parts(args: argparse.Namespace) -> int:
     from actgen.cad.assembly import read_assembly
-    from actgen.cad.geometry import cad_parts, parts_to_json
+    from actgen.cad.geometry import cad_parts
+    from actgen.gcpause import paused_gc
 
-    parts = cad_parts(read_assembly(args.step))
+    with paused_gc(freeze=True):  # thousands of instances live until the command ends: no cycles to find
+        return _print_parts(args, cad_parts(read_assembly(args.step)))
+
+
+def _print_parts(args: argparse.Namespace, parts: list[Any]) -> int:
+    from actgen.cad.geometry import parts_to_json
+
     if args.json:  # compact: the C encoder; indenting 2,000 parts with faces costs seconds
         sys.stdout.write(json.dumps({"file": args.step, "parts": parts_to_json(parts)}) + "\n")
         return 0
