@@ -22,7 +22,6 @@ import os
 from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 from actgen import __version__
 from actgen.errors import Diagnostic
@@ -30,6 +29,10 @@ from actgen.loaders.base import LoadResult
 from actgen.loaders.cache_codec import Codec
 from actgen.loaders.digest import blake2b
 from actgen.loaders.limited import max_model_bytes
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import Any
 
 FORMAT = 1
 ENV_DIR = "ACTGEN_CACHE_DIR"
