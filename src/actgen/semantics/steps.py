@@ -22,7 +22,7 @@ from actgen.semantics.compiled import NO_NODE, CNode, CompiledActivity
 from actgen.semantics.console import CONSOLE_OPS
 from actgen.semantics.firing import block_token, guard_holds, offer_shared
 from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token
-from actgen.semantics.trace import Event, EventKind
+from actgen.semantics.trace import EventKind
 
 if TYPE_CHECKING:
     from actgen.semantics.executor import Run
@@ -92,10 +92,11 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     duration without ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer
     is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
     ``begin`` for that case, the same lane, event and completion."""
-    inputs = _plain_inputs(node)
-    if inputs is None or len(inputs) != 1 or node.groups[0].pin is not None or node.kind is not _ACTION_NODE:
+    groups = node.groups if node.decision_input is None and node.kind is _ACTION_NODE else ()
+    group = groups[0] if len(groups) == 1 else None
+    if group is None or group.pin is not None or group.weight != 1 or len(group.edges) != 1:  # (_plain_inputs')
         return None
-    into, index, duration = inputs[0], node.index, node.duration
+    into, index, duration = group.edges[0], node.index, node.duration
     unasked = (
         node.builtin is None
         and node.op not in CONSOLE_OPS
@@ -146,13 +147,13 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
                 if lane is not None:
                     lane.holder = running
                     last = lane.last_event
-                    if last is not None and events[last].end > (events[cause].end if cause is not None else -1.0):
+                    if last is not None and events[last][1] > (events[cause][1] if cause is not None else -1.0):
                         cause = last
                 now = run.now
                 end = now + node.duration
-                events.append(Event(now, end, lane_name, node.id, f"{execution.path}/{node.id}",
-                                    execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
-                                    node.op, execution.depth, cause))  # fmt: skip
+                events.append((now, end, lane_name, node.id, f"{execution.path}/{node.id}",  # an event row
+                               execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
+                               node.op, execution.depth, cause, False, None))  # fmt: skip
                 running.event = len(events) - 1
                 run.seq += 1
                 heappush(run.heap, (end, run.seq, running))
@@ -278,8 +279,8 @@ def _instant_step(compiled: CompiledActivity, node: CNode, inputs: tuple[int, ..
                 raise RunFailure(f"{path}: {op}: {exc}") from None
         events = run.events
         now = run.now
-        events.append(Event(now, now, lane, node_id, path, activity_name, _ACTION,
-                            execution.action_label or label, op, execution.depth, cause))
+        events.append((now, now, lane, node_id, path, activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, cause, False, None))
         cause = execution.last_cause = len(events) - 1
         if env_pins:
             env = execution.env
@@ -335,8 +336,8 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
             execution.active += 1  # take counted it off; the token put below is still one
         events = run.events
         now = run.now
-        events.append(Event(now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
-                            execution.action_label or label, op, execution.depth, token.cause))
+        events.append((now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, token.cause, False, None))
         cause = execution.last_cause = len(events) - 1
         queue = queues[out]
         if queue is None:
@@ -486,7 +487,9 @@ def steps_of(compiled: CompiledActivity) -> list[Step]:
     steps = compiled.steps
     if steps is None:
         steps = compiled.steps = []
+        append, specialised = steps.append, SPECIALISED
+        action = specialised.get(_ACTION_NODE)  # the commonest kind's builder, not an enum hash per node
         for node in compiled.nodes:
-            builder = SPECIALISED.get(node.kind)
-            steps.append((builder and builder(compiled, node)) or _general(node))
+            builder = action if node.kind is _ACTION_NODE else specialised.get(node.kind)
+            append((builder and builder(compiled, node)) or _general(node))
     return steps
