@@ -10,13 +10,13 @@ from __future__ import annotations
 
 from actgen.errors import Diagnostic, Severity, SourceLocation
 from actgen.model.elements import (
+    NODE_KINDS,
     Activity,
     Edge,
     EdgeKind,
     Lane,
     Layer,
     Node,
-    NodeKind,
     Parameter,
     Pin,
 )
@@ -26,7 +26,6 @@ if TYPE_CHECKING:
     from typing import Any
 
 _NEW_LOCATION = SourceLocation.build  # one per line of a big file: the records' fast builders
-_NODE_KINDS = {kind.value: kind for kind in NodeKind}
 _EDGE_KINDS = {kind.value: kind for kind in EdgeKind}
 
 
@@ -107,7 +106,7 @@ class Codec:
         parameters = tuple(self.parameter(p) for p in data["parameters"])
         outputs = tuple(self.parameter(p) for p in data["outputs"])
         lanes = tuple(Lane(name, concurrent, doc, loc(where)) for name, concurrent, doc, where in data["lanes"])
-        node, edge, node_kinds, edge_kinds = Node.build, Edge.build, _NODE_KINDS, _EDGE_KINDS  # KeyError: ignored
+        node, edge, node_kinds, edge_kinds = Node.build, Edge.build, NODE_KINDS, _EDGE_KINDS  # KeyError: ignored
         nodes = tuple(
             node(
                 node_id,

@@ -15,17 +15,14 @@ import re
 from itertools import islice, repeat
 
 from actgen.errors import SourceLocation
-from actgen.loaders.yaml_keys import NODE_KEYS
-from actgen.model.elements import Edge, EdgeKind, Node, NodeKind
+from actgen.loaders.yaml_keys import ID_PATTERN, PLAIN_NODE_KEYS, TEXT_NODE_KEYS, TEXT_TYPES
+from actgen.model.elements import NODE_KINDS, Edge, EdgeKind, Node
 
-_KINDS = {kind.value: kind for kind in NodeKind}
-_PLAIN_NODE_KEYS = frozenset(NODE_KEYS) - {"args", "outputs"}
-_TEXT_TYPES = frozenset({str, type(None)})
 _DURATION_TYPES = frozenset({float, type(None)})
 _STR = frozenset({str})
 _EDGE_KEYS = frozenset({"from", "to"})
-# yaml_keys.ID_PATTERN over ids joined by newlines (a bulk-read value holds no newline)
-_IDS = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_\-]*(?:\n[A-Za-z0-9_][A-Za-z0-9_\-]*)*")
+_ID = ID_PATTERN.pattern.removeprefix("^").removesuffix("$")
+_IDS = re.compile(rf"{_ID}(?:\n{_ID})*")  # ID_PATTERN over ids joined by newlines (a bulk-read value holds none)
 _NODE, _EDGE, _LOCATION = Node.build, Edge.build, SourceLocation.build
 _CONTROL = EdgeKind.CONTROL
 _GET = dict.get
@@ -41,7 +38,7 @@ def _column(items: list[dict], key: str, keys: set[str]) -> list | repeat:
 
 
 def _texts(column: list | repeat) -> bool:
-    return column.__class__ is repeat or _TEXT_TYPES.issuperset(map(type, column))
+    return column.__class__ is repeat or TEXT_TYPES.issuperset(map(type, column))
 
 
 def _or_empty(column: list | repeat) -> list | repeat:
@@ -55,15 +52,13 @@ def plain_nodes(items: list[dict], lines: list[int], path: str) -> list[Node] | 
     """The nodes of ``items`` (all plain dicts, ``lines`` their lines) when every one is a node of
     text values only that the per-item path would build as is; None otherwise."""
     keys = set().union(*items)
-    if not _PLAIN_NODE_KEYS.issuperset(keys) or "id" not in keys or "kind" not in keys:
+    if not PLAIN_NODE_KEYS.issuperset(keys) or "id" not in keys or "kind" not in keys:
         return None
     ids = _column(items, "id", keys)
-    kinds = list(map(_KINDS.get, map(_GET, items, repeat("kind"))))
+    kinds = list(map(NODE_KINDS.get, map(_GET, items, repeat("kind"))))
     if None in kinds or not _STR.issuperset(map(type, ids)) or not _IDS.fullmatch("\n".join(ids)):
         return None
-    name, lane, behavior, op, signal, decision_input, doc = (
-        _column(items, key, keys) for key in ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
-    )
+    name, lane, behavior, op, signal, decision_input, doc = (_column(items, key, keys) for key in TEXT_NODE_KEYS)
     if not all(map(_texts, (name, lane, behavior, op, signal, decision_input, doc))):
         return None
     duration = _column(items, "duration", keys)

@@ -29,6 +29,11 @@ LANE_KEYS = ("name", "concurrent", "doc")
 
 ID_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*$")
 NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+# A node of text values only (most of a big model), built without the per-field checks: the
+# loader's per-item fast path and yaml_columns' per-column one read these same rules.
+PLAIN_NODE_KEYS = frozenset(NODE_KEYS) - {"args", "outputs"}
+TEXT_NODE_KEYS = ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
+TEXT_TYPES = frozenset({str, type(None)})
 
 
 def endpoint(text: str) -> tuple[str, str | None]:

@@ -24,23 +24,21 @@ from actgen.loaders.yaml_keys import (
     NODE_KEYS,
     PARAMETER_KEYS,
     PIN_KEYS,
+    PLAIN_NODE_KEYS,
+    TEXT_NODE_KEYS,
+    TEXT_TYPES,
     describe_kind,
     endpoint,
     guard_text,
     is_number,
 )
 from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, plain, read_text
-from actgen.model.elements import Activity, Edge, EdgeKind, Lane, Layer, Node, NodeKind, Parameter, Pin
+from actgen.model.elements import NODE_KINDS, Activity, Edge, EdgeKind, Lane, Layer, Node, NodeKind, Parameter, Pin
 from actgen.model.wellformed import MAX_DURATION_S
 
 _NODE_KEY_SET = frozenset(NODE_KEYS)
-_PLAIN_NODE_KEYS = _NODE_KEY_SET - {"args", "outputs"}  # a node of text values only: the fast path
 _EDGE_KEY_SET = frozenset(EDGE_KEYS)
-_KINDS = {kind.value: kind for kind in NodeKind}  # Enum(value) costs a microsecond a node
-_TEXT_KEYS = ("name", "lane", "behavior", "op", "signal", "decision_input", "doc")
-_TEXT_TYPES = frozenset({str, type(None)})
-_NEW_NODE, _NEW_LOCATION = Node.build, SourceLocation.build  # the records' fast builders (actgen.records)
-_PLAIN_NODE, _PLAIN_EDGE = Node.build, Edge.build
+_NEW_NODE, _NEW_EDGE, _NEW_LOCATION = Node.build, Edge.build, SourceLocation.build  # the records' fast builders
 _CONTROL = EdgeKind.CONTROL
 _ID_MATCH = ID_PATTERN.match
 
@@ -240,13 +238,13 @@ class _Shape:
                 line = entry.line
             get = entry.get
             kind_text, node_id, duration = get("kind"), get("id"), get("duration")
-            texts = tuple(map(get, _TEXT_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
-            kind = _KINDS.get(kind_text) if kind_text.__class__ is str else None
+            texts = tuple(map(get, TEXT_NODE_KEYS))  # name, lane, behavior, op, signal, decision_input, doc
+            kind = NODE_KINDS.get(kind_text) if kind_text.__class__ is str else None
             if (
                 kind is None
                 or node_id.__class__ is not str
-                or not _PLAIN_NODE_KEYS.issuperset(entry)
-                or not _TEXT_TYPES.issuperset(map(type, texts))
+                or not PLAIN_NODE_KEYS.issuperset(entry)
+                or not TEXT_TYPES.issuperset(map(type, texts))
                 or not _ID_MATCH(node_id)
                 or (duration is not None and duration.__class__ is not float)
             ):
@@ -258,7 +256,7 @@ class _Shape:
             loc = locations.get(line)
             if loc is None:
                 loc = locations[line] = _NEW_LOCATION(path, line)
-            append(_PLAIN_NODE(
+            append(_NEW_NODE(
                 node_id, kind, name or "", lane, behavior, op, {}, duration, signal, (), decision_input, doc or "", loc
             ))  # fmt: skip
         return found
@@ -268,11 +266,11 @@ class _Shape:
         if not _NODE_KEY_SET.issuperset(entry):
             self.keys(entry, NODE_KEYS, f"node {node_id!r}" if node_id else "node", node_id)
         kind_text = entry.get("kind")
-        kind = _KINDS.get(kind_text) if kind_text.__class__ is str else None
+        kind = NODE_KINDS.get(kind_text) if kind_text.__class__ is str else None
         if kind is None:
             kind_text = self.string(entry, "kind", node_id, required=True)
             if kind_text is not None:
-                kind = _KINDS.get(kind_text)
+                kind = NODE_KINDS.get(kind_text)
                 if kind is None:
                     self.error(
                         "unknown-kind",
@@ -379,7 +377,7 @@ class _Shape:
                 loc = locations.get(line)
                 if loc is None:
                     loc = locations[line] = _NEW_LOCATION(path, line)
-                append(_PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
+                append(_NEW_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
         return found
 
     def edges(self, data: YMap, element: str | None) -> list[Edge]:
@@ -406,7 +404,7 @@ class _Shape:
                 loc = locations.get(line)
                 if loc is None:
                     loc = locations[line] = _NEW_LOCATION(path, line)
-                append(_PLAIN_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
+                append(_NEW_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
                 continue
             edge = self.checked_edge(_located(entry, line) if entry.__class__ is dict else entry, element)
             if edge is not None:

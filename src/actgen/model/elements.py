@@ -61,6 +61,7 @@ CONTROL_KINDS = frozenset(
 )
 EXECUTABLE_KINDS = frozenset({NodeKind.ACTION, NodeKind.CALL, NodeKind.SEND, NodeKind.ACCEPT})
 FINAL_KINDS = frozenset({NodeKind.FINAL, NodeKind.FLOW_FINAL})
+NODE_KINDS = {kind.value: kind for kind in NodeKind}  # a kind by its text, for readers (NodeKind(text): 1 us)
 
 NOOP_OP = "noop"
 VALUE_OP = "value"
