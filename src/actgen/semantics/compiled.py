@@ -118,9 +118,15 @@ def _duration(activity: Activity, node: Any) -> float | Expr:
     if isinstance(node.duration, (int, float)):
         return float(node.duration)
     try:
-        expr = parse(node.duration)
+        return duration_of(node.duration)
     except ExpressionError as exc:
         raise _error(activity, "duration-syntax", f"duration: {exc}", node.loc, node.id) from None
+
+
+def duration_of(text: str) -> float | Expr:
+    """A duration written as an expression: a number when it is a literal one, else the parsed
+    expression (evaluated per run). ExpressionError when it does not parse."""
+    expr = parse(text)
     return float(expr.value) if isinstance(expr, Literal) and isinstance(expr.value, (int, float)) else expr
 
 

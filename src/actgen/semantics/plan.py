@@ -30,14 +30,21 @@ from typing import Any
 
 from actgen import __version__
 from actgen.loaders.digest import blake2b
-from actgen.model.elements import Activity, NodeKind
-from actgen.model.expr import Expr, Literal, compile_expr, parse
+from actgen.model.elements import NODE_KINDS, Activity, NodeKind
+from actgen.model.expr import compile_expr, parse
 from actgen.semantics.builtins import BUILTINS
-from actgen.semantics.compiled import _NO_ARGS, ANY_INPUT_KINDS, CEdge, CNode, CompiledActivity, InputGroup
+from actgen.semantics.compiled import (
+    _NO_ARGS,
+    ANY_INPUT_KINDS,
+    CEdge,
+    CNode,
+    CompiledActivity,
+    InputGroup,
+    duration_of,
+)
 
 FORM = 1
 KIND = "plan"  # the cache sub-folder
-_KINDS = {kind.value: kind for kind in NodeKind}
 _ACTION, _ACCEPT = NodeKind.ACTION, NodeKind.ACCEPT
 _fingerprint: str | None = None
 
@@ -219,9 +226,9 @@ def decode(data: dict[str, Any], activity: PlanActivity) -> CompiledActivity:
     that does not decode into exactly what ``encode`` writes (``loaders.cache.CORRUPT``)."""
     count = len(data["id"])
     ids, lanes = _column(data, "id", count, _TEXT), _column(data, "lane", count, _MAYBE)
-    kinds = [_KINDS[k] for k in _column(data, "kind", count, _TEXT)]
+    kinds = [NODE_KINDS[k] for k in _column(data, "kind", count, _TEXT)]
     sequential, ops = _column(data, "sequential", count, {bool}), _column(data, "op", count, _MAYBE)
-    durations = [d if d.__class__ is float else _duration(d) for d in _column(data, "duration", count, {float, str})]
+    durations = [d if d.__class__ is float else duration_of(d) for d in _column(data, "duration", count, {float, str})]
     edges = _edges(data, count)
     into = _column(data, "into", count, {int})
     _numbers(into, -1, len(edges))
@@ -284,11 +291,6 @@ def _args(args: dict[str, Any], kind: type | None) -> Any:
     if not set(map(type, args)) <= _TEXT or (kind is not None and not set(map(type, args.values())) <= {kind}):
         raise ValueError("plan arguments are not what a plan holds")
     return args or _NO_ARGS
-
-
-def _duration(text: str) -> float | Expr:
-    expr = parse(text)  # parsed before, when the plan was made (never evaluated here)
-    return float(expr.value) if isinstance(expr, Literal) and isinstance(expr.value, (int, float)) else expr
 
 
 def _groups(node_groups: list[Any], edge_count: int) -> tuple[InputGroup, ...]:

@@ -17,10 +17,9 @@ from actgen.semantics.compiled import CNode
 from actgen.semantics.state import Execution
 from actgen.semantics.trace import EventRows, ExecutionResult, Status, StuckToken, critical_chain
 
-_ID, _END = (
-    attrgetter("id"),
-    itemgetter(1),
-)  # (an event row's end)  # in C: a generator over a long trace costs 1 ms per 15,000 events
+# in C: a generator over a long trace costs 1 ms per 15,000 events
+_ID = attrgetter("id")
+_END = itemgetter(1)  # an event row's end (trace.EventRows)
 
 if TYPE_CHECKING:
     from actgen.semantics.executor import Run

@@ -54,17 +54,7 @@ class Event:
         return self.end - self.start
 
     def to_json(self) -> dict[str, Any]:
-        data: dict[str, Any] = {
-            "start": self.start,
-            "end": self.end,
-            "lane": self.lane,
-            "node": self.node,
-            "path": self.path,
-            "kind": self.kind.value,
-        }
-        if self.cancelled:
-            data["cancelled"] = True
-        return data
+        return _row_json(as_row(self))  # one form for an event and a run's row of it
 
 
 @dataclass(frozen=True, slots=True)
