@@ -180,7 +180,7 @@ def _script(code: str) -> tuple[list[str], Callable[[], int]]:
 
 def popen(argv: Sequence[object], cwd: Path = ROOT, env: Mapping[str, str] | None = None) -> Forked:
     """``actgen ARGV`` started in a forked child (see the module docstring)."""
-    if not _single_threaded():
+    if not single_threaded():
         raise RuntimeError(f"popen needs a single-threaded test process; threads left running: {_other_threads()}")
     return Forked(*_actgen(argv), cwd, env, None)
 
@@ -208,7 +208,7 @@ def run_script(
     return _complete(_script(code), [sys.executable, "-c", code], cwd, None, timeout, input, umask)
 
 
-def _single_threaded(wait: float = 0.5) -> bool:
+def single_threaded(wait: float = 0.5) -> bool:
     """Whether only the main thread runs, after giving threads that are ending (a test's helper
     thread finishing its last reply) up to ``wait`` seconds."""
     deadline = time.monotonic() + wait
@@ -231,7 +231,7 @@ def _complete(
     input: str | None,
     umask: int = -1,
 ) -> subprocess.CompletedProcess:
-    if not _single_threaded():  # a test of its own thread, or a fixture that left one (it costs speed: say so)
+    if not single_threaded():  # a test of its own thread, or a fixture that left one (it costs speed: say so)
         warnings.warn(
             f"forked_cli ran {fallback[2:4]} as a new interpreter: threads running: {_other_threads()}", stacklevel=3
         )

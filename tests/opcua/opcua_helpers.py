@@ -20,6 +20,7 @@ from typing import Any
 
 from asyncua import Client, Node, ua
 
+import forked_cli
 from actgen.cell import load_cell
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -38,35 +39,39 @@ def free_port() -> int:
 
 
 class ServerProcess:
-    """``actgen serve opcua ARGS`` until ``stop``; ``lines`` is what it printed."""
+    """``actgen serve opcua ARGS`` until ``stop``; ``lines`` is what it printed, ``errors`` its
+    standard error (complete once it has stopped).
 
-    def __init__(self, *args: str, port: int | None = None):
+    The server is a fork of the test process (tests/forked_cli.py: the interpreter, actgen and
+    asyncua, ~1.3 s of CPU a server, are not paid again) when this process is single-threaded, else
+    (another server's output pumps running), or with ``fresh``, ``python -m actgen`` as a user starts it."""
+
+    def __init__(self, *args: str, port: int | None = None, fresh: bool = False):
         self.port = port or free_port()
         self.url = f"opc.tcp://127.0.0.1:{self.port}"
-        env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-        command = [
-            sys.executable,
-            "-m",
-            "actgen",
-            "serve",
-            "opcua",
-            "--library",
-            str(MODELS),
-            "--endpoint",
-            self.url,
-            *args,
-        ]
-        self.process = subprocess.Popen(
-            command, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-        )
+        argv = ["serve", "opcua", "--library", str(MODELS), "--endpoint", self.url, *args]
         self.lines: list[str] = []
         self.errors: list[str] = []
         self._ready = threading.Event()
-        threading.Thread(target=self._pump, args=(self.process.stdout, self.lines, True), daemon=True).start()
-        threading.Thread(target=self._pump, args=(self.process.stderr, self.errors, False), daemon=True).start()
+        self.forked: forked_cli.Forked | None = None
+        if not fresh and forked_cli.single_threaded():
+            self.forked = forked_cli.popen(argv, cwd=ROOT, env=dict(os.environ))
+            threading.Thread(target=self._pump, args=(self.forked.stdout, self.lines, True), daemon=True).start()
+        else:
+            env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
+            self.process = subprocess.Popen(
+                [sys.executable, "-m", "actgen", *argv],
+                cwd=ROOT,
+                env=env,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                text=True,
+            )
+            threading.Thread(target=self._pump, args=(self.process.stdout, self.lines, True), daemon=True).start()
+            threading.Thread(target=self._pump, args=(self.process.stderr, self.errors, False), daemon=True).start()
         deadline = time.monotonic() + START_TIMEOUT_S
         while not self._ready.wait(0.1):
-            if self.process.poll() is not None or time.monotonic() > deadline:
+            if self._poll() is not None or time.monotonic() > deadline:
                 self.stop()
                 raise AssertionError(f"server did not start: {self.lines}\n{''.join(self.errors)[-3000:]}")
 
@@ -76,7 +81,12 @@ class ServerProcess:
             if watch and "listening on" in line:
                 self._ready.set()
 
+    def _poll(self) -> int | None:
+        return self.forked.poll() if self.forked else self.process.poll()
+
     def stop(self) -> int:
+        if self.forked is not None:
+            return self._stop_forked(self.forked)
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGTERM)
             try:
@@ -85,6 +95,18 @@ class ServerProcess:
                 self.process.kill()
                 self.process.wait()
         return self.process.returncode
+
+    def _stop_forked(self, child: forked_cli.Forked) -> int:
+        if child.poll() is None:
+            os.kill(child.pid, signal.SIGTERM)
+            try:
+                child.wait(30)
+            except subprocess.TimeoutExpired:
+                child.kill()
+        if not self.errors:
+            self.errors.append(child.stderr_text())
+        assert child.returncode is not None
+        return child.returncode
 
 
 @dataclass

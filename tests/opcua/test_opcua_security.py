@@ -129,6 +129,7 @@ def test_a_trust_folder_admits_only_its_client_certificates(tmp_path):
         str(tmp_path / "users"),
         "--trust",
         str(tmp_path / "trust"),
+        fresh=True,  # the serve command's one start as a user's shell starts it (python -m actgen)
     )
 
     async def browse(security: str) -> str:
