@@ -178,6 +178,24 @@ def _script(code: str) -> tuple[list[str], Callable[[], int]]:
     return ["python", "-c", code], target
 
 
+def _module(name: str, argv: Sequence[object]) -> tuple[list[str], Callable[[], int]]:
+    args = [name, *map(str, argv)]  # sys.argv as ``python -m NAME ARGV`` sets it (argv[0] the module's)
+
+    def target() -> int:
+        return importlib.import_module(name).main(args[1:])
+
+    return args, target
+
+
+def popen_module(name: str, argv: Sequence[object], cwd: Path = ROOT, env: Mapping[str, str] | None = None) -> Forked:
+    """``python -m NAME ARGV`` (a module with ``main(argv) -> int``, as actgen's process entry
+    points are) started in a forked child: a cell or virtual controller process a test starts
+    beside the command it tests, without a fresh interpreter's imports."""
+    if not single_threaded():
+        raise RuntimeError(f"popen needs a single-threaded test process; threads left running: {_other_threads()}")
+    return Forked(*_module(name, argv), cwd, env, None)
+
+
 def popen(argv: Sequence[object], cwd: Path = ROOT, env: Mapping[str, str] | None = None) -> Forked:
     """``actgen ARGV`` started in a forked child (see the module docstring)."""
     if not single_threaded():

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import asyncio
 import json
-import subprocess
-import sys
 
 import pytest
 from asyncua import Client
@@ -28,6 +26,7 @@ from opcua_helpers import (
     wait_state,
 )
 
+import forked_cli
 from actgen.linktoken import CELL_TOKEN_ENV
 
 pytestmark = [pytest.mark.opcua, pytest.mark.sim]
@@ -39,11 +38,9 @@ def test_pick_runs_on_a_robot_controller_connected_over_tcp(tmp_path, monkeypatc
     done = actgen("generate", str(MODELS), "--target", "python", "--cell", str(CELL), "--out", str(generated))
     assert done.returncode == 0, done.stderr
     robot_port = free_port()
-    robot = subprocess.Popen(
+    robot = forked_cli.popen_module(  # python -m actgen.runtime.processes.virtual, forked (tests/forked_cli.py)
+        "actgen.runtime.processes.virtual",
         [
-            sys.executable,
-            "-m",
-            "actgen.runtime.processes.virtual",
             "--cell",
             str(CELL),
             "--library",
@@ -55,8 +52,6 @@ def test_pick_runs_on_a_robot_controller_connected_over_tcp(tmp_path, monkeypatc
             "--skill-table",
             str(generated / "skill_table.json"),
         ],
-        stdout=subprocess.PIPE,
-        text=True,
         cwd=ROOT,
     )
     server = None
@@ -104,7 +99,7 @@ def test_pick_runs_on_a_robot_controller_connected_over_tcp(tmp_path, monkeypatc
         if server is not None:
             assert server.stop() == 0
         robot.kill()
-        robot.wait(30)
+        robot.close()
     assert model == "tcp backend"
     assert final == "Ready" and result["status"] == "succeeded" and ok is True, result
     assert motions >= 1  # robot commands went over TCP

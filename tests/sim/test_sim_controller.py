@@ -1,7 +1,8 @@
 """The virtual robot controller: the robot side of the skill-selector protocol, byte for byte.
 
-The cell runs in its own process (``actgen.runtime.processes.virtual``); this test process plays
-the PC with the reference encoder of ``actgen.wire.protocol`` and never loads pybullet itself.
+The cell runs in its own process (``actgen.runtime.processes.virtual``, forked: tests/forked_cli.py);
+this test process plays the PC with the reference encoder of ``actgen.wire.protocol`` and never
+builds a pybullet world itself.
 """
 
 from __future__ import annotations
@@ -9,8 +10,6 @@ from __future__ import annotations
 import json
 import os
 import socket
-import subprocess
-import sys
 
 import pytest
 from sim_helpers import CELL, MODELS, ROOT
@@ -47,11 +46,9 @@ def cell_process(tmp_path_factory, library):
     table.write_text(json.dumps(table_json(program.signatures)))
     server = socket.create_server(("127.0.0.1", 0))
     server.settimeout(30)
-    cell = subprocess.Popen(
+    cell = forked_cli.popen_module(  # python -m actgen.runtime.processes.virtual, forked (tests/forked_cli.py)
+        "actgen.runtime.processes.virtual",
         [
-            sys.executable,
-            "-m",
-            "actgen.runtime.processes.virtual",
             "--cell",
             str(CELL),
             "--library",
@@ -65,8 +62,6 @@ def cell_process(tmp_path_factory, library):
             "--connections",
             "2",
         ],
-        stdout=subprocess.PIPE,
-        text=True,
         cwd=ROOT,
         env={**os.environ, CELL_TOKEN_ENV: SERVICE_TOKEN},
     )
@@ -76,6 +71,7 @@ def cell_process(tmp_path_factory, library):
     service.close()
     server.close()
     cell.wait(timeout=30)
+    cell.close()
 
 
 @pytest.fixture
@@ -211,24 +207,10 @@ def test_tcp_cell_runs_the_recipe_against_a_separately_started_controller(tmp_pa
     probe = socket.create_server(("127.0.0.1", 0))
     port = probe.getsockname()[1]
     probe.close()
-    cell = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "actgen.runtime.processes.virtual",
-            "--cell",
-            str(CELL),
-            "--library",
-            str(MODELS),
-            "--seed",
-            "2",
-            "--pc",
-            f"127.0.0.1:{port}",
-            "--skill-table",
-            str(table),
-        ],
-        stdout=subprocess.PIPE,
-        text=True,
+    cell = forked_cli.popen_module(  # started on its own, as a real robot controller is (forked: no fresh imports)
+        "actgen.runtime.processes.virtual",
+        ["--cell", str(CELL), "--library", str(MODELS), "--seed", "2", "--pc", f"127.0.0.1:{port}"]
+        + ["--skill-table", str(table)],
         cwd=ROOT,
         env={**os.environ, CELL_TOKEN_ENV: SERVICE_TOKEN},
     )
@@ -252,10 +234,11 @@ def test_tcp_cell_runs_the_recipe_against_a_separately_started_controller(tmp_pa
         assert done.returncode == 0, (report, done.stderr)
         assert [s["status"] for s in report["skills"]] == ["succeeded"] * 6
         assert all(p["position_error_mm"] <= 2.0 and p["orientation_error_deg"] <= 2.0 for p in report["parts"])
-        assert "robot_connections" in json.loads(cell.communicate(timeout=30)[0].splitlines()[-1])
+        cell.wait(30)  # it ends once the run has hung up; its last line is its summary
+        assert "robot_connections" in json.loads(cell.stdout.read().splitlines()[-1])
     finally:
-        if cell.poll() is None:
-            cell.kill()
+        cell.kill()
+        cell.close()
 
 
 def test_a_crash_of_the_cell_process_fails_that_run_only(library):
