@@ -1,7 +1,8 @@
 """The generated skill selectors, run in their interpreters against a scripted PC over loopback TCP.
 
 Per language: HELLO carries the library hash; a move command moves the robot in SI units; an
-unknown skill id gets UNKNOWN_SKILL and no motion; the PC disconnecting never causes a motion;
+unknown skill id gets UNKNOWN_SKILL and no motion; the PC disconnecting never causes a motion (the
+program connects again and answers, without having moved);
 a hand-broken program (a deleted ENDSWITCH/ENDTEST/end, a misspelt instruction) is refused with
 its line before anything runs.
 """
@@ -9,7 +10,6 @@ its line before anything runs.
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 import pytest
@@ -142,10 +142,30 @@ def test_pick_through_the_program_reports_the_vacuum_switch(robot):
     assert reply.code == p.Status.OK and reply.values == (0.0,)  # ok = false: the switch never confirmed
 
 
+def _hang_up_and_reconnect(robot: Robot) -> None:
+    """The PC hangs up; wait until the program has handled the loss, connected again (its HELLO on
+    the still open listener) and answered a command on the new link (an unknown skill id: no
+    motion): it works in order, so whatever the loss could have made it do (a motion) is done by
+    then, with no fixed wait."""
+    assert robot.pc.conn is not None
+    robot.pc.conn.close()
+    robot.pc.buffer, robot.messages[:] = b"", []
+    robot.pc.accept()
+    assert robot.receive().type is p.MessageType.HELLO
+    assert robot.command(1, 4242, []).code == p.Status.UNKNOWN_SKILL
+
+
+def _dropped_and_reconnected(robot: Robot) -> None:
+    """After a malformed command the program drops the link (nothing more comes on it) and connects
+    again: ``_hang_up_and_reconnect`` once it has closed."""
+    with pytest.raises(ConnectionError):
+        robot.receive()
+    _hang_up_and_reconnect(robot)
+
+
 def test_the_pc_disconnecting_never_moves_the_robot(robot):
     robot.receive()
-    robot.pc.drop()
-    time.sleep(1.0)
+    _hang_up_and_reconnect(robot)
     robot.run.stop(15.0)
     assert robot.run.finished.is_set()
     assert robot.cell.motions() == []
@@ -196,10 +216,8 @@ def test_a_command_cut_off_by_the_pc_disconnecting_never_runs(robot):
     )
     header = p.encode(p.Message(p.MessageType.COMMAND, 1, move.id, ()), robot.encoding)
     first = whole[: len(header) + 10]  # the header announcing 7 values and a piece of the first data frame
-    robot.pc.send(first)
-    time.sleep(0.3)
-    robot.pc.drop()
-    time.sleep(1.0)
+    robot.pc.send(first)  # TCP delivers it before the hang-up: the program reads the piece, then the loss
+    _hang_up_and_reconnect(robot)
     robot.run.stop(15.0)
     assert robot.run.finished.is_set() and robot.cell.motions() == []
 
@@ -262,7 +280,7 @@ def test_krl_a_frame_with_a_missing_attribute_is_malformed_and_never_moves(start
     robot.pc.send(KRL_BROKEN[case].format(c=move))
     reply = robot.receive()
     assert (reply.type, reply.code) == (p.MessageType.REPLY, p.Status.MALFORMED)
-    time.sleep(0.3)
+    _dropped_and_reconnected(robot)
     assert [m.args["target"]["position"] for m in robot.cell.motions()] == [pytest.approx([0.5, 0.1, 0.3])]
 
 
@@ -299,7 +317,7 @@ def test_rapid_a_slipped_or_padded_frame_is_malformed_and_never_moves(start, cas
     robot.pc.send(frames)
     reply = robot.receive()
     assert (reply.type, reply.code) == (p.MessageType.REPLY, p.Status.MALFORMED)
-    time.sleep(0.3)
+    _dropped_and_reconnected(robot)
     assert robot.cell.motions() == []
 
 
@@ -326,7 +344,10 @@ def test_a_nan_coordinate_is_refused_and_never_moves(robot):
     robot.pc.send(_with_nan(data, number, robot.encoding))
     reply = robot.receive()
     assert reply.code in (p.Status.MALFORMED, p.Status.BAD_VALUE)
-    time.sleep(0.3)
+    if reply.code == p.Status.MALFORMED:
+        _dropped_and_reconnected(robot)
+    else:  # refused by a check: the link stays up; an answered next command shows it is done with this one
+        assert robot.command(2, 4242, []).code == p.Status.UNKNOWN_SKILL
     assert robot.cell.motions() == []
 
 
