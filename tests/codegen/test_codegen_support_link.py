@@ -38,7 +38,9 @@ def test_idle_link_sends_keepalive_pings(table, monkeypatch):
     robot = StandinRobot(link.port, "krl", *table)
     robot.start()
     link.accept(5)
-    time.sleep(1.2)
+    deadline = time.monotonic() + 30.0  # until the robot has answered two pings (not a fixed wait)
+    while robot.statuses.count(p.Status.OK) < 2 and time.monotonic() < deadline:
+        time.sleep(0.01)
     link.close()
     robot.join(5)
     assert robot.statuses.count(p.Status.OK) >= 2 and robot.calls == []  # pings only, no motion

@@ -70,7 +70,9 @@ def test_stray_and_hostile_clients_are_dropped_and_the_real_robot_is_accepted(ta
     robot_ready = threading.Event()
 
     def real_robot():
-        time.sleep(1.0)  # after the silent one timed out: the listener must still be open
+        deadline = time.monotonic() + 30.0  # after the silent one timed out: the listener must still be open
+        while not any("no HELLO within" in reason for reason in pc.rejected) and time.monotonic() < deadline:
+            time.sleep(0.01)
         sock = connect(pc.port)
         sock.sendall(p.encode(p.hello(lib_hash, GROUPS), p.Encoding.XML))
         robot_ready.set()

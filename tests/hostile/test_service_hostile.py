@@ -72,8 +72,7 @@ def exchange(sock: socket.socket, line: bytes) -> dict:
 
 def test_strays_are_dropped_and_the_real_pc_is_served_afterwards(cell):
     service, port, devices, _, _ = cell
-    silent = raw_client(port)  # says nothing: dropped after the token deadline
-    time.sleep(0.8)
+    silent = raw_client(port)  # says nothing: dropped after the token deadline (0.5 s; recv waits up to 5)
     assert silent.recv(100) == b""
     wrong = raw_client(port)
     assert "token" in exchange(wrong, b'{"token": "guess"}\n')["error"]
