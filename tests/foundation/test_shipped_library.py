@@ -9,6 +9,7 @@ from pathlib import Path
 
 from actgen.library import Library
 from actgen.model import Layer, NodeKind
+from one_process import run_here
 
 MODELS = Path(__file__).resolve().parents[2] / "activity_models"
 SKILLS = {"pick", "place", "localize_object", "scan", "pick_localized", "place_localized", "scan_localized"}
@@ -78,9 +79,8 @@ def test_cli_validate_summary_and_json():
     )
     assert out.returncode == 0, out.stdout + out.stderr
     assert "7 skills" in out.stdout and "no problems found" in out.stdout
-    out = subprocess.run(
-        [sys.executable, "-m", "actgen", "validate", str(MODELS), "--json"], capture_output=True, text=True, timeout=60
-    )
+    out = run_here("validate", MODELS, "--json")  # the same command's JSON form, in this process
+    assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout)
     pick = next(a for a in report["activities"] if a["name"] == "pick")
     assert pick["layer"] == "skill" and pick["lanes"] == ["robot"] and pick["nodes"] == 10
