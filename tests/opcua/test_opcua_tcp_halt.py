@@ -27,26 +27,30 @@ from actgen.semantics.devices import DeviceHandler, OpRequest, OpResult
 pytestmark = [pytest.mark.opcua]
 
 CELLS = {"krl": "kr6_cell.yaml", "urscript": "ur5e_cell.yaml", "rapid": "irb1200_cell.yaml"}
-MOTION_WALL_S = 0.3  # every motion of the slow cell takes this long, so Halt lands mid-path
+MOTION_WALL_S = 0.3  # a motion after the halt takes this long: the program meets the lost link on the path
 PATH_POSES = 8
 Y, Z = -0.25, 0.1
 
 
 class SlowCell(DeviceHandler):
-    """A cell without physics whose motions take wall time; it records every operation."""
+    """A cell without physics whose motions take wall time while ``slow``; it records every operation."""
 
     def __init__(self) -> None:
         self.ops: list[OpRequest] = []
         # motions after the third wait here until the test has halted: however loaded the machine,
         # the halt lands while the scan is on its path (the robot cannot finish the path first)
         self.release = threading.Event()
+        # set with the release, until the program braked: the motions it makes with the link gone
+        # take wall time, as a real arm's do (the others need none: the gate above times the halt)
+        self.slow = False
 
     def run(self, request: OpRequest) -> OpResult:
         self.ops.append(request)
         if request.op in ("move_ptp", "move_lin"):
             if self.motions() > 3:
                 self.release.wait(30.0)
-            time.sleep(MOTION_WALL_S)
+            if self.slow:
+                time.sleep(MOTION_WALL_S)
             return OpResult(0.5)
         return OpResult(0.1, {"ok": True} if request.op == "wait_input" else {})
 
@@ -118,12 +122,14 @@ def test_halt_over_tcp_stops_the_robot_program_mid_scan(tmp_path, language):
                     await asyncio.sleep(0.1)
                 await wait_for(lambda: cell.motions() >= 3, "the scan to be on its path")  # approach + two path poses
                 await scan.call_method("0:Halt")  # answers once the run has stopped
+                cell.slow = True
                 cell.release.set()
                 halted = await state(scan)
                 result = json.loads(await child_value(scan, f"{ns}:LastResult"))
                 transition = (await child_value(scan, "0:LastTransition")).Text
                 await wait_for(lambda: robot.bridge.brakes, "the robot program to brake")
                 braked_after = robot.bridge.brakes[0]
+                cell.slow = False
                 await scan.call_method("0:Reset")
                 reset = await state(scan)
                 # the program reconnected by itself; a short scan now runs to the end
