@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 from opcua_helpers import CELL, ROOT
+
+import forked_cli
 
 pytestmark = pytest.mark.sim
 
@@ -51,7 +51,7 @@ print(json.dumps({{"halted": halted, "steps": len(steps), "commanded_gap": comma
 
 
 def test_an_interrupted_motion_stops_holds_and_the_next_motion_starts_from_there():
-    done = subprocess.run([sys.executable, "-c", SCENARIO], capture_output=True, text=True, timeout=180, cwd=ROOT)
+    done = forked_cli.run_script(SCENARIO, cwd=ROOT, timeout=180)  # a process of its own, forked: no fresh imports
     assert done.returncode == 0, done.stderr[-3000:]
     result = json.loads(done.stdout.strip().splitlines()[-1])
     assert result["halted"] and result["steps"] == 41  # stopped at the step that raised
