@@ -14,6 +14,7 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -54,10 +55,15 @@ class ServerProcess:
         self.errors: list[str] = []
         self._ready = threading.Event()
         self.forked: forked_cli.Forked | None = None
-        if not fresh and forked_cli.single_threaded():
+        forking = not fresh and forked_cli.single_threaded()
+        if forking:
             self.forked = forked_cli.popen(argv, cwd=ROOT, env=dict(os.environ))
             threading.Thread(target=self._pump, args=(self.forked.stdout, self.lines, True), daemon=True).start()
         else:
+            if not fresh:  # slower (a fresh interpreter's imports): say so, naming what kept the fork away
+                warnings.warn(
+                    f"OPC UA server started as a new interpreter: threads running: {_threads()}", stacklevel=2
+                )
             env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
             self.process = subprocess.Popen(
                 [sys.executable, "-m", "actgen", *argv],
@@ -107,6 +113,10 @@ class ServerProcess:
             self.errors.append(child.stderr_text())
         assert child.returncode is not None
         return child.returncode
+
+
+def _threads() -> str:
+    return ", ".join(t.name for t in threading.enumerate() if t is not threading.main_thread())
 
 
 @dataclass
