@@ -88,7 +88,11 @@ def test_a_pc_drop_mid_skill_stops_the_motion_and_the_robot_reconnects(library, 
         assert moved < 3, [m.op for m in cell.motions()]  # the pick's depart (its 3rd motion) never started
         assert run.bridge.brakes and run.bridge.brakes[0] <= 2  # stopped on its path
         assert any("link to the PC lost" in m for m in run.runtime.messages)  # the operator is told
-        time.sleep(3 * MOTION_WALL_S)
+        # it answers a command on the new link (an unknown skill: no motion); it works in order, so
+        # whatever the lost pick could still have moved has moved by then (no fixed wait)
+        encoding = p.ENCODING_OF[language]
+        pc.send(p.encode(p.command(1, 4242, []), encoding))
+        assert pc.receive(p.Decoder(encoding), [], 15.0).code == p.Status.UNKNOWN_SKILL
         assert len(cell.motions()) == moved  # and nothing moved since
     finally:
         run.stop(15.0)
