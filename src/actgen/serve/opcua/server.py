@@ -31,6 +31,7 @@ from actgen.recipe.model import Recipe
 from actgen.recipe.validate import check_recipe, load_recipe
 from actgen.serve.opcua.arguments import ArgumentError, servable
 from actgen.serve.opcua.cellside import CellBase, open_cell
+from actgen.serve.opcua.nodeshelf import initialised
 from actgen.serve.opcua.program import (
     NO_ARGUMENTS,
     ProgramObject,
@@ -100,8 +101,8 @@ class OpcuaService:
         self.cell = await asyncio.to_thread(
             open_cell, options.cell, self.library, options.seed, options.robot_cell, options.camera, options.generated
         )
-        server = Server(user_manager=self.users) if self.users else Server()
-        await server.init()
+        users = self.users
+        server = await initialised(lambda: Server(user_manager=users) if users else Server())
         server.set_endpoint(self.endpoint.url)
         server.set_server_name(f"actgen {__version__} skill server ({self.cell.name})")
         await server.set_application_uri(APP_URI)
