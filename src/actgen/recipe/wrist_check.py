@@ -136,6 +136,7 @@ class _WristCheck:
         self.jitter, self.turn = cell.sim.start_jitter_m, cell.sim.start_jitter_deg
         self.known: dict[tuple[float, ...], np.ndarray | None] = {}
         self.shoulder, self.reach = _shoulder_and_reach(self.arm.chain)
+        self.wrist_point, self.wrist_reach = _wrist_point_reach(self.arm.chain, self.arm.home)
         self.carried: dict[int, np.ndarray | None] = {}  # per placement of the part: the arm's last posture
 
     def frames(self, nominal: Pose) -> list[Pose]:
@@ -184,20 +185,24 @@ class _WristCheck:
         return sweep
 
     def beyond_reach(self, pose: Pose) -> bool:
-        """True when the flange would be farther from every place axis 2 can be than the links
-        after it reach (a bound by the triangle inequality: no solve needed, as an IK search that
-        cannot converge costs seconds)."""
+        """True when the flange, or the wrist point (where axes 4, 5 and 6 meet, fixed in the flange's
+        frame: so placed by the pose's orientation too), is farther from every place axis 2 can be
+        than the links after it reach (bounds by the triangle inequality: no solve needed, as an IK
+        search that cannot converge costs seconds; a pose they refuse no posture reaches)."""
         if self.shoulder is None:
             return False
         radius, height = self.shoulder
-        flange = (pose_matrix(pose.position, pose.quaternion) @ self.flange_of_tcp)[:3, 3]
-        gap = math.hypot(math.hypot(flange[0], flange[1]) - radius, flange[2] - height)
-        return gap > self.reach + 1e-6
+        flange = pose_matrix(pose.position, pose.quaternion) @ self.flange_of_tcp
+        for point, reach in ((flange[:3, 3], self.reach), (flange @ self.wrist_point, self.wrist_reach)):
+            gap = math.hypot(math.hypot(point[0], point[1]) - radius, point[2] - height)
+            if gap > reach + 1e-4:  # 0.1 mm: more than the solver's tolerance could call reached
+                return True
+        return False
 
     def follow(self, pose: Pose, seed: np.ndarray | None) -> np.ndarray | None:
         """The posture at ``pose``: from ``seed`` when there is one, else (or when that does not
         converge) the one the controller takes from its work posture; None when unreachable."""
-        if seed is not None:
+        if seed is not None and not self.beyond_reach(pose):
             flange = pose_matrix(pose.position, pose.quaternion) @ self.flange_of_tcp
             q = solve(self.arm.chain, flange, seed, self.arm.limits, iterations=60)
             if q is not None:
@@ -223,6 +228,22 @@ def _shoulder_and_reach(chain: Any) -> tuple[tuple[float, float] | None, float]:
     reach = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[2:])
     reach += float(np.linalg.norm(chain.flange[:3, 3]))
     return (float(np.hypot(*shoulder[:2, 3])), float(shoulder[2, 3])), reach
+
+
+def _wrist_point_reach(chain: Any, home: tuple[float, ...]) -> tuple[np.ndarray, float]:
+    """The wrist point in the flange's frame (homogeneous) and how far it can be from axis 2's origin
+    (axis 3's offset plus the wrist point's distance from axis 3); no bound (infinite) when the wrist
+    is not spherical: the point must stay put in both frames in every posture tried."""
+    none = (np.array([0.0, 0.0, 0.0, 1.0]), math.inf)
+    in_flange, from_axis3 = [], []
+    for turn in (0.0, 0.7, -1.9):
+        frames = chain.frames([a + turn * (i + 1) for i, a in enumerate(home)])
+        point = np.append(frames[4][:3, 3], 1.0)  # axis 5's origin: on axes 4 and 6 for a spherical wrist
+        in_flange.append(np.linalg.inv(frames[-1]) @ point)
+        from_axis3.append(float(np.linalg.norm(point[:3] - frames[2][:3, 3])))
+    if any(not np.allclose(p, in_flange[0], atol=1e-9) for p in in_flange) or np.ptp(from_axis3) > 1e-9:
+        return none
+    return in_flange[0], float(np.linalg.norm(chain.joints[2].origin[:3, 3])) + from_axis3[0]
 
 
 def _line(a: Pose, b: Pose) -> list[Pose]:
