@@ -52,10 +52,13 @@ STREAMED_ROUTES = {
 @dataclass
 class Streamed:
     """One ``actgen run RECIPE --record DIR`` as it streamed: stdout lines with their arrival
-    times, the exit code, stderr, the record folder and its ``summary.json`` (the run report)."""
+    times and, for each, whether the run's ``summary.json`` was written yet (the record is written
+    when the cell closes, after the last skill), the exit code, stderr, the record folder and its
+    ``summary.json`` (the run report)."""
 
     lines: list[str]
     arrived: list[float]
+    summary_written: list[bool]
     returncode: int
     stderr: str
     record: Path
@@ -70,14 +73,15 @@ def stream_run(route: str, record: Path) -> Streamed:
     recipe = MODELS / "recipes" / "assembly.json"
     command = ["run", recipe, "--cell", CELL, *STREAMED_ROUTES[route], "--record", record]
     process = forked_cli.popen(command, cwd=ROOT)
-    lines, arrived = [], []
+    lines, arrived, written = [], [], []
     try:
         for line in process.stdout:
             lines.append(line)
             arrived.append(time.monotonic())
+            written.append((record / "summary.json").exists())
         process.wait(timeout=180)
     finally:
         process.kill()
         err = process.stderr_text()
         process.close()
-    return Streamed(lines, arrived, process.returncode, err, record)
+    return Streamed(lines, arrived, written, process.returncode, err, record)

@@ -250,12 +250,13 @@ def test_recipe_make_refuses_localised_geometry_with_x_shorter_than_y(tmp_path):
 @pytest.mark.parametrize("route", ["in-process", "controller", "krl"], ids=["route0", "route1", "route2"])
 def test_each_skill_line_is_printed_as_the_skill_finishes(route, streamed):
     run = streamed(route)  # the demo recipe in text mode with --record (sim_helpers.STREAMED_ROUTES)
-    lines, arrived = run.lines, run.arrived
+    lines = run.lines
     assert run.returncode == 0, run.stderr
     assert [int(line.split()[0]) for line in lines[:6]] == [1, 2, 3, 4, 5, 6], lines
     assert re.match(r"\s+1\s+pick_localized\s+succeeded", lines[0])
-    # printed at the end, all six lines would arrive together; the skills after the first take > 1 s
-    assert arrived[5] - arrived[0] > 0.3, arrived
+    # streamed: every skill line arrives before the run wrote its record (when the cell closes,
+    # after the last skill); printed at the end of the command, they would all arrive after it
+    assert run.summary_written[:6] == [False] * 6 and (run.record / "summary.json").exists(), run.summary_written
     summary = run.summary  # every route records its judged outcome
     assert summary["status"] == "succeeded" and [p["within_tolerance"] for p in summary["parts"]] == [True] * 3
 
