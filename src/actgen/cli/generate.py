@@ -15,6 +15,7 @@ from actgen.cli.output import print_diagnostics, print_json
 from actgen.codegen.generator import TABLE_FILE, config_from_cell
 from actgen.codegen.writer import read_previous_table, write_files
 from actgen.errors import InputError, Severity
+from actgen.gcpause import paused_gc
 from actgen.languages import generate
 from actgen.languages import targets as known_targets
 from actgen.library import Library
@@ -37,6 +38,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    with paused_gc(freeze=True):  # load, lowering and render build long-lived objects and free few cycles
+        return _generate(args)
+
+
+def _generate(args: argparse.Namespace) -> int:
     targets = list(known_targets()) if "all" in args.target else args.target
     library = Library.load(args.paths)
     library.raise_for_errors()

@@ -71,18 +71,26 @@ class _Structurer:
         return table
 
     @cached_property
-    def back_edges(self) -> set[Edge]:
-        """Edges closing a cycle in one depth-first search from the initial nodes, in model order
-        (a labelled DFS from a root joined to every initial node; a non-tree edge into a
-        node still on the search path is a back edge)."""
+    def back_pairs(self) -> set[tuple[str, str]]:
+        """The (source, target) pairs of the edges closing a cycle in one depth-first search from
+        the initial nodes (a labelled DFS from a root joined to every initial node; a non-tree
+        edge into a node still on the search path is a back edge). Edges are tested by their
+        pair: hashing an ``Edge`` hashes all its fields, a quarter of the lowering's time."""
         pairs = [(e.source, e.target) for edges in self.succ.values() for e in edges]
-        back = graphs.back_edges(self.succ, self.initials, pairs)
-        return {e for edges in self.succ.values() for e in edges if (e.source, e.target) in back}
+        return graphs.back_edges(self.succ, self.initials, pairs)  # type: ignore[return-value]
+
+    def is_back(self, edge: Edge) -> bool:
+        return (edge.source, edge.target) in self.back_pairs
+
+    @cached_property
+    def back_edges(self) -> list[Edge]:
+        """The back edges, in model order."""
+        return [e for edges in self.succ.values() for e in edges if self.is_back(e)]
 
     @cached_property
     def forward_graph(self) -> dict[str, list[str]]:
         """Successors on the edges that are not back edges (the loops cut), in edge order."""
-        pairs = ((e.source, e.target) for edges in self.succ.values() for e in edges if e not in self.back_edges)
+        pairs = ((e.source, e.target) for edges in self.succ.values() for e in edges if not self.is_back(e))
         return graphs.adjacency(self.succ, pairs)
 
     @cached_property
@@ -90,7 +98,7 @@ class _Structurer:
         return [n.id for n in self.activity.nodes if n.kind is NodeKind.INITIAL]
 
     def forward(self, node_id: str) -> list[Edge]:
-        return [e for e in self.succ[node_id] if e not in self.back_edges]
+        return [e for e in self.succ[node_id] if not self.is_back(e)]
 
     def run(self) -> SBlock:
         if not self.initials:
@@ -120,7 +128,7 @@ class _Structurer:
             if self.count > MAX_ITEMS:
                 raise self.fail(node_id, "control flow does not decompose into sequences, branches and loops")
             node = self.activity.node(node_id)
-            if any(e in self.back_edges for e in self.incoming_control(node_id)) and node.kind is NodeKind.MERGE:
+            if node.kind is NodeKind.MERGE and any(self.is_back(e) for e in self.incoming_control(node_id)):
                 loop, node_id = self.loop(node_id)
                 items.append(loop)
                 continue
@@ -168,7 +176,7 @@ class _Structurer:
         return meet
 
     def loop(self, header: str) -> tuple[SLoop, str | None]:
-        backs = [e for e in self.incoming_control(header) if e in self.back_edges]
+        backs = [e for e in self.incoming_control(header) if self.is_back(e)]
         if len(backs) != 1:
             raise self.fail(
                 header, f"a loop must repeat from exactly one place; {len(backs)} edges return to this merge"
@@ -182,7 +190,7 @@ class _Structurer:
                 raise self.fail(header, "a loop must repeat through one decision (do-while form)")
             path_back.append(decision)
             decision = preds[0]
-        edges = self.forward(decision) + [e for e in self.succ[decision] if e in self.back_edges]
+        edges = self.forward(decision) + [e for e in self.succ[decision] if self.is_back(e)]
         if len(edges) != 2:
             raise self.fail(decision, "a loop's decision needs exactly two branches (repeat and exit)")
         first = path_back[-1] if path_back else header

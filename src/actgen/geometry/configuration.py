@@ -12,13 +12,12 @@ arm cannot reach within its joint limits is refused here, before anything is sen
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
 
 from actgen.errors import InputError
+from actgen.geometry.armspec import ArmSpec
 from actgen.geometry.kinematics import Arm, abb_confdata, arm_of, pose_matrix, quadrant
 from actgen.geometry.pose import Pose
 from actgen.geometry.rotation import GeometryError
@@ -29,31 +28,6 @@ MAX_KNOWN = 4096  # poses whose configuration is kept (a recipe repeats its pose
 
 class Unreachable(GeometryError):
     """A target pose no posture of the arm reaches within its joint limits."""
-
-
-@dataclass(frozen=True)
-class ArmSpec:
-    """What the PC needs of the cell's arm to choose configurations (written into the generated
-    task controller, so it carries the same cell facts as the robot program it talks to)."""
-
-    urdf: str
-    flange_link: str
-    home: tuple[float, ...]
-    tcp_position: tuple[float, float, float]
-    tcp_quaternion: tuple[float, float, float, float]  # w, x, y, z
-
-    @classmethod
-    def of(
-        cls, urdf: str, flange_link: str, home: Sequence[float], position: Sequence[float], quaternion: Sequence[float]
-    ) -> ArmSpec:
-        """From a cell's robot (``urdf``, ``flange_link``, ``home_joints``) and tool TCP, as numbers
-        or lists (the generated controller writes them as literals)."""
-        x, y, z = (float(v) for v in position)
-        w, qx, qy, qz = (float(v) for v in quaternion)
-        return cls(str(urdf), str(flange_link), tuple(float(a) for a in home), (x, y, z), (w, qx, qy, qz))
-
-    def configurator(self) -> Configurator:
-        return _configurator(self)
 
 
 @cache

@@ -143,8 +143,8 @@ def backends() -> dict[str, Callable[..., Any]]:
 
 class RobotFactory:
     """A robot language's backend factory ``(program, config)``; ``prepare`` imports what its
-    render and parse check need (the backend, the parser, lark), so that the generator can do it
-    once before it forks the targets' workers rather than in each of them."""
+    render and parse check need (the backend and what it renders with, the parser, lark), so that
+    the generator can do it once before it forks the targets' workers rather than in each of them."""
 
     def __init__(self, description: LanguageDescription):
         self.description = description
@@ -153,7 +153,7 @@ class RobotFactory:
         return self.description.backend()(program, config, self.description)
 
     def prepare(self) -> None:
-        self.description.backend()
+        self.description.backend().prepare()
         self.description.interpretation()
 
 

@@ -4,42 +4,28 @@ The contract other packages build on (see docs/architecture.md and docs/semantic
 
     result = execute(library, "pick_localized", inputs={...}, devices=handler, seed=0)
     result.status, result.makespan, result.events, result.outputs, result.stuck, result.critical_path
+
+The package's names are imported on first use (``actgen.lazy``): the catalogue reads only the
+built-in operations' names (``semantics.builtins``), and ``validate`` and ``generate`` do not pay
+for the executor.
 """
 
-from actgen.semantics.builtins import BUILTINS, BuiltinError
-from actgen.semantics.devices import (
-    DEVICES,
-    DefaultDevices,
-    DeviceError,
-    DeviceHandler,
-    NominalDevices,
-    OpRequest,
-    OpResult,
-)
-from actgen.semantics.executor import DEFAULT_MAX_STEPS, POLICIES, execute
-from actgen.semantics.inputs import bind_inputs, parse_assignment, read_inputs_file, sample_inputs
-from actgen.semantics.trace import Event, EventKind, ExecutionResult, Status, StuckToken
+from __future__ import annotations
 
-__all__ = [
-    "BUILTINS",
-    "BuiltinError",
-    "DEVICES",
-    "DEFAULT_MAX_STEPS",
-    "DefaultDevices",
-    "DeviceError",
-    "DeviceHandler",
-    "Event",
-    "EventKind",
-    "ExecutionResult",
-    "NominalDevices",
-    "OpRequest",
-    "OpResult",
-    "POLICIES",
-    "Status",
-    "StuckToken",
-    "bind_inputs",
-    "execute",
-    "parse_assignment",
-    "read_inputs_file",
-    "sample_inputs",
-]
+from actgen.lazy import lazy_exports
+
+# name -> the module that defines it
+_EXPORTS = {
+    **dict.fromkeys(("BUILTINS", "BuiltinError"), "builtins"),
+    **dict.fromkeys(
+        ("DEVICES", "DefaultDevices", "DeviceError", "DeviceHandler", "NominalDevices", "OpRequest", "OpResult"),
+        "devices",
+    ),
+    **dict.fromkeys(("DEFAULT_MAX_STEPS", "POLICIES", "execute"), "executor"),
+    **dict.fromkeys(("bind_inputs", "parse_assignment", "read_inputs_file", "sample_inputs"), "inputs"),
+    **dict.fromkeys(("Event", "EventKind", "ExecutionResult", "Status", "StuckToken"), "trace"),
+}
+__all__ = sorted(_EXPORTS)
+
+
+__getattr__ = lazy_exports(__name__, _EXPORTS, globals())

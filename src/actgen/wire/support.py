@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from actgen import errors
-from actgen.geometry.configuration import ArmSpec
+from actgen.geometry.armspec import ArmSpec
 from actgen.geometry.frames import FRAME_OPS
 from actgen.linktoken import ROBOT_TOKEN_ENV, TokenError, robot_token, token_groups
 from actgen.loaders.limited import read_limited_text

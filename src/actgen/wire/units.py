@@ -9,14 +9,16 @@ the PC chose for the pose, ``actgen.geometry.configuration``). The conversions t
 
 from __future__ import annotations
 
+import math
+import struct
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from actgen.geometry import GeometryError, Pose
 from actgen.wire.encodings import KRL_FRAME, RAPID_POSE, UR_POSE, PoseEncoding, encoding
 from actgen.wire.skilltable import Signature, SlotKind
+
+if TYPE_CHECKING:  # numpy (under every Pose) only where a pose is converted
+    from actgen.geometry import Pose
 
 to_krl, from_krl = KRL_FRAME.to_values, KRL_FRAME.from_values
 to_urscript, from_urscript = UR_POSE.to_values, UR_POSE.from_values
@@ -27,8 +29,13 @@ KRL_PRECISION_MM = 0.01
 
 
 def float32_loss(value: float) -> float:
-    """How far a number moves when stored in a 32-bit REAL (KRL, RAPID ``num``)."""
-    return abs(float(np.float32(value)) - value)
+    """How far a number moves when stored in a 32-bit REAL (KRL, RAPID ``num``): rounded to the
+    nearest float32 as numpy's ``float32`` does, without importing numpy for it."""
+    try:
+        stored = struct.unpack("f", struct.pack("f", value))[0]
+    except OverflowError:  # beyond float32's range: the REAL overflows
+        return math.inf
+    return abs(stored - value)
 
 
 def krl_precision_warnings(signature: Signature, values: Sequence[float]) -> list[str]:
@@ -55,7 +62,7 @@ _SCALAR: dict[SlotKind, Any] = {
 }
 
 
-Configure = Callable[[Pose], Sequence[int]]  # a TCP pose -> the configuration the robot must take
+Configure = Callable[["Pose"], Sequence[int]]  # a TCP pose -> the configuration the robot must take
 
 
 def pack(
@@ -83,6 +90,8 @@ def pack(
 def _pose_values(wire: PoseEncoding, value: Any, configure: Configure | None, name: str) -> list[float]:
     values = wire.to_values(value)
     if wire.configuration is not None:
+        from actgen.geometry import GeometryError, Pose
+
         if configure is None:
             raise ValueError(
                 f"{wire.name} poses carry the arm configuration ({', '.join(wire.configuration.fields)}) and this "

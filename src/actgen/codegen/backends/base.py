@@ -26,7 +26,7 @@ from actgen.wire.language import LanguageDescription
 
 if TYPE_CHECKING:  # a cell's values; without a cell the plain defaults (no pydantic for generate or validate)
     from actgen.cell import LimitsSpec, PoseSpec
-    from actgen.geometry.configuration import ArmSpec
+    from actgen.geometry.armspec import ArmSpec
 
 TEMPLATE_ROOT = Path(__file__).resolve().parent.parent.parent / "templates"
 _COMMENT_SAFE = re.compile(r"[^A-Za-z0-9 .,:()/+\-=_%*'?]")
@@ -121,7 +121,7 @@ class GenerateConfig:
         """The cell's arm as the PC side needs it to choose each target's configuration."""
         if not self.from_cell:
             return None
-        from actgen.geometry.configuration import ArmSpec  # numpy and lxml only when a cell is used
+        from actgen.geometry.armspec import ArmSpec  # plain data: the kinematics only where a target is solved
 
         return ArmSpec.of(self.robot_model, self.robot_flange, self.home_joints, self.tcp.position, self.tcp.quaternion)
 

@@ -67,6 +67,12 @@ class RobotBackend:
     files: tuple[tuple[str, str, bool], ...]  # (template, output name with {program}, parse-check it)
     selector_file: str  # the template whose output holds the selector (its structure is checked)
 
+    @staticmethod
+    def prepare() -> None:
+        """Import what a render needs beyond the backend's own modules: the conversions of pose
+        literals (``geometry.pose``: numpy), before the targets' workers fork, so they inherit it."""
+        import actgen.geometry.pose  # noqa: F401
+
     def __init__(self, program: ir.Program, config: GenerateConfig, language: LanguageDescription):
         self.program, self.config, self.description = program, config, language
         self.language = language.name

@@ -12,7 +12,6 @@ from typing import Any
 from actgen.codegen.backends.base import number, warn
 from actgen.codegen.backends.robot import RobotBackend
 from actgen.errors import InputError
-from actgen.geometry.kinematics import kuka_status, load_chain, resolve_urdf
 from actgen.wire.units import KRL_PRECISION_MM, float32_loss, to_krl
 
 FIELDS = ("X", "Y", "Z", "A", "B", "C")
@@ -26,6 +25,8 @@ def work_status(config: Any) -> int | None:
     not 6-axis or cells without a home posture: their PTP targets stay FRAMEs."""
     if not config.from_cell or len(config.home_joints) != 6:
         return None
+    from actgen.geometry.kinematics import kuka_status, load_chain, resolve_urdf  # numpy: 6-axis arms only
+
     try:
         chain = load_chain(resolve_urdf(config.robot_model), config.robot_flange)
         return kuka_status(chain, config.home_joints) if len(chain.joints) == 6 else None

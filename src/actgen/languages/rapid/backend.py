@@ -17,7 +17,6 @@ from actgen.codegen import ir
 from actgen.codegen.backends.base import codegen_error, number, warn
 from actgen.codegen.backends.robot import CaseView, RobotBackend
 from actgen.errors import InputError
-from actgen.geometry import Pose
 from actgen.wire.encodings import ABB_CONFDATA
 from actgen.wire.skilltable import SlotKind
 from actgen.wire.units import to_rapid
@@ -52,7 +51,12 @@ class RapidBackend(RobotBackend):
         rot = ", ".join(number(v, 8) for v in q)
         configurator = self.configurator()
         try:
-            conf = configurator.confdata(Pose.coerce(value)) if configurator else (0, 0, 0, 0)
+            if configurator:
+                from actgen.geometry.pose import Pose  # numpy: in the process that renders RAPID only
+
+                conf = configurator.confdata(Pose.coerce(value))
+            else:
+                conf = (0, 0, 0, 0)
         except InputError as exc:  # the robot would stop on it: a model error, found before deployment
             raise codegen_error(f"pose literal {[float(v) for v in (x, y, z)]} mm: {exc}") from None
         return f"[[{trans}], [{rot}], [{', '.join(map(str, conf))}], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]]"
