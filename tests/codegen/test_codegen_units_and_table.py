@@ -178,3 +178,13 @@ def test_krl_precision_loss_is_reported_for_far_positions():
     (warning,) = krl_precision_warnings(PICK, values)
     assert warning.startswith("pick.approach: KRL REAL stores X 300123.4570 mm")
     assert krl_precision_warnings(PICK, pack(PICK, {"approach": DOWN, "speed": 0.1, "fast": False}, "krl")) == []
+
+
+def test_float32_loss_rounds_as_numpy_float32_does():
+    from actgen.wire.units import float32_loss
+
+    values = [0.1, 1.0 / 3.0, 1234.5678, -987.654321, 1e-7, 16777217.0, 3.4e38, 0.0, -0.0]
+    values += [k * 0.001 + 1e-9 * k for k in range(-2000, 2000, 7)]
+    for value in values:
+        assert float32_loss(value) == abs(float(np.float32(value)) - value), value
+    assert float32_loss(1e39) == float("inf")  # beyond float32: the REAL overflows

@@ -2,6 +2,13 @@
 
 Generates the Python task controller and the robot lane's skill selectors; prints the files
 written. Bad input exits 2 and writes nothing.
+
+The cell file's facts (``codegen.generator.cell_facts``: what generation reads of a validated
+cell) are kept in the user cache under a key of the file's bytes and of the code that validates
+it (``cli.verdicts.code_fingerprint``): a command whose cell file did not change, byte for byte,
+does not import pydantic and the cell's models (a fifth of the command's work before its workers
+fork, issue 21). A cell that does not validate is never kept; one that names a robot-link token is
+not kept either (the token stays in the cell file only); ``--no-cache`` validates every time.
 """
 
 from __future__ import annotations
@@ -10,15 +17,21 @@ import argparse
 import sys
 from pathlib import Path
 
-from actgen.cell import load_cell
+from actgen.cli import verdicts
 from actgen.cli.output import print_diagnostics, print_json
-from actgen.codegen.generator import TABLE_FILE, config_from_cell
+from actgen.codegen.backends.base import GenerateConfig
+from actgen.codegen.generator import TABLE_FILE, cell_facts, config_from_cell, config_from_facts
 from actgen.codegen.writer import read_previous_table, write_files
 from actgen.errors import InputError, Severity
 from actgen.gcpause import paused_gc
 from actgen.languages import generate
 from actgen.languages import targets as known_targets
 from actgen.library import Library
+from actgen.loaders import cache
+from actgen.loaders.digest import blake2b
+from actgen.loaders.limited import max_model_bytes
+
+CELL_FORMAT = 1  # the layout of a cached cell entry (``cell_facts``)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -52,7 +65,7 @@ def _generate(args: argparse.Namespace) -> int:
             f"--target {', '.join(robots)} needs --cell CELL.yaml: a robot program carries the cell's tool, "
             "payload, I/O numbers and limits, and without them it would run with a zero tool"
         )
-    config = config_from_cell(load_cell(args.cell) if args.cell else None)
+    config = cell_config(args.cell) if args.cell else config_from_cell(None)
     result = generate(library, targets, config, read_previous_table(args.out, TABLE_FILE))
     written = write_files(args.out, result.files)
     notes = [d for d in result.warnings if d.severity is Severity.NOTE]
@@ -71,3 +84,47 @@ def _generate(args: argparse.Namespace) -> int:
     for path in written:
         print(path)
     return 0
+
+
+def cell_config(path: Path) -> GenerateConfig:
+    """The generation config of the cell file at ``path``: from its cached facts when the file
+    validated before under the same code, else validated now (errors with their lines) and kept."""
+    key = _cell_key(path)
+    config = cache.read_entry("cell", key, CELL_FORMAT, "facts", _from_entry) if key else None
+    if config is not None:
+        return config
+    from actgen.cell import load_cell  # pydantic and the cell's models: only when the file is validated
+
+    facts = cell_facts(load_cell(path))
+    config = config_from_facts(facts)  # a bad host or token is refused before anything is kept
+    if key and not (facts["lane"] or {}).get("token"):
+        cache.write_entry("cell", key, CELL_FORMAT, "facts", facts)
+    return config
+
+
+def _cell_key(path: Path) -> str | None:
+    """The cache key of a cell file; None when the cache is off, the file cannot be read or is over
+    the model size limit (``load_cell`` reports both), or the cell's code is already imported (a
+    program that may have patched it, not a command line)."""
+    if cache.cache_dir() is None or "actgen.cell" in sys.modules:
+        return None
+    try:
+        if path.stat().st_size > max_model_bytes():
+            return None
+        data = path.read_bytes()
+    except OSError:
+        return None
+    digest = blake2b(f"{verdicts.code_fingerprint()}\0{CELL_FORMAT}\0".encode(), digest_size=20)
+    digest.update(data)
+    return digest.hexdigest()
+
+
+def _from_entry(facts: object) -> GenerateConfig:
+    """The config of a cached entry's facts; an entry of another shape raises one of the errors
+    ``cache.read_entry`` takes for a damaged entry (then the file is validated afresh)."""
+    if not isinstance(facts, dict) or set(facts) != _FACT_KEYS:
+        raise ValueError("not the facts of a cell")
+    return config_from_facts(facts)
+
+
+_FACT_KEYS = {"cell", "io_outputs", "io_inputs", "limits", "tcp", "tool_mass", "part", "robot", "lane"}

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 from actgen.catalogue.constraints import ROBOT_LANGUAGES, Deployment, runs_on_robot, wire_problem
 from actgen.catalogue.constraints import check as check_constraints
+from actgen.cell_defaults import Limits, Pose
 from actgen.codegen.backends.base import GenerateConfig, codegen_error
 from actgen.codegen.fanout import render_targets
 from actgen.codegen.lowering import lower
@@ -43,51 +44,88 @@ class Generated:
 
 def config_from_cell(cell: Cell | None) -> GenerateConfig:
     """Network, program name and I/O numbers of the robot lane from a cell file."""
-    config = GenerateConfig()
-    if cell is None:
-        return config
+    return GenerateConfig() if cell is None else config_from_facts(cell_facts(cell))
+
+
+def cell_facts(cell: Cell) -> dict[str, Any]:
+    """What generation reads of a validated cell, as JSON data (``config_from_facts`` makes the
+    config of it; ``cli.generate`` keeps it in the user cache, so a command whose cell file did not
+    change does not import pydantic and the cell's models again). A cell with two robot lanes is
+    refused here."""
     robots = [(lane, d) for lane, d in sorted(cell.deployment.items()) if d.controller.value in ROBOT_CONTROLLERS]
     if len(robots) > 1:
         raise InputError(
             f"cell {cell.cell!r} deploys {len(robots)} robot lanes ({', '.join(lane for lane, _ in robots)}); "
             "one is supported"
         )
-    config.cell = cell.cell
-    config.io_outputs = dict(cell.io.outputs)
-    config.io_inputs = dict(cell.io.inputs)
-    config.limits = cell.limits
-    config.tcp = cell.tool.tcp
-    config.tool_mass = cell.tool.mass
     movable = [p for p in cell.parts if not p.fixed]
     heaviest = max(movable, key=lambda p: p.mass, default=None)
-    config.part_mass, config.part_height = (heaviest.mass, heaviest.size[2]) if heaviest else (0.0, 0.0)
-    config.robot_model = cell.robot.urdf
-    config.robot_flange, config.home_joints = cell.robot.flange_link, tuple(cell.robot.home_joints)
-    config.max_joint_speed = cell.robot.max_joint_speed
-    config.from_cell = True
+    limits = {name: getattr(cell.limits, name) for name in LIMIT_FIELDS}
+    facts: dict[str, Any] = {
+        "cell": cell.cell,
+        "io_outputs": dict(cell.io.outputs),
+        "io_inputs": dict(cell.io.inputs),
+        "limits": {k: list(v) if isinstance(v, tuple) else v for k, v in limits.items()},
+        "tcp": [list(cell.tool.tcp.position), list(cell.tool.tcp.quaternion)],
+        "tool_mass": cell.tool.mass,
+        "part": [heaviest.mass, heaviest.size[2]] if heaviest else [0.0, 0.0],
+        "robot": [cell.robot.urdf, cell.robot.flange_link, list(cell.robot.home_joints), cell.robot.max_joint_speed],
+        "lane": None,
+    }
     if robots:
-        lane, deployment = robots[0]
-        config.robot_lane = lane
-        config.robot_language = deployment.controller.value
-        config.host = deployment.host
-        config.port = deployment.port or config.port
-        config.program = deployment.program or config.program
-        config.pc_address = deployment.pc_address
+        lane, d = robots[0]
+        facts["lane"] = {"lane": lane, "language": d.controller.value}
+        facts["lane"].update({name: getattr(d, name) for name in LANE_FIELDS})
+        facts["lane"].update(eki_flags=list(d.eki_flags), timers=list(d.timers))
+    return facts
+
+
+# the cell's limits and its robot lane's settings as the config takes them (``cell_facts``)
+LIMIT_FIELDS = ("ptp_speed", "tcp_speed", "dwell_s", "timeout_s", "workspace_min", "workspace_max")
+LANE_FIELDS = (
+    *("host", "port", "program", "pc_address", "interrupt", "token"),
+    *("tool_number", "base_number", "tool_name", "wobj_name"),
+)
+
+
+def config_from_facts(facts: dict[str, Any]) -> GenerateConfig:
+    """The config of a cell's ``cell_facts``; the robot-link token from the environment wins over
+    the cell's (checked here, on every run), and a bad host or token is an ``InputError``."""
+    config = GenerateConfig()
+    config.cell = facts["cell"]
+    config.io_outputs, config.io_inputs = dict(facts["io_outputs"]), dict(facts["io_inputs"])
+    limits = facts["limits"]
+    config.limits = Limits(**{k: tuple(v) if isinstance(v, list) else v for k, v in limits.items()})
+    config.tcp = Pose(tuple(facts["tcp"][0]), tuple(facts["tcp"][1]))
+    config.tool_mass = facts["tool_mass"]
+    config.part_mass, config.part_height = facts["part"]
+    config.robot_model, config.robot_flange, home, config.max_joint_speed = facts["robot"]
+    config.home_joints = tuple(home)
+    config.from_cell = True
+    lane = facts["lane"]
+    if lane is not None:
+        config.robot_lane, config.robot_language = lane["lane"], lane["language"]
+        config.host = lane["host"]
+        config.port = lane["port"] or config.port
+        config.program = lane["program"] or config.program
+        config.pc_address = lane["pc_address"]
         config.eki_flags, config.timers, config.interrupt = (
-            deployment.eki_flags,
-            deployment.timers,
-            deployment.interrupt,
+            tuple(lane["eki_flags"]),
+            tuple(lane["timers"]),
+            lane["interrupt"],
         )
-        config.tool_number, config.base_number = deployment.tool_number, deployment.base_number
-        config.tool_name, config.wobj_name = deployment.tool_name, deployment.wobj_name
+        config.tool_number, config.base_number = lane["tool_number"], lane["base_number"]
+        config.tool_name, config.wobj_name = lane["tool_name"], lane["wobj_name"]
     try:
-        config.token = robot_token(robots[0][1].token if robots else None)
+        config.token = robot_token(lane["token"] if lane is not None else None)
         token_groups(config.token)
     except TokenError as exc:
-        raise InputError(f"cell {cell.cell!r}: robot-link token ({ROBOT_TOKEN_ENV}): {exc}") from None
+        raise InputError(f"cell {config.cell!r}: robot-link token ({ROBOT_TOKEN_ENV}): {exc}") from None
     for what, host in (("host", config.host), ("pc_address", config.robot_host)):
         if not HOST_RE.fullmatch(host):
-            raise InputError(f"cell {cell.cell!r}: robot lane {what} {host[:80]!r} is not an IPv4 address or host name")
+            raise InputError(
+                f"cell {config.cell!r}: robot lane {what} {host[:80]!r} is not an IPv4 address or host name"
+            )
     return config
 
 
