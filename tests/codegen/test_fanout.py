@@ -1,6 +1,7 @@
 """The robot targets of a big run are rendered and checked in forked workers
-(``codegen.fanout``): the same files, the same warnings in target order, and the error of the
-first failing target, as in one process; small runs and runs without the check never fork."""
+(``codegen.fanout``), the Python controller and the caller's ``meanwhile`` work in the parent: the
+same files, the same warnings in target order, and the error of the first failing target, as in
+one process; small runs and runs without the check never fork."""
 
 from __future__ import annotations
 
@@ -41,13 +42,41 @@ def run(cases: int, check: bool = True, fail: dict | None = None):
     return rendered, [w.message for w in config.warnings]
 
 
-def test_a_big_run_renders_the_robot_targets_after_the_first_in_other_processes():
+def test_a_big_run_renders_every_robot_target_in_another_process():
     rendered, warnings = run(cases=fanout.PARALLEL_CASES)
     assert list(rendered) == TARGETS
     pids = {t: int(files[f"{t}.txt"]) for t, files in rendered.items()}
-    assert pids["python"] == pids["krl"] == os.getpid()
-    assert os.getpid() not in (pids["rapid"], pids["urscript"])
+    assert pids["python"] == os.getpid()
+    assert os.getpid() not in (pids["krl"], pids["rapid"], pids["urscript"])
     assert warnings == ["before"] + [f"from {t}" for t in TARGETS]
+
+
+@pytest.mark.parametrize("cases", [fanout.PARALLEL_CASES, 1])
+def test_the_meanwhile_work_runs_once_in_this_process_after_its_own_targets(cases):
+    config = SimpleNamespace(warnings=[])
+    seen: list[tuple[int, bool]] = []
+    done: dict[str, dict[str, str]] = {}
+
+    def backend(target: str):
+        return SimpleNamespace(render=lambda check: done.setdefault(target, {f"{target}.txt": str(os.getpid())}))
+
+    fanout.render_targets(
+        TARGETS, backend, config, True, cases, meanwhile=lambda: seen.append((os.getpid(), "python" in done))
+    )
+    assert seen == [(os.getpid(), True)]
+
+
+def test_a_targets_error_wins_over_the_meanwhile_error():
+    config = SimpleNamespace(warnings=[])
+    fail = {"rapid": GeneratedCodeError("rapid/x.mod:3: does not parse")}
+
+    def meanwhile() -> None:
+        raise ValueError("the table")
+
+    with pytest.raises(GeneratedCodeError):
+        fanout.render_targets(TARGETS, lambda t: Fake(t, config, fail), config, True, 10_000, meanwhile=meanwhile)
+    with pytest.raises(ValueError, match="the table"):
+        fanout.render_targets(TARGETS, lambda t: Fake(t, config, {}), config, True, 10_000, meanwhile=meanwhile)
 
 
 @pytest.mark.parametrize("cases, check", [(fanout.PARALLEL_CASES - 1, True), (10_000, False)])
@@ -81,8 +110,8 @@ def test_the_first_failing_target_in_target_order_raises_with_its_diagnostics():
 
 
 def test_an_error_in_the_parent_still_comes_after_the_workers_have_ended():
-    with pytest.raises(CodegenError, match="krl cannot"):
-        run(10_000, fail={"krl": codegen_error("krl cannot")})
+    with pytest.raises(CodegenError, match="python cannot"):  # the parent renders the Python controller
+        run(10_000, fail={"python": codegen_error("python cannot"), "rapid": codegen_error("rapid cannot")})
 
 
 def test_the_shipped_library_gives_the_same_files_and_warnings_forked_or_not(shipped_library, monkeypatch):
@@ -101,7 +130,7 @@ def test_the_shipped_library_gives_the_same_files_and_warnings_forked_or_not(shi
         return result.files, [w.format() for w in result.warnings]
 
     forked = generated(1)
-    assert pools == [(2,)]  # rapid and urscript, in two workers
+    assert pools == [(3,)]  # krl, rapid and urscript, one worker each
     alone = generated(10**9)
-    assert pools == [(2,)] and forked == alone
+    assert pools == [(3,)] and forked == alone
     assert {"krl/actgen_selector.src", "rapid/actgen_selector.mod", "urscript/actgen_selector.script"} <= set(forked[0])

@@ -2,13 +2,16 @@
 
 Each robot target's render and parse check (most of ``actgen generate`` for a big library: about
 a second per language for 400 cases) is independent of the others. Above ``PARALLEL_CASES``
-selector cases, where the platform can fork, the robot targets after the first are rendered and
-checked in worker processes forked after lowering: they inherit the lowered program, the compiled
-templates and grammars, and send back only their files and warnings. The parent renders the other
-targets meanwhile. Below that size (the shipped library, most tests), and in a process that runs
-other threads, everything stays in process: a fork would cost more than it saves, or be unsafe.
-Either way the result is the same: the files, the warnings in target order, and the error the
-first failing target (in target order) raised.
+selector cases, where the platform can fork, every robot target is rendered and checked in a
+worker process of its own, forked after lowering: they inherit the lowered program, the compiled
+templates and grammars, and send back only their files and warnings. The parent renders the Python
+controller (no parse check to share) and does the caller's ``meanwhile`` work (the skill table)
+while they run: on two cores the three workers and the parent then share the cores evenly, where
+a parent that also checked a robot target was left with the longest share (about 1.3 s of work
+against 1.0 s per worker, so the last 0.3 s ran on one core). Below that size (the shipped
+library, most tests), and in a process that runs other threads, everything stays in process: a
+fork would cost more than it saves, or be unsafe. Either way the result is the same: the files,
+the warnings in target order, and the error the first failing target (in target order) raised.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from typing import Any
 from actgen.errors import ActgenError, Diagnostic, ModelError
 
 PARALLEL_CASES = 100  # selector cases from which the robot targets are checked side by side
-WORKERS = 2  # the machine this is tuned for has two cores; the parent works too
+WORKERS = 3  # at most: one per robot language (the machine this is tuned for has two cores; the parent works too)
 PC_TARGET = "python"  # the one target that is not a robot program (no parse check to share)
 
 Outcome = tuple[dict[str, str] | None, list[Diagnostic], BaseException | None]
@@ -36,15 +39,19 @@ def render_targets(
     check: bool,
     cases: int,
     prepare: Callable[[str], None] = lambda target: None,
+    meanwhile: Callable[[], None] = lambda: None,
 ) -> dict[str, dict[str, str]]:
     """Target -> its files (``backend_of(target).render(check)``), in target order. ``prepare(target)``
     imports what the target's render needs: called for every target before the workers fork, so
     they inherit the modules (numpy, lark, the parsers: a quarter second each) instead of importing
-    them again."""
+    them again. ``meanwhile()`` runs once in this process, after its own targets (while the
+    workers run, if there are any); an error of a target wins over its error."""
     robots = [t for t in targets if t != PC_TARGET]
-    offload = robots[1:] if check and cases >= PARALLEL_CASES and _can_fork() else []
+    offload = robots if check and cases >= PARALLEL_CASES and _can_fork() else []
     if not offload:
-        return {t: backend_of(t).render(check) for t in targets}
+        rendered = {t: backend_of(t).render(check) for t in targets}
+        meanwhile()
+        return rendered
     from actgen.codegen import parsecheck  # noqa: F401  imported once, before the fork, not in every worker
 
     for target in targets:
@@ -60,6 +67,12 @@ def render_targets(
             for target in targets:
                 if target not in futures:
                     outcomes[target] = _settled(_work(target))
+            try:
+                meanwhile()
+            except Exception as exc:  # raised after the targets' errors, as in one process
+                late: BaseException | None = exc
+            else:
+                late = None
             outcomes.update({t: _settled(f.result()) for t, f in futures.items()})
     finally:
         _JOB = None
@@ -69,6 +82,8 @@ def render_targets(
         config.warnings.extend(warnings)
         if error is not None:
             raise error
+    if late is not None:
+        raise late
     return {t: outcomes[t][0] for t in targets}  # type: ignore[misc]
 
 

@@ -202,12 +202,20 @@ def generate(
         raise codegen_error(
             f"no activity runs entirely in the robot lane {config.robot_lane!r}: no skill selector to generate"
         )
-    files: dict[str, str] = {
-        TABLE_FILE: json.dumps(table_json(program.signatures, program.retired, facts), indent=2) + "\n"
-    }
+    files: dict[str, str] = {}
+
+    def table() -> None:  # in this process while the robot targets' workers run
+        files[TABLE_FILE] = json.dumps(table_json(program.signatures, program.retired, facts), indent=2) + "\n"
+
     with paused_gc():  # the parse check builds a syntax tree per robot file and frees no cycles
         rendered = render_targets(
-            targets, lambda t: backends[t](program, config), config, check, len(program.cases), _preparer(backends)
+            targets,
+            lambda t: backends[t](program, config),
+            config,
+            check,
+            len(program.cases),
+            _preparer(backends),
+            table,
         )
     for target, texts in rendered.items():
         files.update({f"{target}/{name}": text for name, text in texts.items()})
