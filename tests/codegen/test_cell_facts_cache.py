@@ -115,13 +115,14 @@ def test_the_facts_survive_json_as_the_config_the_cell_gives():
     assert isinstance(cached.home_joints, tuple) and isinstance(cached.limits.workspace_min, tuple)
 
 
-def test_the_catalogue_and_the_cells_arm_import_neither_the_executor_nor_numpy():
+def test_the_catalogue_the_cells_arm_and_the_protocol_import_neither_the_executor_nor_numpy_nor_lxml():
     code = (
         "import sys\nimport actgen.catalogue.constraints\nfrom actgen.geometry.armspec import ArmSpec\n"
-        "from actgen.wire.units import float32_loss\n"
+        "from actgen.wire.units import float32_loss\nimport actgen.wire.protocol\n"
         "arm = ArmSpec.of('kuka_iiwa/model.urdf', 'lbr_iiwa_link_7', [0.0] * 7, [0, 0, 0.1], [1, 0, 0, 0])\n"
-        "print('actgen.semantics.executor' in sys.modules, 'numpy' in sys.modules, float32_loss(0.1) > 0)"
+        "print('actgen.semantics.executor' in sys.modules, 'numpy' in sys.modules, 'lxml' in sys.modules, "
+        "float32_loss(0.1) > 0)"
     )
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-    assert out.stdout.split() == ["False", "False", "True"]
+    assert out.stdout.split() == ["False", "False", "False", "True"]

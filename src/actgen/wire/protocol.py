@@ -16,8 +16,8 @@ import re
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum, IntEnum
-
-from lxml import etree
+from functools import cache
+from typing import Any
 
 from actgen.errors import ActgenError
 from actgen.linktoken import NO_TOKEN
@@ -207,9 +207,17 @@ _XML_DECL = re.compile(rb"<\?xml[^<>]*\?>")
 _MAX_FRAME_BYTES = 200
 _DELIMITED_BODY = re.compile(rb"[0-9eE+\-.;]+ *")
 _MAX_XML_FRAME_BYTES = 512
-_XML_PARSER = etree.XMLParser(
-    resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False, huge_tree=False
-)
+
+
+@cache
+def _xml_parser() -> Any:
+    """lxml's parser with entities, DTDs and network off; lxml is imported with the first xml
+    frame read (code generation and the other framings never need it: 30 ms at start-up)."""
+    from lxml import etree
+
+    return etree.XMLParser(
+        resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False, huge_tree=False
+    )
 
 
 def _split_ascii(buffer: bytearray, header: bool) -> tuple[list[float], int] | None:
@@ -276,8 +284,10 @@ def _too_long() -> None:
 def _xml_numbers(text: bytes, header: bool) -> list[float]:
     if b"<!" in text or b"<?" in text:
         raise ProtocolError("xml frame with a DTD, comment, CDATA or processing instruction")
+    from lxml import etree
+
     try:
-        root = etree.fromstring(text, _XML_PARSER)
+        root = etree.fromstring(text, _xml_parser())
     except etree.XMLSyntaxError as exc:
         raise ProtocolError(f"xml frame does not parse: {exc}; {text[:60]!r}") from None
     tag = "H" if header else "D"
