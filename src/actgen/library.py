@@ -208,11 +208,13 @@ def model_files(path: Path, unreadable: list[OSError] | None = None) -> list[Pat
     if not path.is_dir():
         return [path]
     found: list[Path] = []
+    splitext = os.path.splitext  # (a Path per name only for the files taken: a thousand cost 15 ms)
     for root, dirs, files in os.walk(path, onerror=unreadable.append if unreadable is not None else None):
         dirs[:] = sorted(d for d in dirs if d not in NON_MODEL_DIRS and not d.startswith("."))
+        folder = Path(root)
         for name in sorted(files):
-            if Path(name).suffix.lower() in LOADERS:
-                found.append(Path(root) / name)
+            if splitext(name)[1].lower() in LOADERS:
+                found.append(folder / name)
     return found
 
 
@@ -275,7 +277,7 @@ def check_calls(library: Library, activity: Activity) -> Iterator[Diagnostic]:
     """Calls name known activities of an allowed layer with arguments their callee accepts."""
     fed_by_flow: dict[str, set[str]] = {}
     object_flow, action, call = EdgeKind.OBJECT, NodeKind.ACTION, NodeKind.CALL  # looked up once, not per element
-    for edge in activity.edges:
+    for edge in activity.edges if object_flow in activity.edge_column("kind") else ():
         if edge.kind is object_flow and edge.target_pin and not is_boundary_ref(edge.target):
             fed_by_flow.setdefault(edge.target, set()).add(edge.target_pin)
     # in a primitive only call nodes can be wrong here: walk those alone (same findings, same order)
@@ -361,7 +363,7 @@ def _check_arguments(activity: Activity, node: Node, callee: Activity, fed: set[
 
 
 def _check_output_pins(library: Library, activity: Activity) -> Iterator[Diagnostic]:
-    for edge in activity.edges:
+    for edge in activity.edges if any(activity.edge_column("source_pin")) else ():  # (pins are rare: in C first)
         if not edge.source_pin or is_boundary_ref(edge.source):
             continue
         node = activity.node_map.get(edge.source)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from actgen.errors import Diagnostic, SourceLocation
@@ -40,22 +41,29 @@ def model_suffixes() -> list[str]:
 CACHEABLE = frozenset({".yaml", ".yml"})
 
 
-def _read(path: Path) -> tuple[Loader, bytes] | LoadResult:
+def _suffix(name: str) -> str:
+    """``Path(name).suffix`` without making a Path (a library reads a thousand files)."""
+    base = name.rpartition(os.sep)[2]
+    dot = base.rfind(".")
+    return base[dot:] if 0 < dot < len(base) - 1 else ""
+
+
+def _read(name: str) -> tuple[Loader, bytes] | LoadResult:
     """The loader and bytes of a model file, or the diagnostic that says why there are none."""
-    name = str(path)
-    loader = LOADERS.get(path.suffix.lower())
+    suffix = _suffix(name)
+    loader = LOADERS.get(suffix.lower())
     if loader is None:
         return LoadResult(
             diagnostics=[
                 Diagnostic(
                     "unknown-format",
-                    f"no loader for suffix {path.suffix or '(none)'!r}; known: {', '.join(model_suffixes())}",
+                    f"no loader for suffix {suffix or '(none)'!r}; known: {', '.join(model_suffixes())}",
                     SourceLocation(name),
                 )
             ]
         )
     try:
-        return loader, read_limited(path)
+        return loader, read_limited(name)
     except OSError as exc:
         return LoadResult(
             diagnostics=[Diagnostic("unreadable", f"cannot read file: {exc.strerror}", SourceLocation(name))]
@@ -64,29 +72,28 @@ def _read(path: Path) -> tuple[Loader, bytes] | LoadResult:
 
 def load_file(path: Path | str) -> LoadResult:
     """Load one model file by its suffix; unreadable or unknown files become diagnostics."""
-    path = Path(path)
-    found = _read(path)
+    name = os.fspath(path)
+    found = _read(name)
     if isinstance(found, LoadResult):
         return found
     loader, data = found
-    return loader(str(path), data)
+    return loader(name, data)
 
 
 def load_checked(path: Path | str) -> Checked:
     """``load_file`` and the single-activity checks of each activity, from the cache when the
     file was loaded before (``actgen.loaders.cache``)."""
-    path = Path(path)
-    found = _read(path)
+    name = os.fspath(path)
+    found = _read(name)
     if isinstance(found, LoadResult):
         return found, []
     loader, data = found
-    name = str(path)
 
     def build() -> Checked:
         result = loader(name, data)
         return result, [check_activity(a) for a in result.activities]
 
-    if path.suffix.lower() not in CACHEABLE:
+    if _suffix(name).lower() not in CACHEABLE:
         return build()
     return cached(name, data, build)
 

@@ -13,6 +13,7 @@ tests/loadpath/test_yaml_simple.py compares both ways.
 from __future__ import annotations
 
 import re
+from itertools import compress, count
 
 from actgen.loaders.yaml_lines import MARK
 
@@ -39,9 +40,8 @@ def simple_root(text: str, runs: list, ymap: type, ylist: type, typed: Callable[
     root.key_lines = {}
     pending: str | None = None  # a key written "key:" waiting for its run (or for nothing: null)
     taken: set[int] = set()
-    for number, line in enumerate(text.split("\n"), start=1):
-        if not line:
-            continue
+    lines = text.split("\n")  # most are the blank lines a run leaves: skipped in C, numbers kept
+    for number, line in zip(compress(count(1), lines), filter(None, lines)):
         found = LINE.fullmatch(line)
         if found is None:
             return None

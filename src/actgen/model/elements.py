@@ -320,6 +320,15 @@ class Activity(Record):
         """Each node's kind, in node order (made in C): what the single-activity checks pick by."""
         return list(map(_KIND, self.nodes))
 
+    def node_column(self, field: str) -> list[Any]:
+        """Each node's ``field``, in node order (made in C): what a check reads first to see,
+        without a Python step per node, that it has nothing to report."""
+        return list(map(attrgetter(field), self.nodes))
+
+    def edge_column(self, field: str) -> list[Any]:
+        """Each edge's ``field``, in edge order (made in C), as ``node_column``."""
+        return list(map(attrgetter(field), self.edges))
+
     @cached
     def lane_map(self) -> dict[str, Lane]:
         return {lane.name: lane for lane in self.lanes}
@@ -361,4 +370,6 @@ class Activity(Record):
     @cached
     def _calls(self) -> tuple[Node, ...]:  # asked for by every library check: one walk of the nodes
         call = NodeKind.CALL
+        if call not in self.kinds:  # (most activities call nothing: no Python step per node)
+            return ()
         return tuple(n for n in self.nodes if n.kind is call)
