@@ -163,7 +163,7 @@ def test_a_model_in_flow_order_finds_what_the_walks_find(shape):
 def test_the_flow_order_shortcut_is_taken_and_refused_where_it_should_be():
     chain = _ordered_activity([(NodeKind.ACTION, None)] * 4, [0, 0, 1, 2], [], True)
     roots, finals = [chain.index_of["n0"]], [chain.index_of["n3"]]
-    assert wellformed._in_flow_order(chain, roots, finals) == (True, True)  # noqa: SLF001
+    assert wellformed.in_flow_order(chain, roots, finals) == (True, True)
     looped = _activity(
         [
             ("s", NodeKind.INITIAL, None),
@@ -173,5 +173,5 @@ def test_the_flow_order_shortcut_is_taken_and_refused_where_it_should_be():
         ],
         [("s", "a"), ("a", "b"), ("b", "e")],
     )  # fmt: skip  (b is fed by a later node: the walk decides)
-    assert wellformed._in_flow_order(looped, [0], [3]) == (False, False)  # noqa: SLF001
+    assert wellformed.in_flow_order(looped, [0], [3]) == (False, False)
     assert list(check_reachability(looped)) == []

@@ -12,11 +12,12 @@ the per-item path, which names each problem with its line: same records, same di
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from itertools import islice, repeat
 
 from actgen.errors import SourceLocation
 from actgen.loaders.yaml_keys import ID_PATTERN, PLAIN_NODE_KEYS, TEXT_NODE_KEYS, TEXT_TYPES
-from actgen.model.elements import NODE_KINDS, Edge, EdgeKind, Node
+from actgen.model.elements import NODE_KINDS, Columns, Edge, EdgeKind, Node
 
 _DURATION_TYPES = frozenset({float, type(None)})
 _STR = frozenset({str})
@@ -48,9 +49,10 @@ def _or_empty(column: list | repeat) -> list | repeat:
     return [value or "" for value in column] if None in column else column
 
 
-def plain_nodes(items: list[dict], lines: list[int], path: str) -> list[Node] | None:
-    """The nodes of ``items`` (all plain dicts, ``lines`` their lines) when every one is a node of
-    text values only that the per-item path would build as is; None otherwise."""
+def plain_nodes(items: list[dict], lines: list[int], path: str) -> Columns | None:
+    """The nodes of ``items`` (all plain dicts, ``lines`` their lines) as columns, when every one
+    is a node of text values only that the per-item path would build as is; None otherwise. The
+    records are made from the columns when first read (``model.elements.Columns``)."""
     keys = set().union(*items)
     if not PLAIN_NODE_KEYS.issuperset(keys) or "id" not in keys or "kind" not in keys:
         return None
@@ -65,15 +67,39 @@ def plain_nodes(items: list[dict], lines: list[int], path: str) -> list[Node] | 
     if duration.__class__ is not repeat and not _DURATION_TYPES.issuperset(map(type, duration)):
         return None
     locations = map(_LOCATION, repeat(path), lines)
-    return list(
-        map(
-            _NODE, ids, kinds, _or_empty(name), lane, behavior, op, iter(dict, None), duration, signal,
-            repeat(()), decision_input, _or_empty(doc), locations,
-        )
+    values = (
+        ids, kinds, _or_empty(name), lane, behavior, op, iter(dict, None), duration, signal, repeat(()), decision_input,
+        _or_empty(doc), locations,
     )  # fmt: skip
+    return Columns(_NODE, Node.FIELDS, dict(zip(Node.FIELDS, values)), len(ids))
 
 
-def plain_edges(items: list[dict], lines: list[int], path: str) -> list[Edge] | None:
+class PlainEdges:
+    """Edges the column paths made (node to node, control, no pin, guard or name), kept as three
+    columns until an activity's records are read (``columns``), or made at once (``records``)."""
+
+    __slots__ = ("sources", "targets", "locations")
+
+    def __init__(self) -> None:
+        self.sources: list[str] = []
+        self.targets: list[str] = []
+        self.locations: list[SourceLocation] = []
+
+    def add(self, sources: Iterable[str], targets: Iterable[str], locations: Iterable[SourceLocation]) -> None:
+        self.sources.extend(sources)
+        self.targets.extend(targets)
+        self.locations.extend(locations)
+
+    def records(self) -> list[Edge]:
+        return _edges(self.sources, self.targets, self.locations)
+
+    def columns(self) -> Columns:
+        none = repeat(None)
+        values = (self.sources, self.targets, none, none, none, repeat(1), repeat(_CONTROL), repeat(""), self.locations)
+        return Columns(_EDGE, Edge.FIELDS, dict(zip(Edge.FIELDS, values)), len(self.sources))
+
+
+def plain_edges(items: list[dict], lines: list[int], path: str) -> PlainEdges | None:
     """The edges of ``items`` (all plain dicts) when every one is ``{from: a, to: b}`` between two
     nodes (no pin, no ``$name``, nothing else); None otherwise."""
     if set().union(*items) != _EDGE_KEYS or sum(map(len, items)) != 2 * len(items):
@@ -85,7 +111,9 @@ def plain_edges(items: list[dict], lines: list[int], path: str) -> list[Edge] | 
     ends = "\n".join(sources) + "\n" + "\n".join(targets)
     if "." in ends or "$" in ends or "" in sources or "" in targets:
         return None
-    return _edges(sources, targets, map(_LOCATION, repeat(path), lines))
+    found = PlainEdges()
+    found.add(sources, targets, map(_LOCATION, repeat(path), lines))
+    return found
 
 
 def is_node_id(end: object) -> bool:
@@ -93,14 +121,15 @@ def is_node_id(end: object) -> bool:
     return end.__class__ is str and end != "" and "." not in end and "$" not in end  # type: ignore[operator]
 
 
-def chain_edges(chain: list, loc_of: dict[int, SourceLocation], path: str, lines: list[int]) -> list[Edge] | None:
-    """The edges of one ``flow`` chain of node ids (each to the next, at the line of its source);
-    None when an entry is not text (the per-item path names it). ``loc_of``: locations by line."""
+def chain_edges(chain: list, loc_of: dict[int, SourceLocation], path: str, lines: list[int], into: PlainEdges) -> bool:
+    """Add the edges of one ``flow`` chain of node ids (each to the next, at the line of its
+    source) to ``into``; False when an entry is not text (the per-item path names it). ``loc_of``:
+    locations by line."""
     if not _STR.issuperset(map(type, chain)):
-        return None
+        return False
     count = len(chain) - 1
     if count < 1:
-        return []
+        return True
     first = lines[0]
     if lines[count - 1] == first and len(set(lines[:count])) == 1:  # a one-line chain: one location
         loc = loc_of.get(first)
@@ -109,9 +138,23 @@ def chain_edges(chain: list, loc_of: dict[int, SourceLocation], path: str, lines
         locations: object = repeat(loc, count)
     else:
         locations = map(_LOCATION, repeat(path), lines[:count])
-    return _edges(chain, islice(chain, 1, None), locations)
+    into.add(islice(chain, count), islice(chain, 1, None), locations)
+    return True
 
 
 def _edges(sources, targets, locations) -> list[Edge]:
     none = repeat(None)
     return list(map(_EDGE, sources, targets, none, none, none, repeat(1), repeat(_CONTROL), repeat(""), locations))
+
+
+def joined_edges(flow: list[Edge] | PlainEdges, edges: list[Edge] | PlainEdges) -> tuple[Edge, ...] | Columns:
+    """The edges of ``flow`` then ``edges``: as columns when both are (the records made when read)."""
+    if flow.__class__ is PlainEdges and (edges.__class__ is PlainEdges or not edges):
+        if edges:
+            flow.add(edges.sources, edges.targets, edges.locations)
+        return flow.columns()
+    if not flow and edges.__class__ is PlainEdges:
+        return edges.columns()
+    first = flow.records() if flow.__class__ is PlainEdges else flow
+    second = edges.records() if edges.__class__ is PlainEdges else edges
+    return (*first, *second)

@@ -10,11 +10,19 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 from itertools import islice
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from actgen.errors import Diagnostic, SourceLocation
 from actgen.loaders.base import LoadResult
-from actgen.loaders.yaml_columns import all_plain, chain_edges, is_node_id, plain_edges, plain_nodes
+from actgen.loaders.yaml_columns import (
+    PlainEdges,
+    all_plain,
+    chain_edges,
+    is_node_id,
+    joined_edges,
+    plain_edges,
+    plain_nodes,
+)
 from actgen.loaders.yaml_keys import (
     ACTIVITY_KEYS,
     EDGE_KEYS,
@@ -32,9 +40,12 @@ from actgen.loaders.yaml_keys import (
     guard_text,
     is_number,
 )
-from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, plain, read_text
+from actgen.loaders.yaml_tree import YamlTreeError, YList, YMap, load_tree, located, plain, read_text, single_name
 from actgen.model.elements import NODE_KINDS, Activity, Edge, EdgeKind, Lane, Layer, Node, NodeKind, Parameter, Pin
 from actgen.model.wellformed import MAX_DURATION_S
+
+if TYPE_CHECKING:
+    from actgen.model.elements import Columns
 
 _NODE_KEY_SET = frozenset(NODE_KEYS)
 _EDGE_KEY_SET = frozenset(EDGE_KEYS)
@@ -75,7 +86,7 @@ class _Shape:
         if isinstance(value, YMap):
             return value
         if value.__class__ is dict:  # a one-line item read in bulk: every key on the item's line
-            return _located(value, line)
+            return located(value, line)
         self.error("bad-value", f"{what} must be a mapping, got {describe_kind(value)}", line, element)
         return None
 
@@ -138,8 +149,8 @@ class _Shape:
         parameters = tuple(self.parameters(data, "parameters", name, allow_default=True))
         outputs = tuple(self.parameters(data, "outputs", name, allow_default=False))
         lanes = tuple(self.lanes(data, name))
-        nodes = tuple(self.nodes(data, name))
-        edges = tuple(self.flow(data, name) + self.edges(data, name))
+        nodes = self.nodes(data, name)
+        edges = joined_edges(self.flow(data, name), self.edges(data, name))
         if name is None or layer is None or len(self.diagnostics) > before:
             return None  # graph checks on a half-read activity would only add noise
         return Activity(
@@ -174,7 +185,7 @@ class _Shape:
         for index, item in enumerate(items):
             line = items.line_of(index)
             if isinstance(item, str):
-                item = _single(item, line)
+                item = single_name(item, line)
             entry = self.mapping(item, f"an entry of {key!r}", line, element)
             if entry is None:
                 continue
@@ -215,9 +226,9 @@ class _Shape:
                     name=lname, concurrent=concurrent, doc=self.string(entry, "doc", lname) or "", loc=self.loc(line)
                 )
 
-    def nodes(self, data: YMap, element: str | None) -> list[Node]:
-        """The nodes; one of text values only is built here (most of a big model), any other
-        by ``checked_node``, with every check and its message."""
+    def nodes(self, data: YMap, element: str | None) -> list[Node] | Columns:
+        """The nodes: as columns when every one is plain (``plain_nodes``); else one of text values
+        only is built here, any other by ``checked_node``, with every check and its message."""
         items = self.sequence(data.get("nodes"), "nodes", data.line_of("nodes"), element)
         if all_plain(items):  # one-line items only (a big model): column by column when all are plain
             built = plain_nodes(items, items.item_lines, self.path)
@@ -248,7 +259,7 @@ class _Shape:
                 or not _ID_MATCH(node_id)
                 or (duration is not None and duration.__class__ is not float)
             ):
-                node = self.checked_node(_located(entry, line) if entry.__class__ is dict else entry)
+                node = self.checked_node(located(entry, line) if entry.__class__ is dict else entry)
                 if node is not None:
                     append(node)
                 continue
@@ -337,7 +348,7 @@ class _Shape:
         for index, item in enumerate(items):
             line = items.line_of(index)
             if isinstance(item, str):
-                item = _single(item, line)
+                item = single_name(item, line)
             pin = self.mapping(item, "an output pin", line, node_id)
             if pin is None:
                 continue
@@ -351,10 +362,12 @@ class _Shape:
                     loc=self.loc(line),
                 )
 
-    def flow(self, data: YMap, element: str | None) -> list[Edge]:
+    def flow(self, data: YMap, element: str | None) -> list[Edge] | PlainEdges:
+        """The edges of ``flow``: kept as columns (``PlainEdges``) while every chain is node ids."""
         items = self.sequence(data.get("flow"), "flow", data.line_of("flow"), element)
         chains = [items] if not any(isinstance(i, YList) for i in items) else items
         found: list[Edge] = []
+        plain = PlainEdges()
         append, locations, path = found.append, self.locations, self.path
         for chain_index, chain in enumerate(chains):
             chain_line = items.line_of(chain_index) if chains is items else items.line
@@ -366,10 +379,10 @@ class _Shape:
             lines = chain.item_lines  # YList.line_of, without a call per edge
             if len(lines) < len(chain):
                 lines = [chain.line_of(index) for index in range(len(chain))]
-            built = chain_edges(chain, locations, path, lines)
-            if built is not None:
-                found.extend(built)
+            if chain_edges(chain, locations, path, lines, plain):
                 continue
+            found.extend(plain.records())  # the chains before this one, in order
+            plain = PlainEdges()
             for source, target, line in zip(chain, islice(chain, 1, None), lines):
                 if not isinstance(source, str) or not isinstance(target, str):
                     self.error("bad-value", "'flow' entries must be node ids", line, element)
@@ -378,9 +391,12 @@ class _Shape:
                 if loc is None:
                     loc = locations[line] = _NEW_LOCATION(path, line)
                 append(_NEW_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
+        if not found:
+            return plain
+        found.extend(plain.records())
         return found
 
-    def edges(self, data: YMap, element: str | None) -> list[Edge]:
+    def edges(self, data: YMap, element: str | None) -> list[Edge] | PlainEdges:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
         if all_plain(items):
             built = plain_edges(items, items.item_lines, self.path)
@@ -406,7 +422,7 @@ class _Shape:
                     loc = locations[line] = _NEW_LOCATION(path, line)
                 append(_NEW_EDGE(source, target, None, None, None, 1, _CONTROL, "", loc))
                 continue
-            edge = self.checked_edge(_located(entry, line) if entry.__class__ is dict else entry, element)
+            edge = self.checked_edge(located(entry, line) if entry.__class__ is dict else entry, element)
             if edge is not None:
                 append(edge)
         return found
@@ -440,21 +456,6 @@ class _Shape:
             self.text(entry, "name", element) or "",
             self.loc(entry.line),
         )
-
-
-def _located(entry: dict, line: int) -> YMap:
-    """A one-line mapping as the event pass makes it: the mapping and each key at ``line``."""
-    located = YMap(entry)
-    located.line = line
-    located.key_lines = dict.fromkeys(entry, line)
-    return located
-
-
-def _single(name: str, line: int) -> YMap:
-    entry = YMap(name=name)
-    entry.line = line
-    entry.key_lines = {"name": line}
-    return entry
 
 
 def load_yaml(path: str, data: bytes) -> LoadResult:

@@ -16,7 +16,7 @@ from actgen.errors import Diagnostic, SourceLocation
 from actgen.loaders.limited import LIMIT_HINT, human_size, max_model_bytes
 from actgen.loaders.yaml_events import YamlTreeError, YList, YMap, parse_tree
 
-__all__ = ["YList", "YMap", "YamlTreeError", "load_tree", "plain", "read_text"]
+__all__ = ["YList", "YMap", "YamlTreeError", "load_tree", "located", "plain", "read_text", "single_name"]
 
 
 def plain(value: Any) -> Any:
@@ -75,3 +75,19 @@ def load_tree(path: str, text: str, plain_items: bool = False) -> Any:
     if root is None:
         raise YamlTreeError(Diagnostic("empty-file", "the file holds no YAML document", SourceLocation(path, 1)))
     return root
+
+
+def located(entry: dict, line: int) -> YMap:
+    """A one-line mapping as the event pass makes it: the mapping and each key at ``line``."""
+    located = YMap(entry)
+    located.line = line
+    located.key_lines = dict.fromkeys(entry, line)
+    return located
+
+
+def single_name(name: str, line: int) -> YMap:
+    """``- x`` where a mapping with a name is expected (a lane, a parameter): ``{name: x}`` at its line."""
+    entry = YMap(name=name)
+    entry.line = line
+    entry.key_lines = {"name": line}
+    return entry

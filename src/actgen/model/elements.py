@@ -13,6 +13,7 @@ and ``model_fields`` keep the names code written against the pydantic records us
 from __future__ import annotations
 
 from enum import Enum
+from itertools import islice
 from operator import attrgetter
 
 from actgen.errors import SourceLocation
@@ -23,7 +24,7 @@ if TYPE_CHECKING:
     from typing import Any
 
 _NOWHERE = SourceLocation()
-_ID, _SOURCE, _TARGET, _KIND = attrgetter("id"), attrgetter("source"), attrgetter("target"), attrgetter("kind")
+_ID = attrgetter("id")
 
 ELSE_GUARD = "else"
 
@@ -253,6 +254,48 @@ class Edge(Record):
         return f"{source} -> {target}"
 
 
+class Columns:
+    """Records not made yet: each field's values in order, as a loader's column path has them
+    (a list, or an iterator such as ``repeat(None)`` for a field all records share). An activity
+    given these for its nodes or edges makes the records when they are first read; until then its
+    checks read the columns (``Activity.node_column``): ``validate`` of a big library makes none."""
+
+    __slots__ = ("maker", "fields", "values", "count")
+
+    def __init__(self, maker: Any, fields: tuple[str, ...], values: dict[str, Any], count: int):
+        self.maker, self.fields, self.values, self.count = maker, fields, values, count
+
+    def column(self, field: str) -> list[Any]:
+        values = self.values[field]
+        if values.__class__ is not list:
+            values = self.values[field] = list(islice(values, self.count))
+        return values
+
+    def records(self) -> tuple[Any, ...]:
+        """The records, ``maker`` over the columns in field order (made once, by the activity)."""
+        return tuple(map(self.maker, *map(self.values.__getitem__, self.fields)))
+
+
+def _records(activity: Activity, field: str) -> tuple:
+    """``nodes`` or ``edges`` of an activity made from columns: the records, made at the first read."""
+    columns = activity.__dict__.pop(f"_{field}_columns")
+    records = activity.__dict__[field] = columns.records()
+    return records
+
+
+class _Lazy:
+    """The ``nodes`` or ``edges`` of an activity built from ``Columns`` (a non-data descriptor: the
+    records, once made, are read from the instance's ``__dict__``, as for any activity)."""
+
+    def __init__(self, field: str):
+        self.field = field
+
+    def __get__(self, instance: Any, owner: type | None = None) -> Any:
+        if instance is None:
+            return self
+        return _records(instance, self.field)
+
+
 def is_boundary_ref(endpoint: str) -> bool:
     """True for ``$name`` endpoints that mean the activity's own parameter or output."""
     return endpoint.startswith("$")
@@ -285,17 +328,33 @@ class Activity(Record):
         edges: tuple[Edge, ...] = (),
         loc: SourceLocation = _NOWHERE,
     ) -> None:
-        self.__dict__.update(
+        """``nodes`` and ``edges`` may be ``Columns`` (a loader's): records made when first read."""
+        fields = self.__dict__
+        fields.update(
             name=name,
             layer=layer if layer.__class__ is Layer else Layer(layer),
             doc=doc,
             parameters=_tuple(parameters),
             outputs=_tuple(outputs),
             lanes=_tuple(lanes),
-            nodes=_tuple(nodes),
-            edges=_tuple(edges),
             loc=loc,
         )
+        if nodes.__class__ is Columns:
+            fields["_nodes_columns"] = nodes
+        else:
+            fields["nodes"] = _tuple(nodes)
+        if edges.__class__ is Columns:
+            fields["_edges_columns"] = edges
+        else:
+            fields["edges"] = _tuple(edges)
+
+    nodes = _Lazy("nodes")  # type: ignore[assignment]  # (read from __dict__ once there)
+    edges = _Lazy("edges")  # type: ignore[assignment]
+
+    @property
+    def node_count(self) -> int:
+        columns = self.__dict__.get("_nodes_columns")
+        return len(self.nodes) if columns is None else columns.count
 
     @cached
     def node_map(self) -> dict[str, Node]:
@@ -305,7 +364,8 @@ class Activity(Record):
     def index_of(self) -> dict[str, int]:
         """Each node id's position in ``nodes`` (of the last node with that id, as ``node_map``):
         the integer graphs of the reachability checks and of the executor's compiled form."""
-        return dict(zip(map(_ID, self.nodes), range(len(self.nodes))))  # (made in C)
+        ids = self.node_column("id")
+        return dict(zip(ids, range(len(ids))))  # (made in C)
 
     @cached
     def edge_ends(self) -> tuple[list[int | None], list[int | None]]:
@@ -313,20 +373,27 @@ class Activity(Record):
         ``$name`` or an unknown id), made in C: the integer graph the single-activity checks walk
         and the executor compiles, read once for both."""
         where = self.index_of.get
-        return list(map(where, map(_SOURCE, self.edges))), list(map(where, map(_TARGET, self.edges)))
+        return list(map(where, self.edge_column("source"))), list(map(where, self.edge_column("target")))
 
     @cached
     def kinds(self) -> list[NodeKind]:
         """Each node's kind, in node order (made in C): what the single-activity checks pick by."""
-        return list(map(_KIND, self.nodes))
+        return self.node_column("kind")
 
     def node_column(self, field: str) -> list[Any]:
         """Each node's ``field``, in node order (made in C): what a check reads first to see,
-        without a Python step per node, that it has nothing to report."""
+        without a Python step per node, that it has nothing to report (while the records are not
+        made, the loader's own list: read it, never change it)."""
+        columns = self.__dict__.get("_nodes_columns")
+        if columns is not None:
+            return columns.column(field)
         return list(map(attrgetter(field), self.nodes))
 
     def edge_column(self, field: str) -> list[Any]:
         """Each edge's ``field``, in edge order (made in C), as ``node_column``."""
+        columns = self.__dict__.get("_edges_columns")
+        if columns is not None:
+            return columns.column(field)
         return list(map(attrgetter(field), self.edges))
 
     @cached

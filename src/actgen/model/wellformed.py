@@ -10,11 +10,20 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from itertools import compress, repeat
-from operator import is_, lt
+from operator import is_
 
 from actgen.errors import Diagnostic, Severity
 from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_ref
 from actgen.model.types import known_type_names, parse_type, value_matches
+from actgen.model.wellformed_columns import (
+    MAX_DURATION_S,
+    arities_hold,
+    in_flow_order,
+    no_guards,
+    node_to_node,
+    plain_fields,
+    reached_in_flow_order,
+)
 from actgen.suggest import did_you_mean
 
 TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
@@ -23,7 +32,6 @@ if TYPE_CHECKING:
 
     from actgen.model.expr import Expr
 
-MAX_DURATION_S = 1e6  # about 11.6 days: a node's nominal time; NaN, Inf and 1e400 are refused
 
 Check = Callable[[Activity], Iterator[Diagnostic]]
 
@@ -42,7 +50,7 @@ def _diag(code: str, message: str, loc, element: str | None, severity: Severity 
 
 def check_duplicate_ids(activity: Activity) -> Iterator[Diagnostic]:
     seen: dict[str, int | None] = {}
-    for node in activity.nodes if len(activity.index_of) < len(activity.nodes) else ():
+    for node in activity.nodes if len(activity.index_of) < activity.node_count else ():
         if node.id in seen:
             first = seen[node.id]
             where = f" (first defined at line {first})" if first else ""
@@ -64,7 +72,8 @@ def check_duplicate_ids(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_types(activity: Activity) -> Iterator[Diagnostic]:
-    pins = [pin for node in activity.nodes for pin in node.outputs]
+    outputs = activity.node_column("outputs")
+    pins = [pin for pins in outputs for pin in pins] if any(outputs) else []
     for item in (*activity.parameters, *activity.outputs, *pins):
         if parse_type(item.type) is None:
             yield _diag(
@@ -93,6 +102,8 @@ def check_defaults(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_edges(activity: Activity) -> Iterator[Diagnostic]:
+    if node_to_node(activity):
+        return
     nodes = activity.index_of  # the ids of node_map, without building it
     for edge, source, target in zip(activity.edges, *activity.edge_ends):
         if (
@@ -141,6 +152,10 @@ def _check_boundary(activity: Activity, edge: Edge, name: str, role: str) -> Ite
 
 def check_lanes(activity: Activity) -> Iterator[Diagnostic]:
     lanes = activity.lane_map
+    used = set(activity.node_column("lane"))
+    used.discard(None)
+    if used.issubset(lanes):  # every node in a declared lane (or in none): no step per node
+        return
     for node in activity.nodes:
         if node.lane is not None and node.lane not in lanes:
             known = ", ".join(lanes) or "none declared"
@@ -153,6 +168,8 @@ def check_lanes(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_node_fields(activity: Activity) -> Iterator[Diagnostic]:
+    if plain_fields(activity):
+        return
     action, call, signalled = NodeKind.ACTION, NodeKind.CALL, (NodeKind.SEND, NodeKind.ACCEPT)
     for node in activity.nodes:
         kind = node.kind
@@ -187,7 +204,7 @@ def check_node_fields(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_initial(activity: Activity) -> Iterator[Diagnostic]:
-    if not any(n.kind is NodeKind.INITIAL for n in activity.nodes):
+    if NodeKind.INITIAL not in activity.kinds:
         yield _diag("no-initial", "the activity has no initial node", activity.loc, activity.name)
 
 
@@ -265,24 +282,9 @@ def _neighbours(activity: Activity) -> tuple[list[list[int]], list[list[int]]]:
     return successors, predecessors
 
 
-def _in_flow_order(activity: Activity, roots: list[int], finals: list[int]) -> tuple[bool, bool]:
-    """(every node reached, every node can finish), when it shows without a walk: a model written
-    in flow order, where each node but a root has an edge from an earlier node and each but a
-    final an edge to a later one (by induction over the positions: all reached, all finish).
-    Found in C, one comparison per edge; (False, False) when an edge end is not a node."""
-    sources, targets = activity.edge_ends
-    if None in sources or None in targets:
-        return False, False
-    forward = list(map(lt, sources, targets))
-    count = len(activity.nodes)
-    reached = set(compress(targets, forward))
-    reached.update(roots)
-    finishing = set(compress(sources, forward))
-    finishing.update(finals)
-    return len(reached) == count, len(finishing) == count
-
-
 def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
+    if reached_in_flow_order(activity):
+        return
     index_of, nodes = activity.index_of, activity.nodes
     kinds = activity.kinds
     accepts = _of_kind(nodes, kinds, NodeKind.ACCEPT)
@@ -291,7 +293,7 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
         return
     ends = _of_kind(nodes, kinds, NodeKind.FINAL) + _of_kind(nodes, kinds, NodeKind.FLOW_FINAL)  # (walk: any order)
     finals = [index_of[n.id] for n in ends]
-    all_reached, all_finish = _in_flow_order(activity, roots, finals)
+    all_reached, all_finish = in_flow_order(activity, roots, finals)
     if all_reached and (all_finish or not finals):
         if not finals:
             yield _diag("no-final", "the activity has no final or flow-final node", activity.loc, activity.name)
@@ -326,7 +328,10 @@ def check_arity(activity: Activity) -> Iterator[Diagnostic]:
     # edges by the position of the node an end names (Activity.edge_ends: the last node of an id,
     # so a node's count is that of its id); counts of integers, made in C
     sources, targets = activity.edge_ends
-    outgoing_of, incoming_of, index_of = Counter(sources).get, Counter(targets).get, activity.index_of
+    outgoing, incoming = Counter(sources), Counter(targets)
+    if arities_hold(activity, outgoing, incoming):
+        return
+    outgoing_of, incoming_of, index_of = outgoing.get, incoming.get, activity.index_of
     fork, join, initial = NodeKind.FORK, NodeKind.JOIN, NodeKind.INITIAL
     final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL
     for node in activity.nodes:
@@ -342,6 +347,8 @@ def check_arity(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_guards(activity: Activity) -> Iterator[Diagnostic]:
+    if no_guards(activity) and NodeKind.DECISION not in activity.kinds:
+        return
     for edge in activity.edges:
         if edge.guard is None or edge.is_else:
             continue
@@ -369,6 +376,8 @@ def check_guards(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_durations(activity: Activity) -> Iterator[Diagnostic]:
+    if not any(issubclass(kind, str) for kind in set(map(type, activity.node_column("duration")))):
+        return  # no expression: nothing to parse
     known = set(activity.parameter_map)
     for node in activity.nodes:
         if isinstance(node.duration, str):
@@ -424,7 +433,9 @@ def check_guard_names(
 ) -> Iterator[Diagnostic]:
     """Guards that read names nothing provides fail at load time, not mid-run. ``unresolved``:
     call nodes whose callee is unknown; their pins are that error's, not a second one (no cascade)."""
-    known: set[str] | None = None  # built at the first guard: most edges of big models have none
+    if no_guards(activity):
+        return
+    known: set[str] | None = None  # built at the first guard
     for edge in activity.edges:
         if edge.guard is None or edge.is_else:
             continue
