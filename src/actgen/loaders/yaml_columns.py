@@ -27,6 +27,7 @@ _IDS = re.compile(rf"{_ID}(?:\n{_ID})*")  # ID_PATTERN over ids joined by newlin
 _NODE, _EDGE, _LOCATION = Node.build, Edge.build, SourceLocation.build
 _CONTROL = EdgeKind.CONTROL
 _GET = dict.get
+_EMPTY = frozenset({"args", "outputs"})  # a plain node has neither
 
 
 def all_plain(items: list) -> bool:
@@ -71,7 +72,7 @@ def plain_nodes(items: list[dict], lines: list[int], path: str) -> Columns | Non
         ids, kinds, _or_empty(name), lane, behavior, op, iter(dict, None), duration, signal, repeat(()), decision_input,
         _or_empty(doc), locations,
     )  # fmt: skip
-    return Columns(_NODE, Node.FIELDS, dict(zip(Node.FIELDS, values)), len(ids))
+    return Columns(_NODE, Node.FIELDS, dict(zip(Node.FIELDS, values)), len(ids), _EMPTY)
 
 
 class PlainEdges:

@@ -133,14 +133,15 @@ class Runs:
 def _as_json_values(text: str, retyped: dict[str, Any]) -> tuple[str, dict[str, Any]]:
     """``text`` (the JSON of map bodies) with each retyped value that JSON can write (a number, a
     boolean, null) written as such, so the decoder makes it; and the values it cannot write. A
-    value is the text between ``":"`` and ``","`` or ``"}``: a key never follows ``":"``."""
+    value is the whole text between ``":"`` and the next quote: a key never follows ``":"``, and
+    no value holds a quote."""
     left = {}
     for value, typed in retyped.items():
         literal = _json_literal(typed)
         if literal is None:
             left[value] = typed
             continue
-        text = text.replace(f'":"{value}","', f'":{literal},"').replace(f'":"{value}"}}', f'":{literal}}}')
+        text = text.replace(f'":"{value}"', f'":{literal}')
     return text, left
 
 

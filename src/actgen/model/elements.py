@@ -260,10 +260,18 @@ class Columns:
     given these for its nodes or edges makes the records when they are first read; until then its
     checks read the columns (``Activity.node_column``): ``validate`` of a big library makes none."""
 
-    __slots__ = ("maker", "fields", "values", "count")
+    __slots__ = ("maker", "fields", "values", "count", "empty")
 
-    def __init__(self, maker: Any, fields: tuple[str, ...], values: dict[str, Any], count: int):
-        self.maker, self.fields, self.values, self.count = maker, fields, values, count
+    def __init__(
+        self,
+        maker: Any,
+        fields: tuple[str, ...],
+        values: dict[str, Any],
+        count: int,
+        empty: frozenset[str] = frozenset(),
+    ):
+        """``empty``: fields the loader knows to be empty in every record (``args``: {} each)."""
+        self.maker, self.fields, self.values, self.count, self.empty = maker, fields, values, count, empty
 
     def column(self, field: str) -> list[Any]:
         values = self.values[field]
@@ -388,6 +396,26 @@ class Activity(Record):
         if columns is not None:
             return columns.column(field)
         return list(map(attrgetter(field), self.nodes))
+
+    def all_empty(self, field: str) -> bool:
+        """Whether every node's ``field`` is empty (``args``, ``outputs``): known without a look
+        for the columns of a loader's plain nodes."""
+        columns = self.__dict__.get("_nodes_columns")
+        if columns is not None and field in columns.empty:
+            return True
+        return not any(self.node_column(field))
+
+    @cached
+    def kind_positions(self) -> dict[NodeKind, list[int]]:
+        """Each kind's node positions, in order: what the checks' verdicts pick by (one pass)."""
+        table: dict[NodeKind, list[int]] = {}
+        for position, kind in enumerate(self.kinds):
+            found = table.get(kind)
+            if found is None:
+                table[kind] = [position]
+            else:
+                found.append(position)
+        return table
 
     def edge_column(self, field: str) -> list[Any]:
         """Each edge's ``field``, in edge order (made in C), as ``node_column``."""

@@ -72,8 +72,7 @@ def check_duplicate_ids(activity: Activity) -> Iterator[Diagnostic]:
 
 
 def check_types(activity: Activity) -> Iterator[Diagnostic]:
-    outputs = activity.node_column("outputs")
-    pins = [pin for pins in outputs for pin in pins] if any(outputs) else []
+    pins = [] if activity.all_empty("outputs") else [pin for node in activity.nodes for pin in node.outputs]
     for item in (*activity.parameters, *activity.outputs, *pins):
         if parse_type(item.type) is None:
             yield _diag(
@@ -327,11 +326,10 @@ def check_reachability(activity: Activity) -> Iterator[Diagnostic]:
 def check_arity(activity: Activity) -> Iterator[Diagnostic]:
     # edges by the position of the node an end names (Activity.edge_ends: the last node of an id,
     # so a node's count is that of its id); counts of integers, made in C
-    sources, targets = activity.edge_ends
-    outgoing, incoming = Counter(sources), Counter(targets)
-    if arities_hold(activity, outgoing, incoming):
+    if arities_hold(activity):
         return
-    outgoing_of, incoming_of, index_of = outgoing.get, incoming.get, activity.index_of
+    sources, targets = activity.edge_ends
+    outgoing_of, incoming_of, index_of = Counter(sources).get, Counter(targets).get, activity.index_of
     fork, join, initial = NodeKind.FORK, NodeKind.JOIN, NodeKind.INITIAL
     final, flow_final = NodeKind.FINAL, NodeKind.FLOW_FINAL
     for node in activity.nodes:

@@ -10,7 +10,6 @@ anything else, and every message, is the check's own per-record walk.
 
 from __future__ import annotations
 
-from collections import Counter
 from itertools import compress, repeat
 from operator import is_, lt
 
@@ -31,14 +30,16 @@ def node_to_node(activity: Activity) -> bool:
 _DURATION_TYPES = frozenset({float, str, type(None)})
 _ZERO, _MAX = 0.0, float(MAX_DURATION_S)
 _NEEDED = ((NodeKind.ACTION, "op"), (NodeKind.CALL, "behavior"), (NodeKind.SEND, "signal"), (NodeKind.ACCEPT, "signal"))
+_NONE: list[int] = []
 
 
 def plain_fields(activity: Activity) -> bool:
     """Whether ``check_node_fields`` has nothing to report, decided over columns (in C): each
     kind's required field given, every number duration a float in range, no arguments."""
-    kinds = activity.kinds
+    where = activity.kind_positions
     for kind, field in _NEEDED:
-        if kind in kinds and not all(compress(activity.node_column(field), map(is_, kinds, repeat(kind)))):
+        found = where.get(kind)
+        if found and not all(map(activity.node_column(field).__getitem__, found)):
             return False
     durations = activity.node_column("duration")
     types = set(map(type, durations))
@@ -48,7 +49,7 @@ def plain_fields(activity: Activity) -> bool:
         numbers = list(compress(durations, map(is_, map(type, durations), repeat(float))))
         if not all(map(_ZERO.__le__, numbers)) or not all(map(_MAX.__ge__, numbers)):  # (NaN fails both)
             return False
-    return not any(activity.node_column("args"))
+    return activity.all_empty("args")
 
 
 def in_flow_order(activity: Activity, roots: list[int], finals: list[int]) -> tuple[bool, bool]:
@@ -68,37 +69,34 @@ def in_flow_order(activity: Activity, roots: list[int], finals: list[int]) -> tu
     return len(reached) == count, len(finishing) == count
 
 
-def positions(kinds: list[NodeKind], kind: NodeKind) -> list[int]:
-    """The positions of the nodes of one kind (in C)."""
-    return list(compress(range(len(kinds)), map(is_, kinds, repeat(kind))))
-
-
 def reached_in_flow_order(activity: Activity) -> bool:
     """Whether ``check_reachability`` finds every node reached and able to finish in flow order
     (``in_flow_order``) with a final node, seen from the columns: ids unique (a position is its
     id's), no accept node (its own rule for roots)."""
-    kinds = activity.kinds
-    if len(activity.index_of) < len(kinds) or NodeKind.ACCEPT in kinds:
+    where = activity.kind_positions
+    if len(activity.index_of) < activity.node_count or NodeKind.ACCEPT in where:
         return False
-    finals = positions(kinds, NodeKind.FINAL) + positions(kinds, NodeKind.FLOW_FINAL)
-    roots = positions(kinds, NodeKind.INITIAL)
+    finals = where.get(NodeKind.FINAL, _NONE) + where.get(NodeKind.FLOW_FINAL, _NONE)
+    roots = where.get(NodeKind.INITIAL, _NONE)
     return bool(roots and finals) and all(in_flow_order(activity, roots, finals))
 
 
-def arities_hold(activity: Activity, outgoing: Counter, incoming: Counter) -> bool:
+def arities_hold(activity: Activity) -> bool:
     """Whether ``check_arity`` has nothing to report, looking at the control nodes alone (ids
     unique, so a node's position is its id's): forks fan out, joins in, no edge into an initial
-    node or out of a final one."""
-    kinds = activity.kinds
-    if len(activity.index_of) < len(kinds):
+    node or out of a final one. Edges counted per control node (``list.count``, in C)."""
+    if len(activity.index_of) < activity.node_count:
         return False
-    out_of, into = outgoing.get, incoming.get
-    forks, joins = positions(kinds, NodeKind.FORK), positions(kinds, NodeKind.JOIN)
-    if forks and min(map(out_of, forks, repeat(0))) < 2 or joins and min(map(into, joins, repeat(0))) < 2:
+    where = activity.kind_positions
+    sources, targets = activity.edge_ends
+    out_of, into = sources.count, targets.count
+    if any(out_of(node) < 2 for node in where.get(NodeKind.FORK, _NONE)):
         return False
-    if any(map(into, positions(kinds, NodeKind.INITIAL))):
+    if any(into(node) < 2 for node in where.get(NodeKind.JOIN, _NONE)):
         return False
-    return not any(map(out_of, positions(kinds, NodeKind.FINAL) + positions(kinds, NodeKind.FLOW_FINAL)))
+    if any(map(into, where.get(NodeKind.INITIAL, _NONE))):
+        return False
+    return not any(map(out_of, where.get(NodeKind.FINAL, _NONE) + where.get(NodeKind.FLOW_FINAL, _NONE)))
 
 
 def no_guards(activity: Activity) -> bool:
