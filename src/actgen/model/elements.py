@@ -361,6 +361,7 @@ class Activity(Record):
 
     @property
     def node_count(self) -> int:
+        """How many nodes, without making their records."""
         columns = self.__dict__.get("_nodes_columns")
         return len(self.nodes) if columns is None else columns.count
 
