@@ -86,6 +86,12 @@ def test_a_small_run_or_one_without_the_check_stays_in_process(cases, check):
     assert warnings == ["before"] + [f"from {t}" for t in TARGETS]
 
 
+def test_a_single_target_stays_in_process():
+    config = SimpleNamespace(warnings=[])
+    rendered = fanout.render_targets(["krl"], lambda t: Fake(t, config, {}), config, True, 10_000)
+    assert rendered == {"krl": {"krl.txt": str(os.getpid())}}
+
+
 def test_a_process_with_other_threads_does_not_fork():
     stop = threading.Event()
     other = threading.Thread(target=stop.wait)

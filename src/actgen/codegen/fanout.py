@@ -9,9 +9,10 @@ controller (no parse check to share) and does the caller's ``meanwhile`` work (t
 while they run: on two cores the three workers and the parent then share the cores evenly, where
 a parent that also checked a robot target was left with the longest share (about 1.3 s of work
 against 1.0 s per worker, so the last 0.3 s ran on one core). Below that size (the shipped
-library, most tests), and in a process that runs other threads, everything stays in process: a
-fork would cost more than it saves, or be unsafe. Either way the result is the same: the files,
-the warnings in target order, and the error the first failing target (in target order) raised.
+library, most tests), for a single target, and in a process that runs other threads, everything
+stays in process: a fork would cost more than it saves, or be unsafe. Either way the result is
+the same: the files, the warnings in target order, and the error the first failing target (in
+target order) raised.
 """
 
 from __future__ import annotations
@@ -47,7 +48,8 @@ def render_targets(
     them again. ``meanwhile()`` runs once in this process, after its own targets (while the
     workers run, if there are any); an error of a target wins over its error."""
     robots = [t for t in targets if t != PC_TARGET]
-    offload = robots if check and cases >= PARALLEL_CASES and _can_fork() else []
+    alone = len(targets) < 2  # one target: nothing to do side by side
+    offload = robots if check and cases >= PARALLEL_CASES and not alone and _can_fork() else []
     if not offload:
         rendered = {t: backend_of(t).render(check) for t in targets}
         meanwhile()
