@@ -33,6 +33,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 bench: $(STAMP)
+	$(COMPILE)
 	$(BIN)/python benchmarks/run_all.py
 
 clean:
