@@ -169,10 +169,12 @@ async def state(node: Node) -> str:
     return (await (await node.get_child("0:CurrentState")).read_value()).Text
 
 
-async def wait_state(node: Node, wanted: str, timeout: float = 60.0) -> str:
+async def wait_state(node: Node, wanted: str | frozenset[str], timeout: float = 60.0) -> str:
+    """The program's state once it is ``wanted`` (one state or any of a set), or at the timeout."""
+    wanted = frozenset({wanted}) if isinstance(wanted, str) else wanted
     deadline = time.monotonic() + timeout
     current = await state(node)
-    while current != wanted and time.monotonic() < deadline:
+    while current not in wanted and time.monotonic() < deadline:
         await asyncio.sleep(0.01)
         current = await state(node)
     return current

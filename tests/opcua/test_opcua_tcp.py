@@ -85,7 +85,8 @@ def test_pick_runs_on_a_robot_controller_connected_over_tcp(tmp_path, monkeypatc
                         pose(BLOCK_X, BLOCK_Y, 0.031),
                         pose(BLOCK_X, BLOCK_Y, 0.2),
                     )
-                    final = await wait_state(pick, "Ready", 60)
+                    # a run ends Ready, or Halted when the robot had not connected yet: then retried
+                    final = await wait_state(pick, frozenset({"Ready", "Halted"}), 60)
                     result = json.loads(await child_value(pick, f"{ns}:LastResult"))
                     if final == "Ready" or "connected" not in result["message"]:
                         break
