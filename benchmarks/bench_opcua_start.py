@@ -10,7 +10,6 @@ actgen's server module and does nothing; ``normal`` adds ``Server().init()`` (as
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -19,7 +18,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
-from goals import goal, seconds  # noqa: E402  (this folder is not a package)
+from goals import goal, process_cpu, seconds  # noqa: E402  (this folder is not a package)
 
 GOAL_S = 0.4
 SCRIPT = """
@@ -36,12 +35,8 @@ elif mode == "shelf":
 
 
 def cpu(argv: list[str], env: dict[str, str]) -> float:
-    """CPU seconds (user + system) of one fresh process; it must succeed."""
-    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, cwd=ROOT)
-    _pid, status, usage = os.wait4(process.pid, 0)
-    error = process.stderr.read() if process.stderr else b""
-    assert os.waitstatus_to_exitcode(status) == 0, error.decode(errors="replace")[-2000:]
-    return usage.ru_utime + usage.ru_stime
+    """CPU seconds of one fresh process in the repository's root (``goals.process_cpu``)."""
+    return process_cpu(argv, env, ROOT)
 
 
 def main() -> int:

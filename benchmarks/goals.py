@@ -12,6 +12,10 @@ the bare library import for a command), their ratio, the goal and whether it is 
 
 from __future__ import annotations
 
+import os
+import subprocess
+from pathlib import Path
+
 PREFIX = "GOAL |"
 
 
@@ -32,3 +36,13 @@ def goal(name: str, figure: str, floor: str, ratio: float | None, target: str, m
     line = f"{PREFIX} {name} | {figure} | floor {floor} | {ratio_text} | {target} | {verdict}"
     print(line, flush=True)
     return line
+
+
+def process_cpu(argv: list[str], env: dict[str, str], cwd: Path) -> float:
+    """CPU seconds (user + system) of one fresh process, which must succeed: what a command costs
+    without the measuring process's own time in it."""
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, cwd=cwd)
+    _pid, status, usage = os.wait4(process.pid, 0)
+    error = process.stderr.read() if process.stderr else b""
+    assert os.waitstatus_to_exitcode(status) == 0, error.decode(errors="replace")[-2000:]
+    return usage.ru_utime + usage.ru_stime
