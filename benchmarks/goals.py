@@ -42,7 +42,7 @@ def process_cpu(argv: list[str], env: dict[str, str], cwd: Path) -> float:
     """CPU seconds (user + system) of one fresh process, which must succeed: what a command costs
     without the measuring process's own time in it."""
     process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, cwd=cwd)
+    error = process.stderr.read() if process.stderr else b""  # read first: a full pipe would stall the child
     _pid, status, usage = os.wait4(process.pid, 0)
-    error = process.stderr.read() if process.stderr else b""
     assert os.waitstatus_to_exitcode(status) == 0, error.decode(errors="replace")[-2000:]
     return usage.ru_utime + usage.ru_stime

@@ -126,3 +126,12 @@ def test_the_catalogue_the_cells_arm_and_the_protocol_import_neither_the_executo
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
     assert out.stdout.split() == ["False", "False", "False", "True"]
+
+
+def test_a_cell_that_is_a_fifo_is_refused_with_the_cache_on_and_nothing_is_kept(tmp_path):
+    cell = tmp_path / "cell.yaml"
+    os.mkfifo(cell)  # no writer: reading it as a plain file would block for ever
+    cache = tmp_path / "cache"
+    code, stderr, _ = generate(cell, tmp_path / "out", cache)
+    assert code == 2 and "not a regular file" in stderr and "Traceback" not in stderr
+    assert not (tmp_path / "out").exists() and not list(cache.glob("cell/*.json"))

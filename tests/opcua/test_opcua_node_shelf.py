@@ -105,3 +105,39 @@ def test_the_cache_switched_off_builds_the_nodes_and_keeps_no_shelf(tmp_path, mo
     _, facts = _start()
     assert nodeshelf.STATS == {"miss": 1} and facts[1] == "Server"
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_shelf_without_its_marker_is_damaged(sound_shelf, tmp_path):
+    copy = tmp_path / "marker"
+    shutil.copytree(sound_shelf, copy)
+    assert nodeshelf._sound(copy)
+    (copy / nodeshelf.NAME).unlink()  # a cleaner removing empty files: asyncua would rewrite the shelf in place
+    assert not nodeshelf._sound(copy)
+
+
+def test_a_shelf_others_can_write_is_never_opened_nor_replaced(sound_shelf, tmp_path, monkeypatch):
+    monkeypatch.setenv("ACTGEN_CACHE_DIR", str(tmp_path))
+    folder = nodeshelf.shelf_folder()
+    shutil.copytree(sound_shelf, folder)
+    folder.chmod(0o777)  # anyone could have planted its pickle
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
+    nodeshelf.STATS.clear()
+    _, facts = _start()
+    assert nodeshelf.STATS == {"unusable": 1} and facts[1] == "Server"
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+
+
+def test_a_shelf_that_cannot_be_written_leaves_a_server_that_starts(tmp_path, monkeypatch):
+    monkeypatch.setenv("ACTGEN_CACHE_DIR", str(tmp_path))
+    normal_init = Server.init
+
+    async def init(self, shelf_file=None):
+        if shelf_file is not None:
+            raise OSError(28, "No space left on device")  # the first start's shelf on a full disk
+        await normal_init(self)
+
+    monkeypatch.setattr(Server, "init", init)
+    nodeshelf.STATS.clear()
+    _, facts = _start()
+    assert nodeshelf.STATS == {"miss": 1, "unstorable": 1} and facts[1] == "Server"
+    assert not list(nodeshelf.shelf_folder().parent.iterdir())  # no staging folder left behind

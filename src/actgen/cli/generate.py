@@ -29,7 +29,7 @@ from actgen.languages import targets as known_targets
 from actgen.library import Library
 from actgen.loaders import cache
 from actgen.loaders.digest import blake2b
-from actgen.loaders.limited import max_model_bytes
+from actgen.loaders.limited import max_model_bytes, read_limited
 
 CELL_FORMAT = 1  # the layout of a cached cell entry (``cell_facts``)
 
@@ -97,22 +97,25 @@ def cell_config(path: Path) -> GenerateConfig:
 
     facts = cell_facts(load_cell(path))
     config = config_from_facts(facts)  # a bad host or token is refused before anything is kept
-    if key and not (facts["lane"] or {}).get("token"):
+    if key and not (facts["lane"] or {}).get("token") and _file_key(path) == key:  # (unchanged while read)
         cache.write_entry("cell", key, CELL_FORMAT, "facts", facts)
     return config
 
 
 def _cell_key(path: Path) -> str | None:
-    """The cache key of a cell file; None when the cache is off, the file cannot be read or is over
-    the model size limit (``load_cell`` reports both), or the cell's code is already imported (a
-    program that may have patched it, not a command line)."""
+    """The cache key of a cell file; None when the cache is off, or the cell's code is already
+    imported (a program that may have patched it, not a command line), or see ``_file_key``."""
     if cache.cache_dir() is None or "actgen.cell" in sys.modules:
         return None
+    return _file_key(path)
+
+
+def _file_key(path: Path) -> str | None:
+    """A digest of the cell file's bytes under this code; None when it is not a regular file one can
+    read or is over the model size limit (``load_cell`` reports both)."""
     try:
-        if path.stat().st_size > max_model_bytes():
-            return None
-        data = path.read_bytes()
-    except OSError:
+        data = read_limited(path, max_model_bytes())  # a regular file only: never a FIFO or a device
+    except OSError:  # InputLimitError included
         return None
     digest = blake2b(f"{verdicts.code_fingerprint()}\0{CELL_FORMAT}\0".encode(), digest_size=20)
     digest.update(data)

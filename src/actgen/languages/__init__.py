@@ -153,7 +153,9 @@ class RobotFactory:
         return self.description.backend()(program, config, self.description)
 
     def prepare(self) -> None:
-        self.description.backend().prepare()
+        prepare = getattr(self.description.backend(), "prepare", None)  # a plug-in backend may have none
+        if prepare is not None:
+            prepare()
         self.description.interpretation()
 
 

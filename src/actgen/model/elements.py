@@ -286,8 +286,12 @@ class Columns:
 
 def _records(activity: Activity, field: str) -> tuple:
     """``nodes`` or ``edges`` of an activity made from columns: the records, made at the first read."""
-    columns = activity.__dict__.pop(f"_{field}_columns")
-    records = activity.__dict__[field] = columns.records()
+    state = activity.__dict__
+    columns = state.get(f"_{field}_columns")
+    if columns is None:  # another thread made them meanwhile
+        return state[field]
+    records = state.setdefault(field, columns.records())  # made before the columns go: a failure leaves them
+    state.pop(f"_{field}_columns", None)
     return records
 
 

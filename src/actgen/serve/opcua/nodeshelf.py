@@ -19,6 +19,7 @@ digest guards against damage, not against someone who can write there. ``ACTGEN_
 from __future__ import annotations
 
 import asyncio
+import importlib
 import json
 import logging
 import os
@@ -48,26 +49,44 @@ def shelf_folder() -> Path | None:
     if base is None:
         return None
     python = f"{sys.version_info[0]}.{sys.version_info[1]}"
-    return base / "opcua" / f"address-space-asyncua{version('asyncua')}-py{python}-{FORMAT}"
+    backend = _dbm_backend()  # the shelf's file format: one Python build's shelf another cannot open
+    return base / "opcua" / f"address-space-asyncua{version('asyncua')}-py{python}-{backend}-{FORMAT}"
+
+
+def _dbm_backend() -> str:
+    """The module ``dbm`` writes a new shelf with: the first of its documented order importable here."""
+    for name in ("dbm.gnu", "dbm.ndbm", "dbm.dumb"):
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            continue
+        return name.removeprefix("dbm.")
+    return "none"
 
 
 async def initialised(make: Callable[[], Server]) -> Server:
     """``make()``'s server with the standard address space: from a sound shelf, else built the
     normal way (and shelved for the next start)."""
     folder = shelf_folder()
-    if folder is not None and folder.is_dir():
+    if folder is not None and folder.is_dir() and _private(folder):
         if _sound(folder):
             server = make()
             try:
                 await server.init(folder / NAME)
-            except Exception as exc:  # sound bytes asyncua cannot read: rebuilt below
-                log.warning("OPC UA node shelf %s unreadable (%s): building the nodes", folder, exc)
-                _discard(folder)
-            else:
-                STATS["hit"] += 1
+            except Exception as exc:  # noqa: BLE001  (sound bytes asyncua cannot read, or its own setup failed)
+                log.warning("OPC UA node shelf %s not usable (%s): building the nodes", folder, exc)
+                STATS["unusable"] += 1
+                server = make()
+                await server.init()  # the folder is left alone: running servers read it
                 return server
-        else:
-            _discard(folder)
+            STATS["hit"] += 1
+            return server
+        _discard(folder)
+    elif folder is not None and folder.is_dir():  # not the user's own: never unpickled, never replaced
+        STATS["unusable"] += 1
+        server = make()
+        await server.init()
+        return server
     STATS["miss"] += 1
     server = make()
     if folder is None:
@@ -79,9 +98,32 @@ async def initialised(make: Callable[[], Server]) -> Server:
         STATS["unstorable"] += 1
         await server.init()
         return server
-    await server.init(staging / NAME)  # asyncua builds the nodes and, with no shelf there, writes one
+    try:
+        await server.init(staging / NAME)  # asyncua builds the nodes and, with no shelf there, writes one
+    except Exception as exc:  # noqa: BLE001  (disk full, a quota, a dbm error: start without a shelf)
+        log.warning("OPC UA node shelf not stored (%s): building the nodes", exc)
+        STATS["unstorable"] += 1
+        shutil.rmtree(staging, ignore_errors=True)
+        server = make()
+        await server.init()
+        return server
     await asyncio.to_thread(_publish, staging, folder)
     return server
+
+
+def _private(folder: Path) -> bool:
+    """The shelf folder and the folders above it up to the cache's are the user's own and writable by
+    no one else: a shelf is pickle, so one anybody else could have planted is never opened."""
+    base = cache_dir()
+    try:
+        for path in (folder, folder.parent, *([base] if base else [])):
+            info = path.stat()
+            if info.st_uid != os.getuid() or info.st_mode & 0o022:
+                log.warning("OPC UA node shelf %s ignored: %s is not the user's own private folder", folder, path)
+                return False
+    except OSError:
+        return False
+    return True
 
 
 def _staging_folder(folder: Path) -> str:
@@ -104,7 +146,11 @@ def _sound(folder: Path) -> bool:
     try:
         recorded = json.loads((folder / DIGEST).read_text(encoding="utf-8"))
         files = [path for path in _files(folder) if path.name in recorded["files"]]
-        sound = recorded["format"] == FORMAT and _digest(files) == recorded["files"] and bool(files)
+        sound = (
+            recorded["format"] == FORMAT
+            and _digest(files) == recorded["files"]
+            and bool({NAME, f"{NAME}.db"} & set(recorded["files"]))
+        )
     except (OSError, ValueError, KeyError, TypeError):
         sound = False
     if not sound:
@@ -117,9 +163,9 @@ def _publish(staging: Path, folder: Path) -> None:
     """Seal the shelf asyncua wrote in ``staging`` and rename the folder into place; another start
     that got there first wins and ours is dropped. A failure only costs the next start time."""
     try:
-        files = _files(staging)
         if not (staging / NAME).exists() and not (staging / f"{NAME}.db").exists():
             (staging / NAME).touch()  # dbm.dumb's files are nodes.dat/.dir: asyncua looks for the path itself
+        files = _files(staging)  # the marker included: a start without it would rewrite the shelf in place
         digest = {"format": FORMAT, "files": _digest(files)}
         (staging / DIGEST).write_text(json.dumps(digest), encoding="utf-8")
         os.rename(staging, folder)  # atomic; fails when the folder exists (another start won)
