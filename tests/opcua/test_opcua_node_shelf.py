@@ -55,6 +55,7 @@ def test_a_damaged_shelf_falls_back_to_the_normal_init_and_is_rebuilt(sound_shel
     monkeypatch.setenv("ACTGEN_CACHE_DIR", str(tmp_path))
     folder = nodeshelf.shelf_folder()
     shutil.copytree(sound_shelf, folder)
+    folder.parent.chmod(0o700)  # private whatever the umask (copytree made it)
     data = folder / f"{nodeshelf.NAME}.dat"
     data.write_bytes(data.read_bytes()[: data.stat().st_size // 2])  # a start killed while copying, a full disk
     nodeshelf.STATS.clear()
@@ -119,6 +120,7 @@ def test_a_shelf_others_can_write_is_never_opened_nor_replaced(sound_shelf, tmp_
     monkeypatch.setenv("ACTGEN_CACHE_DIR", str(tmp_path))
     folder = nodeshelf.shelf_folder()
     shutil.copytree(sound_shelf, folder)
+    folder.parent.chmod(0o700)  # private whatever the umask (copytree made it)
     folder.chmod(0o777)  # anyone could have planted its pickle
     before = {p.name: p.read_bytes() for p in folder.iterdir()}
     nodeshelf.STATS.clear()
