@@ -89,7 +89,8 @@ def _generate(args: argparse.Namespace) -> int:
 def cell_config(path: Path) -> GenerateConfig:
     """The generation config of the cell file at ``path``: from its cached facts when the file
     validated before under the same code, else validated now (errors with their lines) and kept."""
-    key = _cell_key(path)
+    data = _cell_bytes(path)
+    key = _cell_key(data) if data is not None else None
     config = cache.read_entry("cell", key, CELL_FORMAT, "facts", _from_entry) if key else None
     if config is not None:
         return config
@@ -97,26 +98,29 @@ def cell_config(path: Path) -> GenerateConfig:
 
     facts = cell_facts(load_cell(path))
     config = config_from_facts(facts)  # a bad host or token is refused before anything is kept
-    if key and not (facts["lane"] or {}).get("token") and _file_key(path) == key:  # (unchanged while read)
+    if key and not (facts["lane"] or {}).get("token") and _read_cell(path) == data:  # (unchanged while read)
         cache.write_entry("cell", key, CELL_FORMAT, "facts", facts)
     return config
 
 
-def _cell_key(path: Path) -> str | None:
-    """The cache key of a cell file; None when the cache is off, or the cell's code is already
-    imported (a program that may have patched it, not a command line), or see ``_file_key``."""
+def _cell_bytes(path: Path) -> bytes | None:
+    """The cell file's bytes when its facts may come from the cache; None when the cache is off, the
+    cell's code is already imported (a program that may have patched it, not a command line), or the
+    file is not a regular file one can read within the model size limit (``load_cell`` reports it)."""
     if cache.cache_dir() is None or "actgen.cell" in sys.modules:
         return None
-    return _file_key(path)
+    return _read_cell(path)
 
 
-def _file_key(path: Path) -> str | None:
-    """A digest of the cell file's bytes under this code; None when it is not a regular file one can
-    read or is over the model size limit (``load_cell`` reports both)."""
+def _read_cell(path: Path) -> bytes | None:
     try:
-        data = read_limited(path, max_model_bytes())  # a regular file only: never a FIFO or a device
+        return read_limited(path, max_model_bytes())  # a regular file only: never a FIFO or a device
     except OSError:  # InputLimitError included
         return None
+
+
+def _cell_key(data: bytes) -> str:
+    """The cache key of a cell file's bytes under this code."""
     digest = blake2b(f"{verdicts.code_fingerprint()}\0{CELL_FORMAT}\0".encode(), digest_size=20)
     digest.update(data)
     return digest.hexdigest()
