@@ -17,6 +17,7 @@ from actgen.model.elements import Activity, Edge, Node, NodeKind, is_boundary_re
 from actgen.model.types import known_type_names, parse_type, value_matches
 from actgen.model.wellformed_columns import (
     MAX_DURATION_S,
+    REQUIRED_FIELD,
     arities_hold,
     in_flow_order,
     no_guards,
@@ -166,24 +167,20 @@ def check_lanes(activity: Activity) -> Iterator[Diagnostic]:
             )
 
 
+_MISSING = {  # the message for a node lacking its kind's REQUIRED_FIELD
+    NodeKind.ACTION: "an action node needs 'op' naming a device operation (or 'noop')",
+    NodeKind.CALL: "a call node needs 'behavior' naming the activity it calls",
+    **{kind: f"a {kind.value} node needs 'signal'" for kind in (NodeKind.SEND, NodeKind.ACCEPT)},
+}
+
+
 def check_node_fields(activity: Activity) -> Iterator[Diagnostic]:
     if plain_fields(activity):
         return
-    action, call, signalled = NodeKind.ACTION, NodeKind.CALL, (NodeKind.SEND, NodeKind.ACCEPT)
     for node in activity.nodes:
-        kind = node.kind
-        if kind is action:
-            if not node.op:
-                yield _diag(
-                    "missing-op", "an action node needs 'op' naming a device operation (or 'noop')", node.loc, node.id
-                )
-        elif kind is call:
-            if not node.behavior:
-                yield _diag(
-                    "missing-behavior", "a call node needs 'behavior' naming the activity it calls", node.loc, node.id
-                )
-        elif kind in signalled and not node.signal:
-            yield _diag("missing-signal", f"a {kind.value} node needs 'signal'", node.loc, node.id)
+        field = REQUIRED_FIELD.get(node.kind)
+        if field is not None and not getattr(node, field):
+            yield _diag(f"missing-{field}", _MISSING[node.kind], node.loc, node.id)
         duration = node.duration
         if duration is not None and isinstance(duration, (int, float)) and not 0 <= duration <= MAX_DURATION_S:
             problem = "is negative" if duration < 0 else f"is not a number of seconds in 0..{MAX_DURATION_S:g}"

@@ -29,7 +29,8 @@ def node_to_node(activity: Activity) -> bool:
 
 _DURATION_TYPES = frozenset({float, str, type(None)})
 _ZERO, _MAX = 0.0, float(MAX_DURATION_S)
-_NEEDED = ((NodeKind.ACTION, "op"), (NodeKind.CALL, "behavior"), (NodeKind.SEND, "signal"), (NodeKind.ACCEPT, "signal"))
+# the field each kind cannot do without (``check_node_fields`` reports a node lacking it)
+REQUIRED_FIELD = {NodeKind.ACTION: "op", NodeKind.CALL: "behavior", NodeKind.SEND: "signal", NodeKind.ACCEPT: "signal"}
 _NONE: list[int] = []
 
 
@@ -37,7 +38,7 @@ def plain_fields(activity: Activity) -> bool:
     """Whether ``check_node_fields`` has nothing to report, decided over columns (in C): each
     kind's required field given, every number duration a float in range, no arguments."""
     where = activity.kind_positions
-    for kind, field in _NEEDED:
+    for kind, field in REQUIRED_FIELD.items():
         found = where.get(kind)
         if found and not all(map(activity.node_column(field).__getitem__, found)):
             return False
