@@ -68,7 +68,13 @@ async def initialised(make: Callable[[], Server]) -> Server:
     """``make()``'s server with the standard address space: from a sound shelf, else built the
     normal way (and shelved for the next start)."""
     folder = shelf_folder()
-    if folder is not None and folder.is_dir() and _private(folder):
+    if folder is None:
+        STATS["miss"] += 1
+        return await _built(make)
+    if folder.is_dir():
+        if not _private(folder):  # not the user's own: never unpickled, never replaced
+            STATS["unusable"] += 1
+            return await _built(make)
         if _sound(folder):
             server = make()
             try:
@@ -76,37 +82,37 @@ async def initialised(make: Callable[[], Server]) -> Server:
             except Exception as exc:  # noqa: BLE001  (sound bytes asyncua cannot read, or its own setup failed)
                 log.warning("OPC UA node shelf %s not usable (%s): building the nodes", folder, exc)
                 STATS["unusable"] += 1
-                server = make()
-                await server.init()  # the folder is left alone: running servers read it
-                return server
+                return await _built(make)  # the folder is left alone: running servers read it
             STATS["hit"] += 1
             return server
         _discard(folder)
-    elif folder is not None and folder.is_dir():  # not the user's own: never unpickled, never replaced
-        STATS["unusable"] += 1
-        server = make()
-        await server.init()
-        return server
     STATS["miss"] += 1
+    return await _built_and_shelved(make, folder)
+
+
+async def _built(make: Callable[[], Server]) -> Server:
+    """``make()``'s server with the standard nodes built from asyncua's code (about 2 s of CPU)."""
     server = make()
-    if folder is None:
-        await server.init()
-        return server
+    await server.init()
+    return server
+
+
+async def _built_and_shelved(make: Callable[[], Server], folder: Path) -> Server:
+    """``_built``, with the shelf asyncua writes meanwhile published at ``folder``; a shelf that
+    cannot be written (a full disk, a quota, a dbm error) only costs the next start time."""
     try:
         staging = Path(_staging_folder(folder))
     except OSError:
         STATS["unstorable"] += 1
-        await server.init()
-        return server
+        return await _built(make)
+    server = make()
     try:
         await server.init(staging / NAME)  # asyncua builds the nodes and, with no shelf there, writes one
-    except Exception as exc:  # noqa: BLE001  (disk full, a quota, a dbm error: start without a shelf)
+    except Exception as exc:  # noqa: BLE001
         log.warning("OPC UA node shelf not stored (%s): building the nodes", exc)
         STATS["unstorable"] += 1
         shutil.rmtree(staging, ignore_errors=True)
-        server = make()
-        await server.init()
-        return server
+        return await _built(make)
     await asyncio.to_thread(_publish, staging, folder)
     return server
 
