@@ -202,17 +202,16 @@ class _WristCheck:
     def follow(self, pose: Pose, seed: np.ndarray | None) -> np.ndarray | None:
         """The posture at ``pose``: from ``seed`` when there is one, else (or when that does not
         converge) the one the controller takes from its work posture; None when unreachable."""
-        if seed is not None and not self.beyond_reach(pose):
+        far = self.beyond_reach(pose)  # then no posture reaches it: no solve
+        if seed is not None and not far:
             flange = pose_matrix(pose.position, pose.quaternion) @ self.flange_of_tcp
             q = solve(self.arm.chain, flange, seed, self.arm.limits, iterations=60)
             if q is not None:
                 return q
         key = tuple(round(float(v), 6) for v in (*pose.position, *pose.quaternion))
-        if key not in self.known and self.beyond_reach(pose):
-            self.known[key] = None
         if key not in self.known:
             try:
-                self.known[key] = self.configurator.posture(pose)
+                self.known[key] = None if far else self.configurator.posture(pose)
             except GeometryError:
                 self.known[key] = None
         return self.known[key]
