@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+import background
 import forked_cli
 from actgen.library import Library
 
@@ -45,29 +46,44 @@ def shipped_library() -> Library:
     return library
 
 
+def recorded_assembly_command(folder: Path) -> list[str]:
+    """The demo recipe in the pybullet cell with ``--record FOLDER/rec --json --html FOLDER/run.html``
+    (tests/docs recognises docs/cell.md's recorded run in it)."""
+    return [
+        "run",
+        str(SHIPPED_MODELS / "recipes" / "assembly.json"),
+        "--cell",
+        str(SHIPPED_MODELS / "cells" / "iiwa_cell.yaml"),
+        "--record",
+        str(folder / "rec"),
+        "--json",
+        "--html",
+        str(folder / "run.html"),
+    ]
+
+
+@background.job("recorded_assembly_run")
+def _recorded_assembly_run(folder: Path) -> tuple[Path, subprocess.CompletedProcess]:
+    return folder, forked_cli.run(
+        recorded_assembly_command(folder), cwd=SHIPPED_MODELS.parent, timeout=600, umask=0o022
+    )
+
+
 @pytest.fixture(scope="session")
 def recorded_assembly_run(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
-    """The demo recipe in the pybullet cell with ``--record rec --json --html run.html``, once per
-    session in a process of its own (pybullet, and the umask 022 of a user's shell; forked from
-    this one, tests/forked_cli.py): the run report's browser test reads its report, the umask test
-    its files."""
-    folder = tmp_path_factory.mktemp("recorded-run")
-    return folder, forked_cli.run(
-        [
-            "run",
-            str(SHIPPED_MODELS / "recipes" / "assembly.json"),
-            "--cell",
-            str(SHIPPED_MODELS / "cells" / "iiwa_cell.yaml"),
-            "--record",
-            str(folder / "rec"),
-            "--json",
-            "--html",
-            str(folder / "run.html"),
-        ],
-        cwd=SHIPPED_MODELS.parent,
-        timeout=600,
-        umask=0o022,
-    )
+    """The demo recipe in the pybullet cell, recorded, once per session in a process of its own
+    (pybullet, and the umask 022 of a user's shell; forked from this one, tests/forked_cli.py; in
+    the background lane, tests/background.py): the run report's browser test reads its report,
+    the umask test its files, the docs test its exit code."""
+    return background.result("recorded_assembly_run", tmp_path_factory)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _background_lane(request, tmp_path_factory, _the_test_runs_own_environment):
+    """The long runs the collected tests read, started now in one background child (tests/background.py)."""
+    background.start(request.session.items, tmp_path_factory)
+    yield
+    background.stop()
 
 
 def chromium_path() -> str | None:

@@ -23,6 +23,7 @@ from pathlib import Path
 
 import pytest
 
+import background
 from actgen.cli import COMMANDS, build_parser
 from one_process import Ran, run_in_one_process
 
@@ -95,11 +96,9 @@ SYNOPSES = [b for b in BLOCKS if b.info == "synopsis"]
 SNIPPETS = [b for b in BLOCKS if b.info.split()[:2] == ["python", "runnable"]]
 
 
-@pytest.fixture(scope="module")
-def scratch(tmp_path_factory) -> Path:
+def _scratch(folder: Path) -> Path:
     """A user's clone as far as the docs' commands see it: the models, the generated code and the
     test fixtures the docs show (tests/data/xmi)."""
-    folder = tmp_path_factory.mktemp("docs")
     for name in ("activity_models", "generated", "tests/data/xmi", "tests/verify/data"):
         shutil.copytree(ROOT / name, folder / name)
     return folder
@@ -126,21 +125,40 @@ def _already_run(
     return Ran(done.returncode, done.stdout, done.stderr)
 
 
-@pytest.fixture(scope="module")
-def ran(scratch: Path, tmp_path_factory, recorded_assembly_run) -> dict[tuple[str, int], Ran]:
-    """Every documented command's outcome, by (block, line): all of them in document order in one
-    fresh interpreter (tests/one_process.py) rather than one interpreter each, which paid the
-    imports and the library load 31 times; the commands still run as ``actgen`` runs them, except
-    the one the suite has already run as written (``_already_run``)."""
+@background.job("documented_runs")
+def _documented_runs(folder: Path) -> tuple[Path, dict[tuple[str, int], Ran]]:
+    """The scratch clone and every documented command's outcome, by (block, line): all of them in
+    document order in one child process (tests/one_process.py) rather than one interpreter each,
+    which paid the imports and the library load 31 times; the commands still run as ``actgen``
+    runs them, except the one the suite has already run as written (``_already_run``). In the
+    background lane (tests/background.py), after the recorded run."""
+    scratch = _scratch(folder / "scratch")
+    recorded = background.result("recorded_assembly_run", None)
     commands = [
         (block, line, shlex.split(command, comments=True), expected)
         for block in RUN
         for line, command, expected in block.commands
     ]
-    served = {(b.where, line): _already_run(w[1:], e, recorded_assembly_run) for b, line, w, e in commands}
+    served = {(b.where, line): _already_run(w[1:], e, recorded) for b, line, w, e in commands}
     left = [(block, line, words) for block, line, words, _ in commands if served[block.where, line] is None]
-    outcomes = run_in_one_process([(words[1:], scratch) for _, _, words in left], tmp_path_factory.mktemp("runner"))
-    return {**served, **{(block.where, line): done for (block, line, _), done in zip(left, outcomes)}}
+    outcomes = run_in_one_process([(words[1:], scratch) for _, _, words in left], folder / "runner")
+    return scratch, {**served, **{(block.where, line): done for (block, line, _), done in zip(left, outcomes)}}
+
+
+@pytest.fixture(scope="module")
+def documented_runs(tmp_path_factory, recorded_assembly_run) -> tuple[Path, dict[tuple[str, int], Ran]]:
+    return background.result("documented_runs", tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def scratch(documented_runs) -> Path:
+    """The scratch clone the documented commands ran in (the snippets run there after them)."""
+    return documented_runs[0]
+
+
+@pytest.fixture(scope="module")
+def ran(documented_runs) -> dict[tuple[str, int], Ran]:
+    return documented_runs[1]
 
 
 @pytest.mark.parametrize("block", RUN, ids=[b.where for b in RUN])

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 import actgen.atomic
+import background
 from actgen.atomic import OutputError, StagedTree, write_file
 from actgen.cli import main
 from one_process import Ran, run_in_one_process
@@ -73,12 +74,12 @@ def every_writer(tmp: Path) -> dict[str, list[str]]:
 WRITERS = list(every_writer(Path("/x")))
 
 
-@pytest.fixture(scope="module")
-def written(tmp_path_factory, recorded_assembly_run) -> dict[str, tuple[Path, Ran]]:
+@background.job("umask_writers")
+def _umask_writers(base: Path) -> dict[str, tuple[Path, Ran]]:
     """Every writer's command, each into a folder of its own, in one child process under umask 022
-    (a process of its own: the CAD writers load OpenCascade); ``run --record`` is the session's
-    recorded pybullet run (tests/conftest.py, also under umask 022, with --html as well)."""
-    base = tmp_path_factory.mktemp("umask")
+    (a process of its own: the CAD writers load OpenCascade; in the background lane,
+    tests/background.py); ``run --record`` is the session's recorded pybullet run
+    (tests/conftest.py, also under umask 022, with --html as well)."""
     here = [writer for writer in WRITERS if writer != "run --record"]
     folders = {writer: base / f"w{index}" for index, writer in enumerate(here)}
     for folder in folders.values():
@@ -86,9 +87,14 @@ def written(tmp_path_factory, recorded_assembly_run) -> dict[str, tuple[Path, Ra
     commands = [(every_writer(folders[writer])[writer], ROOT) for writer in here]
     ran = run_in_one_process(commands, base / "runner", umask=0o022)
     found = {writer: (folders[writer], done) for writer, done in zip(here, ran)}
-    folder, done = recorded_assembly_run
+    folder, done = background.result("recorded_assembly_run", None)
     found["run --record"] = (folder, Ran(done.returncode, done.stdout, done.stderr))
     return found
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory, recorded_assembly_run) -> dict[str, tuple[Path, Ran]]:
+    return background.result("umask_writers", tmp_path_factory)
 
 
 @pytest.mark.parametrize("writer", WRITERS)

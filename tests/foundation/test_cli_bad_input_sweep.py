@@ -7,6 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
+import background
 from one_process import Ran, run_here
 
 MODELS = Path(__file__).resolve().parents[2] / "activity_models"
@@ -70,14 +73,26 @@ def test_cad_annotate_with_a_missing_task_file_fails_before_loading_any_library(
     assert not written.exists()
 
 
-def test_quick_demo_runs_from_a_directory_without_activity_models(tmp_path: Path):
-    out = subprocess.run(
-        [sys.executable, "-m", "actgen", "demo", "--quick", "--models", MODELS, "--out", tmp_path / "demo"],
+@background.job("quick_demo")
+def _quick_demo(folder: Path) -> tuple[Path, subprocess.CompletedProcess]:
+    """``python -m actgen demo --quick`` from a folder without activity_models (the demo's entry-point
+    test: a fresh interpreter, so its warnings print as a user's would), in the background lane."""
+    return folder, subprocess.run(
+        [sys.executable, "-m", "actgen", "demo", "--quick", "--models", MODELS, "--out", folder / "demo"],
         capture_output=True,
         text=True,
         timeout=300,
-        cwd=tmp_path,
+        cwd=folder,
     )
+
+
+@pytest.fixture(scope="module")
+def quick_demo(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    return background.result("quick_demo", tmp_path_factory)
+
+
+def test_quick_demo_runs_from_a_directory_without_activity_models(quick_demo):
+    tmp_path, out = quick_demo
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr
     assert "demo complete" in out.stdout
     assert (tmp_path / "demo" / "run_virtual").is_dir()

@@ -2,7 +2,8 @@
 on the UR5e, KRL on the KR 6) over two TCP links; against the one-robot run; and the variant
 without the interlock, whose zone conflict verify reports, run anyway: the robots touch.
 
-Three pybullet runs in two ``actgen`` processes (forked from the test process, ``forked_cli``).
+Three pybullet runs in two ``actgen`` processes (forked from the test process, ``forked_cli``, in
+the background lane, tests/background.py).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import sys
 import pytest
 from multirobot_helpers import CELL, MODELS, TASKS
 
+import background
 import forked_cli
 
 SPEEDUP = 1.5  # issue 17; measured 1.61 in this cell (docs/multirobot.md, "Makespan")
@@ -36,19 +38,42 @@ def _run(*extra: str) -> tuple[int, dict]:
     return done.returncode, json.loads(done.stdout)
 
 
-@pytest.fixture(scope="module")
-def gantt(tmp_path_factory) -> object:
-    return tmp_path_factory.mktemp("run") / "run_gantt.svg"
+@background.job("two_robot_run_compared")
+def _compared(folder) -> tuple[int, dict, object]:
+    gantt = folder / "run_gantt.svg"
+    return (*_run("--task", "two_robot_assembly", "--compare", "one_robot_assembly", "--gantt", str(gantt)), gantt)
 
 
-@pytest.fixture(scope="module")
-def compared(gantt) -> tuple[int, dict]:
-    return _run("--task", "two_robot_assembly", "--compare", "one_robot_assembly", "--gantt", str(gantt))
-
-
-@pytest.fixture(scope="module")
-def unsafe() -> tuple[int, dict]:
+@background.job("two_robot_run_unsafe")
+def _unsafe(folder) -> tuple[int, dict]:
     return _run("--task", "two_robot_assembly_no_interlock")
+
+
+@pytest.fixture(scope="module")
+def two_robot_run_compared(tmp_path_factory) -> tuple[int, dict, object]:
+    """The two-robot run against the one-robot run, with its Gantt chart (in the background lane,
+    tests/background.py)."""
+    return background.result("two_robot_run_compared", tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def gantt(two_robot_run_compared) -> object:
+    return two_robot_run_compared[2]
+
+
+@pytest.fixture(scope="module")
+def compared(two_robot_run_compared) -> tuple[int, dict]:
+    return two_robot_run_compared[:2]
+
+
+@pytest.fixture(scope="module")
+def two_robot_run_unsafe(tmp_path_factory) -> tuple[int, dict]:
+    return background.result("two_robot_run_unsafe", tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def unsafe(two_robot_run_unsafe) -> tuple[int, dict]:
+    return two_robot_run_unsafe
 
 
 def test_the_two_robot_assembly_places_every_part_with_both_programs_interpreted(compared):

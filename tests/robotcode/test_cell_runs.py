@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+import background
 from actgen.library import Library
 from actgen.recipe import load_recipe
 from actgen.runtime.backends.robotprogram import compare_controllers
@@ -22,12 +23,23 @@ RECIPE = ROOT / "activity_models" / "recipes" / "assembly.json"
 pytestmark = pytest.mark.sim
 
 
-@pytest.fixture(scope="module")
-def rows() -> dict[str, dict]:
-    """The four runs, unrecorded: each row carries its run's final part poses (pictures cost ~1 s a run)."""
+@background.job("controller_rows")
+def _controller_rows(_folder: Path) -> dict[str, dict]:
+    """The four runs, unrecorded: each row carries its run's final part poses (pictures cost ~1 s a
+    run); in the background lane (tests/background.py)."""
     library = Library.load([MODELS])
     recipe = load_recipe(str(RECIPE), library).raise_for_errors()
     return {row["controller"]: row for row in compare_controllers(recipe, library, CELL, [MODELS], seed=0)}
+
+
+@pytest.fixture(scope="module")
+def controller_rows(tmp_path_factory) -> dict[str, dict]:
+    return background.result("controller_rows", tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def rows(controller_rows) -> dict[str, dict]:
+    return controller_rows
 
 
 def test_the_virtual_controller_reference_succeeds(rows):

@@ -1,0 +1,131 @@
+"""The suite's few long runs that tests only read (a recorded pybullet run, the docs' commands, the
+quick demo, the two-robot runs, ...), started in ONE background child of the test process when
+the session starts, one after another in the order their first readers come (a uniquely named
+module: tests/ is on ``sys.path`` through the root conftest).
+
+Why: ``make test`` is one pytest process, so on CI's two cores one core waited while, say, the
+docs' thirty commands ran before their tests. Here the "lane" (a fork of the test process,
+``forked_cli.Forked``: no new interpreter, no second collection) runs them beside the tests that
+come first, and a reader waits only for what is not finished yet. Each job runs exactly as its
+fixture ran it before (the same commands, processes and umask); only when it starts changes.
+
+A job is registered with ``@job(NAME)``, NAME being the fixture its readers request (directly or
+through another fixture); the fixture returns ``result(NAME, tmp_path_factory)``. Nothing is
+started for jobs no collected test reads (``pytest tests/sim`` starts only tests/sim's), and
+with another thread running in the test process (a fork could inherit a held lock) every job runs
+in its fixture, as before. The lane has its own actgen cache folder, so no test sees the cache
+entries it writes (nor a half-written one) while it runs. A job's failure is its readers' error.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import traceback
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import forked_cli
+
+JOBS: dict[str, Callable[[Path], Any]] = {}
+RESULT = "result.pickle"
+
+
+def job(name: str) -> Callable[[Callable[[Path], Any]], Callable[[Path], Any]]:
+    """Register ``function(folder) -> picklable result`` as the job behind fixture ``name``."""
+
+    def register(function: Callable[[Path], Any]) -> Callable[[Path], Any]:
+        known = JOBS.get(name)  # the same module imported twice (tests/report imports tests.conftest) is one job
+        where = (function.__code__.co_filename, function.__qualname__)
+        assert known is None or (known.__code__.co_filename, known.__qualname__) == where, f"two jobs named {name}"
+        JOBS.setdefault(name, function)
+        return function
+
+    return register
+
+
+class _Lane:
+    """The background child, the jobs it runs in order, and what it has reported finished."""
+
+    def __init__(self, order: list[str], folders: dict[str, Path], cache: Path):
+        self.order, self.folders, self.finished = order, folders, set()
+
+        def target() -> int:
+            os.environ["ACTGEN_CACHE_DIR"] = str(cache)
+            signal = os.dup(1)  # the readers' pipe: only job names; whatever the jobs print goes to stderr
+            os.dup2(2, 1)
+            for name in order:
+                _run_job(name, folders[name])
+                _done_here[name] = folders[name]
+                os.write(signal, f"{name}\n".encode())  # its result is written whole (renamed) by now
+            return 0
+
+        self.child = forked_cli.Forked(["background-lane", *order], target, forked_cli.ROOT, None, None)
+
+    def wait_for(self, name: str) -> None:
+        while name not in self.finished:
+            line = self.child.stdout.readline()
+            if not line:  # the lane ended without reaching it
+                code = self.child.wait(60)
+                raise AssertionError(
+                    f"the background lane died (exit {code}) before {name}:\n{self.child.stderr_text()}"
+                )
+            self.finished.add(line.strip())
+
+    def stop(self) -> None:
+        self.child.kill()
+        self.child.close()
+
+
+def _run_job(name: str, folder: Path) -> None:
+    try:
+        outcome = ("ok", JOBS[name](folder))
+    except BaseException:  # noqa: BLE001 - handed to the readers, who fail with it
+        outcome = ("error", traceback.format_exc())
+    partial = folder / (RESULT + ".part")
+    partial.write_bytes(pickle.dumps(outcome))
+    partial.rename(folder / RESULT)
+
+
+_lane: _Lane | None = None
+_done_here: dict[str, Path] = {}  # in the lane: the jobs it has run (a later job may read an earlier one's)
+
+
+def start(items: list, tmp_path_factory) -> None:
+    """Start the lane with every registered job some collected item reads, first-read first."""
+    global _lane
+    first: dict[str, int] = {}
+    for index, item in enumerate(items):
+        for name in JOBS.keys() & set(getattr(item, "fixturenames", ())):
+            first.setdefault(name, index)
+    registered = list(JOBS)
+    order = sorted(first, key=lambda name: (first[name], registered.index(name)))
+    if not order or not forked_cli.single_threaded():
+        return
+    folders = {name: tmp_path_factory.mktemp(name) for name in order}
+    _lane = _Lane(order, folders, tmp_path_factory.mktemp("background-cache"))
+
+
+def stop() -> None:
+    global _lane
+    if _lane is not None:
+        _lane.stop()
+        _lane = None
+
+
+def result(name: str, tmp_path_factory) -> Any:
+    """Job ``name``'s result: from the lane (waiting for it if needed), else run here and now."""
+    if name in _done_here:
+        folder = _done_here[name]
+    elif _lane is None or name not in _lane.order:
+        folder = tmp_path_factory.mktemp(name)
+        _run_job(name, folder)
+        _done_here[name] = folder
+    else:
+        _lane.wait_for(name)
+        folder = _lane.folders[name]
+    status, value = pickle.loads((folder / RESULT).read_bytes())
+    if status == "error":
+        raise AssertionError(f"the run behind fixture {name} failed:\n{value}")
+    return value
