@@ -117,7 +117,9 @@ def test_streamline_is_applied_once_and_leaves_an_unknown_object_alone(tmp_path,
     assert streamline(object()) == (0, 0)
 
 
-@pytest.mark.parametrize("language, module", [(KRL, krl), (RAPID, rapid), (URSCRIPT, urscript)], ids=str)
+@pytest.mark.parametrize(
+    "language, module", [(KRL, krl), (RAPID, rapid), (URSCRIPT, urscript)], ids=["krl", "rapid", "urscript"]
+)
 def test_the_checks_parser_of_every_language_is_streamlined(language, module):
     parser, _ = _inline_parser(language, module._Builder)
     reduces = [arg for actions in parser.parser.parser._parse_table.states.values() for _, arg in actions.values()]

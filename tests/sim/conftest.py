@@ -6,11 +6,12 @@ conftest is the one module ``conftest``, and other folders' tests import those n
 from __future__ import annotations
 
 import pytest
-from sim_helpers import CELL, MODELS, ROOT, Streamed, run_isolated, stream_run
+from sim_helpers import CELL, MODELS, ROOT, STREAMED_ROUTES, Streamed, run_isolated, stream_run
 
 # The recorder's Gantt chart (matplotlib's figure, lines, patches): imported here once, so the
 # forked ``--record`` runs of these tests (eight) inherit it instead of importing it each (~0.2 s).
 import actgen.diagrams.gantt  # noqa: F401
+import background
 
 __all__ = ["CELL", "MODELS", "ROOT"]
 
@@ -20,15 +21,24 @@ def isolated():
     return run_isolated
 
 
+@background.job("streamed_runs")
+def _streamed_runs(folder) -> dict[str, Streamed]:
+    """The demo recipe's recorded run on every route (``STREAMED_ROUTES``), in the background lane
+    (tests/background.py): each streams through its pipe to the lane, as it did to the test process."""
+    runs = {}
+    for route in STREAMED_ROUTES:
+        (folder / route).mkdir()
+        runs[route] = stream_run(route, folder / route / "rec")
+    return runs
+
+
 @pytest.fixture(scope="session")
-def streamed(tmp_path_factory):
+def streamed_runs(tmp_path_factory) -> dict[str, Streamed]:
+    return background.result("streamed_runs", tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def streamed(streamed_runs):
     """``streamed(route)``: the demo recipe's recorded run on that route (``STREAMED_ROUTES``),
     run once in the session for every test that reads it."""
-    done: dict[str, Streamed] = {}
-
-    def run(route: str) -> Streamed:
-        if route not in done:
-            done[route] = stream_run(route, tmp_path_factory.mktemp(f"streamed-{route}") / "rec")
-        return done[route]
-
-    return run
+    return streamed_runs.__getitem__
