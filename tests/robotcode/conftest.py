@@ -7,6 +7,7 @@ import json
 import pytest
 from robotcode_helpers import MODELS, PcServer
 
+import background
 import forked_cli
 
 # Each vendor's cell with its own language's program in the interpreter as the robot controller
@@ -25,18 +26,26 @@ def pc():
     server.close()
 
 
+@background.job("vendor_runs")
+def _vendor_runs(_folder) -> dict[str, tuple[int, dict, str]]:
+    """``actgen run`` of the assembly on each vendor cell through its language's program: (exit
+    code, report, stderr) by cell (a pybullet run each), in the background lane (tests/background.py)."""
+    done = {}
+    for cell, options in VENDOR_RUNS.items():
+        recipe, path = MODELS / "recipes" / "assembly.json", MODELS / "cells" / cell
+        command = ["run", str(recipe), "--cell", str(path), *options, "--json"]
+        result = forked_cli.run(command, cwd=MODELS.parent, timeout=600)
+        done[cell] = (result.returncode, json.loads(result.stdout or "{}"), result.stderr)
+    return done
+
+
 @pytest.fixture(scope="session")
-def vendor_run():
-    """``actgen run`` of the assembly on a vendor cell through its language's program: (exit code,
-    report, stderr), run once per cell in the session (a pybullet run each)."""
-    done: dict[str, tuple[int, dict, str]] = {}
+def vendor_runs(tmp_path_factory) -> dict[str, tuple[int, dict, str]]:
+    return background.result("vendor_runs", tmp_path_factory)
 
-    def run(cell: str) -> tuple[int, dict, str]:
-        if cell not in done:
-            recipe, path = MODELS / "recipes" / "assembly.json", MODELS / "cells" / cell
-            command = ["run", str(recipe), "--cell", str(path), *VENDOR_RUNS[cell], "--json"]
-            result = forked_cli.run(command, cwd=MODELS.parent, timeout=600)
-            done[cell] = (result.returncode, json.loads(result.stdout or "{}"), result.stderr)
-        return done[cell]
 
-    return run
+@pytest.fixture(scope="session")
+def vendor_run(vendor_runs):
+    """``vendor_run(cell)``: the assembly's run on that vendor cell, once in the session for every
+    test that reads it."""
+    return vendor_runs.__getitem__
