@@ -19,8 +19,12 @@ entries it writes (nor a half-written one) while it runs. A job's failure is its
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
+import select
+import signal
+import time
 import traceback
 from collections.abc import Callable
 from pathlib import Path
@@ -30,6 +34,7 @@ import forked_cli
 
 JOBS: dict[str, Callable[[Path], Any]] = {}
 RESULT = "result.pickle"
+WAIT = 1800.0  # seconds a reader waits for its job at most: "does not hang", never a timing
 
 
 def job(name: str) -> Callable[[Callable[[Path], Any]], Callable[[Path], Any]]:
@@ -49,33 +54,38 @@ class _Lane:
     """The background child, the jobs it runs in order, and what it has reported finished."""
 
     def __init__(self, order: list[str], folders: dict[str, Path], cache: Path):
-        self.order, self.folders, self.finished = order, folders, set()
+        self.order, self.folders, self.finished, self._heard = order, folders, set(), b""
 
         def target() -> int:
+            os.setsid()  # a group of its own: stop() ends it with whatever its jobs started
             os.environ["ACTGEN_CACHE_DIR"] = str(cache)
-            signal = os.dup(1)  # the readers' pipe: only job names; whatever the jobs print goes to stderr
+            report = os.dup(1)  # the readers' pipe: only job names; whatever the jobs print goes to stderr
             os.dup2(2, 1)
             for name in order:
                 _run_job(name, folders[name])
                 _done_here[name] = folders[name]
-                os.write(signal, f"{name}\n".encode())  # its result is written whole (renamed) by now
+                os.write(report, f"{name}\n".encode())  # its result is written whole (renamed) by now
             return 0
 
         self.child = forked_cli.Forked(["background-lane", *order], target, forked_cli.ROOT, None, None)
 
     def wait_for(self, name: str) -> None:
+        """Until the lane has reported ``name`` (a job hanging past ``WAIT`` seconds fails its reader)."""
+        fd, deadline = self.child.stdout.fileno(), time.monotonic() + WAIT
         while name not in self.finished:
-            line = self.child.stdout.readline()
-            if not line:  # the lane ended without reaching it
-                code = self.child.wait(60)
-                raise AssertionError(
-                    f"the background lane died (exit {code}) before {name}:\n{self.child.stderr_text()}"
-                )
-            self.finished.add(line.strip())
+            readable, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
+            chunk = os.read(fd, 4096) if readable else b""
+            if not chunk:  # the lane ended without reaching it, or it hangs
+                self.stop()
+                raise AssertionError(f"the background lane stopped before {name}:\n{self.child.stderr_text()[-5000:]}")
+            *lines, self._heard = (self._heard + chunk).split(b"\n")
+            self.finished.update(line.decode() for line in lines)
 
     def stop(self) -> None:
-        self.child.kill()
-        self.child.close()
+        if self.child.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(self.child.pid, signal.SIGKILL)
+            self.child.wait()
 
 
 def _run_job(name: str, folder: Path) -> None:
@@ -111,6 +121,7 @@ def stop() -> None:
     global _lane
     if _lane is not None:
         _lane.stop()
+        _lane.child.close()
         _lane = None
 
 
