@@ -93,8 +93,13 @@ def _umask_writers(base: Path) -> dict[str, tuple[Path, Ran]]:
 
 
 @pytest.fixture(scope="module")
-def written(tmp_path_factory, recorded_assembly_run) -> dict[str, tuple[Path, Ran]]:
+def umask_writers(tmp_path_factory, recorded_assembly_run) -> dict[str, tuple[Path, Ran]]:
     return background.result("umask_writers", tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def written(umask_writers) -> dict[str, tuple[Path, Ran]]:
+    return umask_writers
 
 
 @pytest.mark.parametrize("writer", WRITERS)
