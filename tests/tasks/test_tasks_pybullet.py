@@ -9,27 +9,42 @@ import json
 import pytest
 from tasks_paths import MODELS, ROOT, TASKS_RECIPE
 
+import background
 import forked_cli
 
 pytestmark = pytest.mark.sim
 
 
-def test_the_task_tree_recovers_from_a_grip_miss_and_a_failed_localisation_in_the_pybullet_cell():
-    proc = forked_cli.run(
-        [
-            "run",
-            str(TASKS_RECIPE),
-            "--cell",
-            str(MODELS / "cells" / "iiwa_cell.yaml"),
-            "--json",
-            "--fault",
-            "4:grip_miss",
-            "--fault",
-            "6:localization_failure",
-        ],
-        cwd=ROOT,
-        timeout=600,
-    )
+CELL = str(MODELS / "cells" / "iiwa_cell.yaml")
+RUNS = {
+    "faults": [
+        "run",
+        str(TASKS_RECIPE),
+        "--cell",
+        CELL,
+        "--json",
+        "--fault",
+        "4:grip_miss",
+        "--fault",
+        "6:localization_failure",
+    ],
+    "controller": ["run", str(TASKS_RECIPE), "--cell", CELL, "--via-controller", "--json"],
+}
+
+
+@background.job("task_tree_runs")
+def _task_tree_runs(_folder):
+    """Both runs, one after the other, in the background lane (tests/background.py)."""
+    return {name: forked_cli.run(argv, cwd=ROOT, timeout=600) for name, argv in RUNS.items()}
+
+
+@pytest.fixture(scope="module")
+def task_tree_runs(tmp_path_factory):
+    return background.result("task_tree_runs", tmp_path_factory)
+
+
+def test_the_task_tree_recovers_from_a_grip_miss_and_a_failed_localisation_in_the_pybullet_cell(task_tree_runs):
+    proc = task_tree_runs["faults"]
     assert proc.returncode == 0, proc.stderr[-2000:]
     report = json.loads(proc.stdout)
     attempts = [(s["order"], s["attempt"], s["status"], s.get("reason")) for s in report["skills"]]
@@ -49,10 +64,8 @@ def test_the_task_tree_recovers_from_a_grip_miss_and_a_failed_localisation_in_th
     assert parts["block_3"]["placed_by"]["order"] == 8
 
 
-def test_the_task_tree_runs_through_the_generated_controller_and_the_virtual_robot_controller():
-    cell = str(MODELS / "cells" / "iiwa_cell.yaml")
-    command = ["run", str(TASKS_RECIPE), "--cell", cell, "--via-controller", "--json"]
-    proc = forked_cli.run(command, cwd=ROOT, timeout=600)
+def test_the_task_tree_runs_through_the_generated_controller_and_the_virtual_robot_controller(task_tree_runs):
+    proc = task_tree_runs["controller"]
     assert proc.returncode == 0, proc.stderr[-2000:]
     report = json.loads(proc.stdout)
     assert report["route"] == "controller"
