@@ -9,12 +9,20 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 import background
 import forked_cli
 from actgen.library import Library
 
 SHIPPED_MODELS = Path(__file__).resolve().parents[1] / "activity_models"
+
+# Hypothesis's defaults time each example (a 200 ms deadline) and how fast inputs are drawn (the
+# too_slow health check): timed assertions, which fail on a loaded machine (a cad round-trip test
+# did while the background lane ran beside it) and prove nothing about the property. A test that
+# passes its own settings keeps them; what it leaves out comes from here.
+settings.register_profile("actgen", deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile("actgen")
 
 # Started in the background by a shell without job control (``make test &`` in a script, nohup),
 # the suite begins with SIGINT ignored and every command it starts inherits that, so the Ctrl-C
