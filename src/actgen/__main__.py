@@ -2,7 +2,7 @@
 second, longer on a loaded machine) ends it as one inside a command does: one line, exit 130."""
 
 try:
-    from actgen.cli import main
+    from actgen.cli import entry
 except KeyboardInterrupt:
     import sys
 
@@ -10,4 +10,4 @@ except KeyboardInterrupt:
     exec("")  # clears CPython's "unhandled interrupt" mark: see actgen.cli._forget_unhandled_interrupt
     raise SystemExit(130) from None
 
-raise SystemExit(main())
+entry()

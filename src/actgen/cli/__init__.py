@@ -13,9 +13,11 @@ import os
 import signal
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from actgen import __version__
 from actgen.cli.output import set_pretty
+from actgen.cli.process_end import end_process
 from actgen.errors import ActgenError, ModelError, printable
 from actgen.loaders import cache
 from actgen.loaders.limited import set_max_model_bytes
@@ -135,6 +137,12 @@ def _add_everywhere(parser: argparse.ArgumentParser) -> None:
 
 def _command_of(argv: Sequence[str]) -> str | None:
     return next((a for a in argv if not a.startswith("-")), None)
+
+
+def entry() -> NoReturn:
+    """The ``actgen`` console script and ``python -m actgen``: ``main`` on the process's
+    arguments, then the process ends (``process_end``: quickly where nothing is left to do)."""
+    end_process(main(), _command_of(sys.argv[1:]))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
