@@ -23,6 +23,7 @@ from actgen.loaders.yaml_columns import (
     plain_edges,
     plain_nodes,
 )
+from actgen.loaders.yaml_json import json_tree
 from actgen.loaders.yaml_keys import (
     ACTIVITY_KEYS,
     EDGE_KEYS,
@@ -459,11 +460,19 @@ class _Shape:
 
 
 def load_yaml(path: str, data: bytes) -> LoadResult:
-    """Load every activity in one YAML file; all problems come back as diagnostics."""
+    """Load every activity in one YAML file; all problems come back as diagnostics. Indented JSON:
+    by the C decoder (``yaml_json``), a file with a problem again the full way (each key's line)."""
     try:
-        tree = load_tree(path, read_text(path, data), plain_items=True)
+        text = read_text(path, data)
+        if (tree := json_tree(text)) is not None and not (result := _activities(path, tree)).diagnostics:
+            return result
+        tree = load_tree(path, text, plain_items=True)
     except YamlTreeError as exc:
         return LoadResult(activities=[], diagnostics=[exc.diagnostic])
+    return _activities(path, tree)
+
+
+def _activities(path: str, tree: Any) -> LoadResult:
     shape = _Shape(path)
     activities: list[Activity] = []
     if isinstance(tree, YMap) and "activities" in tree:
@@ -478,13 +487,9 @@ def load_yaml(path: str, data: bytes) -> LoadResult:
         for index, item in enumerate(items):
             entry = shape.mapping(item, "an activity", items.line_of(index))
             if entry is not None:
-                activity = shape.activity(entry)
-                if activity is not None:
-                    activities.append(activity)
+                activities.extend(filter(None, [shape.activity(entry)]))  # (None for a refused one)
     elif isinstance(tree, YMap):
-        activity = shape.activity(tree)
-        if activity is not None:
-            activities.append(activity)
+        activities.extend(filter(None, [shape.activity(tree)]))
     else:
         shape.error(
             "bad-value",
