@@ -12,10 +12,11 @@ the per-item path, which names each problem with its line: same records, same di
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from itertools import islice, repeat
 
 from actgen.errors import SourceLocation
+from actgen.loaders.yaml_events import Rows, YList
 from actgen.loaders.yaml_keys import ID_PATTERN, PLAIN_NODE_KEYS, TEXT_NODE_KEYS, TEXT_TYPES
 from actgen.model.elements import NODE_KINDS, Columns, Edge, EdgeKind, Node
 
@@ -31,12 +32,23 @@ _EMPTY = frozenset({"args", "outputs"})  # a plain node has neither
 
 
 def all_plain(items: list) -> bool:
-    """Whether every item is a plain dict (a one-line mapping of the bulk read)."""
-    return bool(items) and set(map(type, items)) == {dict}
+    """Whether every item is a plain dict (a one-line mapping of the bulk read), or the list is a
+    big run's columns (``Rows``)."""
+    return items.__class__ is Rows or (bool(items) and set(map(type, items)) == {dict})
 
 
-def _column(items: list[dict], key: str, keys: set[str]) -> list | repeat:
-    return list(map(_GET, items, repeat(key))) if key in keys else repeat(None)
+def listed(items: YList) -> YList:
+    """The list itself, or the dicts of a big run's columns (``Rows``) for the per-item path."""
+    return items.as_list() if items.__class__ is Rows else items
+
+
+def _columns(items: YList) -> tuple[set[str], Callable[[str], list | repeat], int, int]:
+    """(the keys, each key's column, how many items, how many keys all hold) of plain dicts or Rows."""
+    if items.__class__ is Rows:
+        run = items.run
+        return run.keys, lambda key: run.column(key) if key in run.keys else repeat(None), run.count, run.pairs
+    keys = set().union(*items)
+    return keys, lambda key: list(map(_GET, items, repeat(key))) if key in keys else repeat(None), len(items), -1
 
 
 def _texts(column: list | repeat) -> bool:
@@ -50,29 +62,31 @@ def _or_empty(column: list | repeat) -> list | repeat:
     return [value or "" for value in column] if None in column else column
 
 
-def plain_nodes(items: list[dict], lines: list[int], path: str) -> Columns | None:
-    """The nodes of ``items`` (all plain dicts, ``lines`` their lines) as columns, when every one
-    is a node of text values only that the per-item path would build as is; None otherwise. The
-    records are made from the columns when first read (``model.elements.Columns``)."""
-    keys = set().union(*items)
+def plain_nodes(items: YList, path: str) -> Columns | None:
+    """The nodes of ``items`` (plain dicts or Rows, at ``items.item_lines``) as columns, when
+    every one is a node of text values only that the per-item path would build as is; None
+    otherwise. The records are made from the columns when first read (``model.elements.Columns``);
+    the items are cleared (the tree is read once)."""
+    keys, column, count, _pairs = _columns(items)
     if not PLAIN_NODE_KEYS.issuperset(keys) or "id" not in keys or "kind" not in keys:
         return None
-    ids = _column(items, "id", keys)
-    kinds = list(map(NODE_KINDS.get, map(_GET, items, repeat("kind"))))
+    ids = column("id")
+    kinds = list(map(NODE_KINDS.get, column("kind")))
     if None in kinds or not _STR.issuperset(map(type, ids)) or not _IDS.fullmatch("\n".join(ids)):
         return None
-    name, lane, behavior, op, signal, decision_input, doc = (_column(items, key, keys) for key in TEXT_NODE_KEYS)
+    name, lane, behavior, op, signal, decision_input, doc = map(column, TEXT_NODE_KEYS)
     if not all(map(_texts, (name, lane, behavior, op, signal, decision_input, doc))):
         return None
-    duration = _column(items, "duration", keys)
+    duration = column("duration")
     if duration.__class__ is not repeat and not _DURATION_TYPES.issuperset(map(type, duration)):
         return None
-    locations = map(_LOCATION, repeat(path), lines)
+    locations = map(_LOCATION, repeat(path), items.item_lines)
+    items.clear()
     values = (
         ids, kinds, _or_empty(name), lane, behavior, op, iter(dict, None), duration, signal, repeat(()), decision_input,
         _or_empty(doc), locations,
     )  # fmt: skip
-    return Columns(_NODE, Node.FIELDS, dict(zip(Node.FIELDS, values)), len(ids), _EMPTY)
+    return Columns(_NODE, Node.FIELDS, dict(zip(Node.FIELDS, values)), count, _EMPTY)
 
 
 class PlainEdges:
@@ -100,20 +114,21 @@ class PlainEdges:
         return Columns(_EDGE, Edge.FIELDS, dict(zip(Edge.FIELDS, values)), len(self.sources))
 
 
-def plain_edges(items: list[dict], lines: list[int], path: str) -> PlainEdges | None:
-    """The edges of ``items`` (all plain dicts) when every one is ``{from: a, to: b}`` between two
-    nodes (no pin, no ``$name``, nothing else); None otherwise."""
-    if set().union(*items) != _EDGE_KEYS or sum(map(len, items)) != 2 * len(items):
+def plain_edges(items: YList, path: str) -> PlainEdges | None:
+    """The edges of ``items`` (plain dicts or Rows) when every one is ``{from: a, to: b}`` between
+    two nodes (no pin, no ``$name``, nothing else); None otherwise. The items are cleared then."""
+    keys, column, count, pairs = _columns(items)
+    if keys != _EDGE_KEYS or (pairs if pairs >= 0 else sum(map(len, items))) != 2 * count:
         return None
-    sources = list(map(_GET, items, repeat("from")))
-    targets = list(map(_GET, items, repeat("to")))
+    sources, targets = column("from"), column("to")
     if not _STR.issuperset(map(type, sources)) or not _STR.issuperset(map(type, targets)):
         return None
     ends = "\n".join(sources) + "\n" + "\n".join(targets)
     if "." in ends or "$" in ends or "" in sources or "" in targets:
         return None
     found = PlainEdges()
-    found.add(sources, targets, map(_LOCATION, repeat(path), lines))
+    found.add(sources, targets, map(_LOCATION, repeat(path), items.item_lines))
+    items.clear()
     return found
 
 

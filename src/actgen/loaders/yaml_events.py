@@ -19,6 +19,7 @@ from yaml.constructor import ConstructorError, SafeConstructor
 
 from actgen.errors import ActgenError, ControlSignal, Diagnostic, SourceLocation
 from actgen.loaders.yaml_lines import MARK, Run, find_runs
+from actgen.loaders.yaml_rows import Columned
 from actgen.loaders.yaml_simple import simple_root
 
 try:  # the C parser is 5-10 times faster on big files
@@ -75,6 +76,35 @@ class YList(list):
         return self.item_lines[index] if index < len(self.item_lines) else self.line
 
 
+class Rows(YList):
+    """An activity's ``nodes`` or ``edges`` read in bulk as one big run, kept as columns (``run``,
+    ``yaml_rows.Columned``): it holds no items until ``as_list`` makes them. Only the model loader
+    meets one (``parse_tree(plain_items=True)``), and reads its columns or asks for the list."""
+
+    __slots__ = ("run",)
+    run: Columned
+
+    def as_list(self) -> YList:
+        """The plain dicts, as the dict way decodes them, in a YList at the same lines."""
+        items = YList(self.run.dicts())
+        items.line, items.item_lines = self.line, self.item_lines
+        return items
+
+
+def placed(items: list | Columned, lines: list[int], line: int, key: Any) -> YList:
+    """A run's items as the list under ``key`` (at ``line``): columns only for nodes and edges."""
+    if items.__class__ is Columned and key in _ROW_KEYS:
+        found: YList = Rows()
+        found.run = items
+    else:
+        found = YList(items.dicts() if items.__class__ is Columned else items)
+    found.line, found.item_lines = line, list(lines)
+    return found
+
+
+_ROW_KEYS = frozenset({"nodes", "edges"})
+
+
 class YamlTreeError(ActgenError):
     def __init__(self, diagnostic: Diagnostic):
         self.diagnostic = diagnostic
@@ -109,6 +139,8 @@ class _Tree:
             run = self.runs[index]
         except (ValueError, IndexError):
             raise _NotPlain() from None
+        if self.stack and self.stack[-1][0].__class__ is Rows:
+            self.stack[-1][0] = self.stack[-1][0].as_list()  # a second run in the same list
         if run is None or not self.stack or self.stack[-1][0].__class__ is not YList:
             raise _NotPlain()
         self.runs[index] = None
@@ -152,6 +184,8 @@ class _Tree:
             return
         frame = self.stack[-1]
         container = frame[0]
+        if container.__class__ is Rows:  # an item after a run: the list is made of items after all
+            container = frame[0] = container.as_list()
         if container.__class__ is YList:
             container.append(value)
             container.item_lines.append(line)
@@ -231,6 +265,15 @@ def _plain_value(value: str) -> Any:
     return found
 
 
+def _activity_list(stack: list[list[Any]]) -> bool:
+    """Whether the open list is a key's value in the root mapping or in an item of its
+    ``activities`` (where an activity's nodes and edges are: ``placed`` picks them by key)."""
+    depth = len(stack)
+    if depth < 2 or stack[-2][0].__class__ is not YMap:
+        return False
+    return depth == 2 or (depth == 4 and stack[0][1] == "activities" and stack[1][0].__class__ is YList)
+
+
 def _content(tree: _Tree, get: Any) -> bool:
     """Consume the events of one document's content (after DocumentStart); True when that
     included the DocumentEnd (a document with no content)."""
@@ -249,6 +292,11 @@ def _content(tree: _Tree, get: Any) -> bool:
             if value[:1] == MARK and tree.runs is not None and event.implicit[0] and event.tag is None:
                 items, lines = tree.take(value)
                 container = stack[-1][0]
+                if items.__class__ is Columned:
+                    if not container and _activity_list(stack):
+                        stack[-1][0] = placed(items, lines, container.line, stack[-2][1])
+                        continue
+                    items = items.dicts()
                 container.extend(items)
                 container.item_lines.extend(lines)
             else:
@@ -288,7 +336,9 @@ def parse_tree(path: str, text: str, one_line_items: bool = True, plain_items: b
     found = find_runs(text) if one_line_items else None
     runs = found[1].decode(dict if plain_items else YMap, YList, _Typing) if found is not None else None
     if found is not None and runs is not None:
-        root = simple_root(found[0], runs, YMap, YList, _plain_value)  # a generated file's top lines, no libyaml
+        root = simple_root(
+            found[0], runs, YMap, YList, _plain_value, placed
+        )  # a generated file's top lines, no libyaml
         if root is not None:
             return root
         try:

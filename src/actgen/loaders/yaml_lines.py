@@ -21,9 +21,10 @@ import json
 import re
 from typing import Any, Protocol
 
+from actgen.loaders.yaml_rows import MIN_ROWS, Columned, admitted, decode_rows
+
 MARK = "\ue000"  # a private-use character: a file that holds one is read the full way
 _KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-_VALUE = re.compile(r"(?:[A-Za-z0-9_$]|[-+.][A-Za-z0-9_])[A-Za-z0-9_.$+\-]*")
 _BODY = r"[A-Za-z0-9_.$+\-,: ]+"
 # a run: lines that are all one-line mappings (or all one-line lists) at the same indentation
 RUN = re.compile(
@@ -39,7 +40,7 @@ _LIST_TYPED = re.compile(r'(?:^|",")([-0-9+.nNtTfFyYoO][^,"]*)')
 # YAML line breaks other than "\n" (CRLF is made "\n" first): line counts would differ from libyaml's
 _OTHER_BREAKS = re.compile("[\r\x85\u2028\u2029]")
 
-Run = tuple[list[Any], list[int]]  # the items of one run and the line of each
+Run = tuple["list[Any] | Columned", list[int]]  # the items of one run (or its columns) and the line of each
 
 
 class Typing(Protocol):
@@ -59,56 +60,47 @@ class Runs:
         self.shape: list[tuple[bool, int, int, int]] = []  # (is a map, first body, how many, first line)
 
     def decode(self, ymap: type, ylist: type, typed: Typing) -> list[Run] | None:
-        """The runs as (items, lines), or None when something needs the full way."""
+        """The runs as (items, lines), or None when something needs the full way. For plain dicts
+        (the model loader's), a big run's items may come as columns (``yaml_rows.Columned``)."""
         try:
-            maps = self._maps(ymap, typed)
+            columned = self._columned(typed) if ymap is dict else {}
+            rest = [body for number, (is_map, first, count, _line) in enumerate(self.shape)
+                    if is_map and number not in columned for body in self.maps[first : first + count]]  # fmt: skip
+            maps = _maps(rest, ymap, typed)
             lists = self._lists(ylist, typed)
         except ValueError:  # not the JSON the rewrite makes: the text was not simple after all
             return None
         if maps is None or lists is None:
             return None
         runs: list[Run] = []
-        for is_map, first, count, line in self.shape:
-            items = (maps if is_map else lists)[first : first + count]
+        taken = 0
+        for number, (is_map, first, count, line) in enumerate(self.shape):
             lines = list(range(line, line + count))
+            if number in columned:
+                runs.append((columned[number], lines))
+                continue
+            if is_map:
+                items, taken = maps[taken : taken + count], taken + count
+            else:
+                items = lists[first : first + count]
             if not is_map or ymap is not dict:  # plain dicts: the line is the list's item line alone
-                for item, number in zip(items, lines):
-                    item.line = number
+                for item, at in zip(items, lines):
+                    item.line = at
             if not is_map:
                 for item in items:
                     item.item_lines = [item.line] * len(item)
             runs.append((items, lines))
         return runs
 
-    def _maps(self, ymap: type, typed: Typing) -> list[Any] | None:
-        if not self.maps:
-            return []
-        joined = '"},{"'.join(self.maps)
-        pairs, commas = joined.count(": "), joined.count(", ")
-        if joined.count(" ") != pairs + commas or joined.count(":") != pairs:
-            return None
-        if joined.count(",") != commas + len(self.maps) - 1:
-            return None
-        text = '[{"' + joined.replace(", ", '","').replace(": ", '":"') + '"}]'
-        if '""' in text:
-            return None  # an empty key or value
-        candidates = set(_MAP_TYPED.findall(joined))  # the values that start with a sign among them
-        if not _admitted(candidates):
-            return None
-        text, retyped = _as_json_values(text, typed.values(candidates))
-        items = json.loads(text, object_pairs_hook=ymap) if ymap is not dict else json.loads(text)
-        if sum(map(len, items)) != pairs:
-            return None  # a key twice in one item: the full way names it
-        if not all(_KEY.fullmatch(key) and typed.is_name(key) for key in set().union(*items)):
-            return None
-        if retyped:  # what JSON cannot write (a date): put in place item by item
-            unchanged = retyped.keys().isdisjoint
-            for item in items:
-                if not unchanged(item.values()):
-                    for key, value in item.items():
-                        if value in retyped:
-                            item[key] = retyped[value]
-        return items
+    def _columned(self, typed: Typing) -> dict[int, Columned]:
+        """The big runs of mappings that decode as columns, by run number."""
+        found = {}
+        for number, (is_map, first, count, _line) in enumerate(self.shape):
+            if is_map and count >= MIN_ROWS:
+                run = decode_rows(self.maps[first : first + count], typed, lambda bodies: _maps(bodies, dict, typed))
+                if run is not None:
+                    found[number] = run
+        return found
 
     def _lists(self, ylist: type, typed: Typing) -> list[Any] | None:
         if not self.lists:
@@ -122,12 +114,44 @@ class Runs:
             return None
         items = json.loads(text)
         candidates = set(_LIST_TYPED.findall('","'.join(self.lists).replace(", ", '","')))
-        if not _admitted(candidates):
+        if not admitted(candidates):
             return None
         retyped = typed.values(candidates)
         if retyped:
             return [ylist([retyped.get(v, v) for v in item]) for item in items]
         return [ylist(item) for item in items]
+
+
+def _maps(bodies: list[str], ymap: type, typed: Typing) -> list[Any] | None:
+    """The mappings of ``bodies``, one each (``ymap`` or plain dicts), or None."""
+    if not bodies:
+        return []
+    joined = '"},{"'.join(bodies)
+    pairs, commas = joined.count(": "), joined.count(", ")
+    if joined.count(" ") != pairs + commas or joined.count(":") != pairs:
+        return None
+    if joined.count(",") != commas + len(bodies) - 1:
+        return None
+    text = '[{"' + joined.replace(", ", '","').replace(": ", '":"') + '"}]'
+    if '""' in text:
+        return None  # an empty key or value
+    candidates = set(_MAP_TYPED.findall(joined))  # the values that start with a sign among them
+    if not admitted(candidates):
+        return None
+    text, retyped = _as_json_values(text, typed.values(candidates))
+    items = json.loads(text, object_pairs_hook=ymap) if ymap is not dict else json.loads(text)
+    if sum(map(len, items)) != pairs:
+        return None  # a key twice in one item: the full way names it
+    if not all(_KEY.fullmatch(key) and typed.is_name(key) for key in set().union(*items)):
+        return None
+    if retyped:  # what JSON cannot write (a date): put in place item by item
+        unchanged = retyped.keys().isdisjoint
+        for item in items:
+            if not unchanged(item.values()):
+                for key, value in item.items():
+                    if value in retyped:
+                        item[key] = retyped[value]
+    return items
 
 
 def _as_json_values(text: str, retyped: dict[str, Any]) -> tuple[str, dict[str, Any]]:
@@ -160,11 +184,6 @@ def _json_literal(value: Any) -> str | None:
         text = float.__repr__(value)
         return _JSON_SPECIAL.get(text, text)
     return None
-
-
-def _admitted(values: set[str]) -> bool:
-    """Whether every value that starts with a sign or a dot is one the line pattern admits."""
-    return all(_VALUE.fullmatch(value) for value in values if value[0] in "-+.")
 
 
 def find_runs(text: str) -> tuple[str, Runs] | None:

@@ -20,6 +20,7 @@ from actgen.loaders.yaml_columns import (
     chain_edges,
     is_node_id,
     joined_edges,
+    listed,
     plain_edges,
     plain_nodes,
 )
@@ -231,11 +232,10 @@ class _Shape:
         """The nodes: as columns when every one is plain (``plain_nodes``); else one of text values
         only is built here, any other by ``checked_node``, with every check and its message."""
         items = self.sequence(data.get("nodes"), "nodes", data.line_of("nodes"), element)
-        if all_plain(items):  # one-line items only (a big model): column by column when all are plain
-            built = plain_nodes(items, items.item_lines, self.path)
-            if built is not None:
-                items.clear()  # the tree is read once
-                return built
+        built = plain_nodes(items, self.path) if all_plain(items) else None  # one-line items only: columns
+        if built is not None:
+            return built
+        items = listed(items)  # (a big run's columns the column path refused: its dicts)
         found: list[Node] = []
         append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):
@@ -399,11 +399,10 @@ class _Shape:
 
     def edges(self, data: YMap, element: str | None) -> list[Edge] | PlainEdges:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
-        if all_plain(items):
-            built = plain_edges(items, items.item_lines, self.path)
-            if built is not None:
-                items.clear()
-                return built
+        built = plain_edges(items, self.path) if all_plain(items) else None
+        if built is not None:
+            return built
+        items = listed(items)
         found: list[Edge] = []
         append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):

@@ -32,10 +32,12 @@ LINE = re.compile(
 )
 
 
-def simple_root(text: str, runs: list, ymap: type, ylist: type, typed: Callable[[str], Any]) -> Any:
+def simple_root(
+    text: str, runs: list, ymap: type, ylist: type, typed: Callable[[str], Any], placed: Callable[..., Any]
+) -> Any:
     """The top-level mapping of ``text`` (the runs of ``runs`` in place of their placeholders,
     each run taken once), or None when a line is not one of the simple forms. ``typed``: the
-    value a plain scalar reads as."""
+    value a plain scalar reads as; ``placed(items, lines, line, key)``: a run as a key's list."""
     root = ymap()
     root.key_lines = {}
     pending: str | None = None  # a key written "key:" waiting for its run (or for nothing: null)
@@ -51,9 +53,7 @@ def simple_root(text: str, runs: list, ymap: type, ylist: type, typed: Callable[
             if pending is None or index in taken or index >= len(runs) or runs[index] is None:
                 return None
             items, lines = runs[index]
-            value = ylist(items)
-            value.line, value.item_lines = number, list(lines)
-            root[pending] = value
+            root[pending] = placed(items, lines, number, pending)
             taken.add(index)
             pending = None
             continue
