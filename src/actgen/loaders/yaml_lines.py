@@ -186,6 +186,15 @@ def _json_literal(value: Any) -> str | None:
     return None
 
 
+def _bodies(text: str, start: int, end: int, indent: str, is_map: bool) -> list[str]:
+    """The bodies of the run at ``text[start:end]``: split between one item's closing bracket and
+    the next one's opening (faster than a pattern) unless a line ends in spaces."""
+    if text[end - 1] == " " or text.find(" \n", start, end) >= 0:
+        return (_MAP_BODY if is_map else _LIST_BODY).findall(text, start, end)
+    between = ("}\n" if is_map else "]\n") + indent + ("- {" if is_map else "- [")
+    return text[start + len(indent) + 3 : end - 1].split(between)
+
+
 def find_runs(text: str) -> tuple[str, Runs] | None:
     """``text`` with each run of one-line items made one placeholder line (and blank lines), and
     the runs; None when the text holds no such line or cannot be read this way."""
@@ -205,7 +214,7 @@ def find_runs(text: str) -> tuple[str, Runs] | None:
         start, end = match.span()
         line += count("\n", position, start)
         is_map = match.group(1) is not None
-        found = (_MAP_BODY if is_map else _LIST_BODY).findall(text, start, end)
+        found = _bodies(text, start, end, match.group(1 if is_map else 2), is_map)
         bodies = runs.maps if is_map else runs.lists
         runs.shape.append((is_map, len(bodies), len(found), line))
         bodies.extend(found)

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import json
 import re
-from itertools import compress, count, repeat
-from operator import not_
+from functools import lru_cache
+from itertools import compress, repeat
 
 TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
 if TYPE_CHECKING:
@@ -78,6 +78,32 @@ def _shared(column: list[str]) -> list[str]:
     return list(map(one.__getitem__, column))
 
 
+def _odd(joined: str, order: list[str], most: int) -> list[int] | None:
+    """The indexes of the items of ``joined`` (bodies between line breaks) that are not
+    ``order``'s keys with plain values, or None when there are more than ``most``. One pattern
+    runs over each stretch of such items in C, stopping at the next other item."""
+    stretch = _stretch(tuple(order))
+    found: list[int] = []
+    position, index, end = 0, 0, len(joined)
+    while True:
+        stop = stretch.match(joined, position).end()
+        if stop == end:
+            return found
+        index += joined.count("\n", position, stop)
+        found.append(index)
+        if len(found) > most:
+            return None
+        position, index = joined.find("\n", stop) + 1, index + 1
+        if not position:  # the last item was the other one
+            return found
+
+
+@lru_cache(maxsize=64)
+def _stretch(order: tuple[str, ...]) -> re.Pattern:
+    row = ", ".join(f"{key}: [A-Za-z0-9_.$+\\-]+" for key in order)
+    return re.compile(f"(?:{row}\n)*(?:{row}\\Z)?")
+
+
 def admitted(values: set[str]) -> bool:
     """Whether every value that starts with a sign or a dot is one the line pattern admits."""
     return all(_VALUE.fullmatch(value) for value in values if value[0] in "-+.")
@@ -91,20 +117,21 @@ def decode_rows(bodies: list[str], typed: Any, dicts: Callable[[list[str]], list
     order = [pair.partition(": ")[0] for pair in middle.split(", ")]
     if len(set(order)) != len(order) or not all(_KEY.fullmatch(key) and typed.is_name(key) for key in order):
         return None
-    row = re.compile(", ".join(f"{key}: [A-Za-z0-9_.$+\\-]+" for key in order))
-    same = bytes(map(bool, map(row.fullmatch, bodies)))
-    odd = len(bodies) - sum(same)
-    if odd * 8 > len(bodies):
+    joined = "\n".join(bodies)
+    indexes = _odd(joined, order, len(bodies) // 8)
+    if indexes is None:
         return None
     others: dict[int, dict] = {}
-    if odd:
-        indexes = list(compress(count(), map(not_, same)))
+    if indexes:
         decoded = dicts([bodies[index] for index in indexes])
         if decoded is None:
             return None
         others = dict(zip(indexes, decoded))
+        same = bytearray(b"\x01") * len(bodies)
+        for index in indexes:
+            same[index] = 0
         bodies = list(compress(bodies, same))
-    joined = "\n".join(bodies)
+        joined = "\n".join(bodies)
     candidates = set(_TYPED.findall(joined))
     if not admitted(candidates):
         return None
