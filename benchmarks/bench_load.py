@@ -7,7 +7,8 @@ line says wall; the peak is the child's maximum resident set size.
 
 Goals: 1000x50 library load + validate < 1 s; seq 100k ``simulate --json`` < 3 s end to end and
 < 300 MiB peak; a second run of a command takes the compiled activity from the cache (its plan:
-no load, no compile); the 11 MB indented-JSON model passes with a raised limit.
+no load, no compile); the 12 MB indented-JSON model passes with a raised limit, at the cost of the
+same model as block YAML (< 1.25x CPU and peak).
 Run: .venv/bin/python benchmarks/bench_load.py  (``validate`` of one small file: bench_startup.py)
 """
 
@@ -27,6 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 GOAL_LIBRARY_S = 1.0
 GOAL_SIMULATE_S = 3.0
 GOAL_SIMULATE_MIB = 300.0
+GOAL_JSON_RATIO = 1.25  # the indented-JSON model against the same model as block YAML
 LIBRARY_SIZE = (1000, 46)  # activities, actions each (+ initial, fork, join, final = 50 nodes)
 SEQ_NODES = 100_000
 
@@ -305,6 +307,15 @@ def bench_big_json(tmp: Path, env: dict) -> None:
     print(f"indented JSON model, {size / 1e6:.1f} MB: refused by the default limit with the hint, then")
     line("simulate --json --max-bytes 16M (CPU)", f"{cpu:.2f} s", f"{f_cpu:.2f} s", cpu / f_cpu, "", None)
     line("  peak memory", f"{peak:.0f} MiB", f"{f_peak:.0f} MiB", peak / f_peak, "", None)
+    # a tool's JSON export is read as fast as the same model written as block YAML (loaders/yaml_json.py)
+    as_yaml = tmp / "seq100k_nolane.yaml"
+    as_yaml.write_text(flow_yaml(document))
+    _w, y_cpu, y_peak, same = actgen("simulate", str(as_yaml), "--json", env=cold)
+    assert same.returncode == 0 and same.stdout.replace(str(as_yaml), str(model)) == done.stdout, same.stderr[-2000:]
+    line("  against the same model as YAML (CPU)", f"{cpu:.2f} s", f"YAML {y_cpu:.2f} s", cpu / y_cpu, "< x1.25",
+         cpu / y_cpu < GOAL_JSON_RATIO)
+    line("  against the same model as YAML (peak)", f"{peak:.0f} MiB", f"YAML {y_peak:.0f} MiB", peak / y_peak, "< x1.25",
+         peak / y_peak < GOAL_JSON_RATIO)
 
 
 def main() -> int:

@@ -13,8 +13,8 @@ and ``model_fields`` keep the names code written against the pydantic records us
 from __future__ import annotations
 
 from enum import Enum
-from itertools import islice
-from operator import attrgetter
+from itertools import compress, islice, repeat
+from operator import attrgetter, is_
 
 from actgen.errors import SourceLocation
 from actgen.records import Record, cached, frozen
@@ -412,15 +412,11 @@ class Activity(Record):
 
     @cached
     def kind_positions(self) -> dict[NodeKind, list[int]]:
-        """Each kind's node positions, in order: what the checks' verdicts pick by (one pass)."""
-        table: dict[NodeKind, list[int]] = {}
-        for position, kind in enumerate(self.kinds):
-            found = table.get(kind)
-            if found is None:
-                table[kind] = [position]
-            else:
-                found.append(position)
-        return table
+        """Each kind's node positions, in order, kinds in the order they first occur: what the
+        checks' verdicts pick by (a pass in C per kind: a model holds a few of the eleven)."""
+        kinds = self.kinds
+        every = range(len(kinds))
+        return {kind: list(compress(every, map(is_, kinds, repeat(kind)))) for kind in dict.fromkeys(kinds)}
 
     def edge_column(self, field: str) -> list[Any]:
         """Each edge's ``field``, in edge order (made in C), as ``node_column``."""
