@@ -13,7 +13,6 @@ import os
 import signal
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
 
 from actgen import __version__
 from actgen.cli.output import set_pretty
@@ -21,6 +20,10 @@ from actgen.cli.process_end import end_process
 from actgen.errors import ActgenError, ModelError, printable
 from actgen.loaders import cache
 from actgen.loaders.limited import set_max_model_bytes
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import NoReturn
 
 COMMANDS: dict[str, tuple[str, str]] = {
     "validate": ("actgen.cli.validate", "load models and check them (well-formedness, calls, layers)"),

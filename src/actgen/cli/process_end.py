@@ -14,7 +14,10 @@ from __future__ import annotations
 import atexit
 import os
 import sys
-from typing import NoReturn
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import NoReturn
 
 # Commands whose files are written and closed before ``run`` returns (atomic renames, ``with``
 # blocks) and that start no server or simulator: nothing is left for the heap's teardown to do.
