@@ -14,12 +14,12 @@ Run: .venv/bin/python benchmarks/bench_load.py  (``validate`` of one small file:
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from itertools import pairwise
 from pathlib import Path
@@ -85,25 +85,26 @@ def flow_yaml(document: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+# Starts the command and reports its own rusage: a process forked from this one would report this
+# process's peak if larger (Linux keeps the old memory's high-water mark across exec, and the
+# in-process phases make this process 600 MiB), so each command is started by this small launcher.
+LAUNCHER = (
+    "import os, subprocess, sys, time; start = time.perf_counter(); p = subprocess.Popen(sys.argv[2:]); "
+    "_p, status, u = os.wait4(p.pid, 0); "
+    "open(sys.argv[1], 'w').write(repr((time.perf_counter() - start, u.ru_utime + u.ru_stime, u.ru_maxrss))); "
+    "sys.exit(os.waitstatus_to_exitcode(status))"
+)
+
+
 def child(argv: list[str], env: dict | None = None) -> tuple[float, float, float, subprocess.CompletedProcess]:
-    """(wall s, CPU s, peak MiB, result) of one fresh process; its own rusage (``wait4``), since
-    the maximum resident size of RUSAGE_CHILDREN is that of the largest child so far."""
-    start = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               env={**os.environ, **(env or {})}, cwd=ROOT)
-    out, err = [], []
-    readers = [threading.Thread(target=lambda s=s, b=b: b.append(s.read())) for s, b in ((process.stdout, out), (process.stderr, err))]
-    for reader in readers:
-        reader.start()
-    _pid, status, usage = os.wait4(process.pid, 0)
-    for reader in readers:
-        reader.join()
-    process.stdout.close()
-    process.stderr.close()
-    wall = time.perf_counter() - start
-    process.returncode = os.waitstatus_to_exitcode(status)
-    done = subprocess.CompletedProcess(argv, process.returncode, out[0], err[0])
-    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024, done
+    """(wall s, CPU s, peak MiB, result) of one fresh process: its own rusage (``wait4``, taken by
+    ``LAUNCHER``), since the maximum resident size of RUSAGE_CHILDREN is that of the largest child
+    so far, and that of a child of this process at least this process's peak."""
+    with tempfile.NamedTemporaryFile("r", suffix=".usage") as usage:
+        done = subprocess.run([sys.executable, "-c", LAUNCHER, usage.name, *argv], capture_output=True, text=True,
+                              env={**os.environ, **(env or {})}, cwd=ROOT)
+        wall, cpu, peak_kib = ast.literal_eval(usage.read())
+    return wall, cpu, peak_kib / 1024, subprocess.CompletedProcess(argv, done.returncode, done.stdout, done.stderr)
 
 
 def actgen(*args: str, env: dict | None = None) -> tuple[float, float, float, subprocess.CompletedProcess]:
