@@ -7,18 +7,19 @@ line says wall; the peak is the child's maximum resident set size.
 
 Goals: 1000x50 library load + validate < 1 s; seq 100k ``simulate --json`` < 3 s end to end and
 < 300 MiB peak; a second run of a command takes the compiled activity from the cache (its plan:
-no load, no compile); the 11 MB indented-JSON model passes with a raised limit.
+no load, no compile); the 12 MB indented-JSON model passes with a raised limit, at the cost of the
+same model as block YAML (< 1.25x CPU and peak).
 Run: .venv/bin/python benchmarks/bench_load.py  (``validate`` of one small file: bench_startup.py)
 """
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from itertools import pairwise
 from pathlib import Path
@@ -27,6 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 GOAL_LIBRARY_S = 1.0
 GOAL_SIMULATE_S = 3.0
 GOAL_SIMULATE_MIB = 300.0
+GOAL_JSON_RATIO = 1.25  # the indented-JSON model against the same model as block YAML
 LIBRARY_SIZE = (1000, 46)  # activities, actions each (+ initial, fork, join, final = 50 nodes)
 SEQ_NODES = 100_000
 
@@ -83,25 +85,26 @@ def flow_yaml(document: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+# Starts the command and reports its own rusage: a process forked from this one would report this
+# process's peak if larger (Linux keeps the old memory's high-water mark across exec, and the
+# in-process phases make this process 600 MiB), so each command is started by this small launcher.
+LAUNCHER = (
+    "import os, subprocess, sys, time; start = time.perf_counter(); p = subprocess.Popen(sys.argv[2:]); "
+    "_p, status, u = os.wait4(p.pid, 0); "
+    "open(sys.argv[1], 'w').write(repr((time.perf_counter() - start, u.ru_utime + u.ru_stime, u.ru_maxrss))); "
+    "sys.exit(os.waitstatus_to_exitcode(status))"
+)
+
+
 def child(argv: list[str], env: dict | None = None) -> tuple[float, float, float, subprocess.CompletedProcess]:
-    """(wall s, CPU s, peak MiB, result) of one fresh process; its own rusage (``wait4``), since
-    the maximum resident size of RUSAGE_CHILDREN is that of the largest child so far."""
-    start = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               env={**os.environ, **(env or {})}, cwd=ROOT)
-    out, err = [], []
-    readers = [threading.Thread(target=lambda s=s, b=b: b.append(s.read())) for s, b in ((process.stdout, out), (process.stderr, err))]
-    for reader in readers:
-        reader.start()
-    _pid, status, usage = os.wait4(process.pid, 0)
-    for reader in readers:
-        reader.join()
-    process.stdout.close()
-    process.stderr.close()
-    wall = time.perf_counter() - start
-    process.returncode = os.waitstatus_to_exitcode(status)
-    done = subprocess.CompletedProcess(argv, process.returncode, out[0], err[0])
-    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024, done
+    """(wall s, CPU s, peak MiB, result) of one fresh process: its own rusage (``wait4``, taken by
+    ``LAUNCHER``), since the maximum resident size of RUSAGE_CHILDREN is that of the largest child
+    so far, and that of a child of this process at least this process's peak."""
+    with tempfile.NamedTemporaryFile("r", suffix=".usage") as usage:
+        done = subprocess.run([sys.executable, "-c", LAUNCHER, usage.name, *argv], capture_output=True, text=True,
+                              env={**os.environ, **(env or {})}, cwd=ROOT)
+        wall, cpu, peak_kib = ast.literal_eval(usage.read())
+    return wall, cpu, peak_kib / 1024, subprocess.CompletedProcess(argv, done.returncode, done.stdout, done.stderr)
 
 
 def actgen(*args: str, env: dict | None = None) -> tuple[float, float, float, subprocess.CompletedProcess]:
@@ -305,6 +308,15 @@ def bench_big_json(tmp: Path, env: dict) -> None:
     print(f"indented JSON model, {size / 1e6:.1f} MB: refused by the default limit with the hint, then")
     line("simulate --json --max-bytes 16M (CPU)", f"{cpu:.2f} s", f"{f_cpu:.2f} s", cpu / f_cpu, "", None)
     line("  peak memory", f"{peak:.0f} MiB", f"{f_peak:.0f} MiB", peak / f_peak, "", None)
+    # a tool's JSON export is read as fast as the same model written as block YAML (loaders/yaml_json.py)
+    as_yaml = tmp / "seq100k_nolane.yaml"
+    as_yaml.write_text(flow_yaml(document))
+    _w, y_cpu, y_peak, same = actgen("simulate", str(as_yaml), "--json", env=cold)
+    assert same.returncode == 0 and same.stdout.replace(str(as_yaml), str(model)) == done.stdout, same.stderr[-2000:]
+    line("  against the same model as YAML (CPU)", f"{cpu:.2f} s", f"YAML {y_cpu:.2f} s", cpu / y_cpu, "< x1.25",
+         cpu / y_cpu < GOAL_JSON_RATIO)
+    line("  against the same model as YAML (peak)", f"{peak:.0f} MiB", f"YAML {y_peak:.0f} MiB", peak / y_peak, "< x1.25",
+         peak / y_peak < GOAL_JSON_RATIO)
 
 
 def main() -> int:
