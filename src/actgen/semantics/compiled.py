@@ -8,101 +8,32 @@ Guards and durations are parsed here, once; a model that cannot be compiled is a
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass, field
-from types import MappingProxyType
 from typing import Any
 
 from actgen.errors import Diagnostic, ModelError
-from actgen.model.elements import ELSE_GUARD, Activity, Edge, NodeKind
-from actgen.model.expr import Compiled, Expr, ExpressionError, Literal, compile_expr, parse
-from actgen.semantics.builtins import BUILTINS, Builtin
+from actgen.model.elements import ELSE_GUARD, Activity, NodeKind
+from actgen.model.expr import Expr, ExpressionError, Literal, compile_expr, parse
+from actgen.semantics.builtins import BUILTINS
+from actgen.semantics.form import _NO_ARGS, ANY_INPUT_KINDS, NO_NODE, CEdge, CNode, CompiledActivity, InputGroup
 
-NO_NODE = -1  # an edge end that is the activity's own parameter ($name) or output
-_NO_ARGS: Mapping[str, Any] = MappingProxyType({})  # the arguments of most nodes: one shared, read-only
-
-# Nodes that fire on a token from any one incoming edge; the others wait for all their inputs.
-ANY_INPUT_KINDS = frozenset({NodeKind.MERGE, NodeKind.DECISION, NodeKind.FORK, NodeKind.FINAL, NodeKind.FLOW_FINAL})
-
-
-@dataclass(slots=True)
-class CEdge:
-    index: int
-    source: int
-    target: int
-    source_pin: str | None
-    target_pin: str | None
-    guard: Expr | None
-    is_else: bool
-    weight: int
-    param: str | None  # $name source: the activity parameter it carries
-    output: str | None  # $name target: the activity output it fills
-    test: Compiled | None = None  # the guard as a closure over the environment (compile_expr)
-
-
-@dataclass(slots=True)
-class InputGroup:
-    """Edges into one input of a node: ``pin`` None means one control edge (needs ``weight``)."""
-
-    pin: str | None
-    edges: tuple[int, ...]
-    weight: int = 1
-
-
-@dataclass(slots=True)
-class CNode:
-    index: int
-    id: str
-    kind: NodeKind
-    lane: str | None
-    sequential: bool
-    op: str | None
-    builtin: Builtin | None
-    behavior: str | None
-    signal: str | None
-    literal_args: Mapping[str, Any]
-    param_args: Mapping[str, str]
-    duration: float | Expr
-    pins: tuple[str, ...]
-    groups: tuple[InputGroup, ...]
-    outgoing: tuple[int, ...]
-    decision_input: int | None = None  # edge index of a decision's decision-input flow
-    decision_name: str | None = None  # or the name whose current value is the decision value
-    label: str = ""
-    # Precomputed flags: testing enum members (Python-level __hash__) on every step is slow.
-    any_input: bool = False  # fires on a token from any one incoming edge (merge, fork, ...)
-    is_accept: bool = False
-    instant: bool = False  # a built-in with no duration outside any sequential lane: no timing needed
-    fire: Any = None  # the firing rule, filled in by the executor on first use
-    finish: tuple[int, int, int, str | None] | None = None  # a plain timed action's ends (steps.finish_plain)
-
-
-@dataclass
-class CompiledActivity:
-    activity: Activity
-    nodes: list[CNode]
-    edges: list[CEdge]
-    param_edges: list[int] = field(default_factory=list)
-    roots: list[int] = field(default_factory=list)
-    root_accepts: list[int] = field(default_factory=list)
-    single_action: bool = False  # a primitive's one device operation: label it by its caller
-    steps: list[Any] | None = None  # per-node step closures, built by ``steps.steps_of`` on first run
-
-    @property
-    def name(self) -> str:
-        return self.activity.name
-
-    def edge_text(self, index: int) -> str:
-        """Edge ``index`` as messages name it (from the model: only a message needs it)."""
-        return self.activity.edges[index].describe()
+__all__ = [
+    "ANY_INPUT_KINDS",
+    "NO_NODE",
+    "CEdge",
+    "CNode",
+    "CompiledActivity",
+    "InputGroup",
+    "compile_activity",
+    "compiled",
+]
 
 
 def _error(activity: Activity, code: str, message: str, loc: Any, element: str | None) -> ModelError:
     return ModelError([Diagnostic(code, message, loc or activity.loc, element)])
 
 
-def _guard(activity: Activity, edge: Edge) -> Expr | None:
-    if edge.guard is None or edge.is_else:
+def _guard(activity: Activity, edge: Any) -> Expr | None:
+    if edge.guard is None or edge.guard.strip() == ELSE_GUARD:
         return None
     try:
         return parse(edge.guard)
@@ -130,7 +61,54 @@ def duration_of(text: str) -> float | Expr:
     return float(expr.value) if isinstance(expr, Literal) and isinstance(expr.value, (int, float)) else expr
 
 
-def _edges(activity: Activity, incoming: list[list[CEdge]], outgoing: list[list[int]]) -> list[CEdge]:
+class _Row:
+    """One node or edge of an activity whose records are not made, read from its columns: the
+    records are made (all of them, by the activity) only when a message asks for a location or
+    an edge's text. ``known``: fields every row has empty (``Activity.all_empty``), not read."""
+
+    __slots__ = ("_column", "_records", "_index", "_known")
+
+    def __init__(self, column: Any, records: Any, index: int, known: dict[str, Any]):
+        self._column, self._records, self._index, self._known = column, records, index, known
+
+    def __getattr__(self, field: str) -> Any:
+        if field == "loc":
+            return self._records()[self._index].loc
+        if field in self._known:
+            return self._known[field]
+        return self._column(field)[self._index]
+
+    def describe(self) -> str:
+        return self._records()[self._index].describe()
+
+
+def _edge(activity: Activity, number: int, edge: Any, source: int | None, target: int | None) -> CEdge:
+    """Edge ``number`` of any shape (``edge``: its record or ``_Row``; ``source``, ``target``: its
+    ends' node positions, None for a ``$name`` or an unknown id)."""
+    source = NO_NODE if edge.source.startswith("$") else source
+    target = NO_NODE if edge.target.startswith("$") else target
+    if source is None or target is None:
+        missing = edge.source if source is None else edge.target
+        raise _error(
+            activity, "unknown-node", f"edge {edge.describe()} names unknown node {missing!r}", edge.loc, missing
+        )
+    guard = _guard(activity, edge)
+    return CEdge(
+        index=number,
+        source=source,
+        target=target,
+        source_pin=edge.source_pin,
+        target_pin=edge.target_pin,
+        guard=guard,
+        is_else=edge.guard is not None and edge.guard.strip() == ELSE_GUARD,
+        weight=edge.weight,
+        param=edge.source[1:] if source == NO_NODE else None,
+        output=edge.target[1:] if target == NO_NODE else None,
+        test=compile_expr(guard) if guard is not None else None,
+    )
+
+
+def _record_edges(activity: Activity, incoming: list[list[CEdge]], outgoing: list[list[int]]) -> list[CEdge]:
     """The compiled edges, each also put into its target's ``incoming`` and its source's
     ``outgoing`` (edge numbers) lists, in model order."""
     edges = []
@@ -151,32 +129,12 @@ def _edges(activity: Activity, incoming: list[list[CEdge]], outgoing: list[list[
             incoming[target].append(cedge)
             outgoing[source].append(number)
             continue  # the common flow, node to node, unguarded
-        source = NO_NODE if edge.source.startswith("$") else source
-        target = NO_NODE if edge.target.startswith("$") else target
-        if source is None or target is None:
-            missing = edge.source if source is None else edge.target
-            raise _error(
-                activity, "unknown-node", f"edge {edge.describe()} names unknown node {missing!r}", edge.loc, missing
-            )
-        guard = _guard(activity, edge)
-        cedge = CEdge(
-            index=number,
-            source=source,
-            target=target,
-            source_pin=edge.source_pin,
-            target_pin=edge.target_pin,
-            guard=guard,
-            is_else=edge.guard is not None and edge.guard.strip() == ELSE_GUARD,
-            weight=edge.weight,
-            param=edge.source[1:] if source == NO_NODE else None,
-            output=edge.target[1:] if target == NO_NODE else None,
-            test=compile_expr(guard) if guard is not None else None,
-        )
+        cedge = _edge(activity, number, edge, source, target)
         append(cedge)
-        if target != NO_NODE:
-            incoming[target].append(cedge)
-        if source != NO_NODE:
-            outgoing[source].append(number)
+        if cedge.target != NO_NODE:
+            incoming[cedge.target].append(cedge)
+        if cedge.source != NO_NODE:
+            outgoing[cedge.source].append(number)
     return edges
 
 
@@ -201,8 +159,13 @@ def _matches(edge: CEdge, spec: str, activity: Activity) -> bool:
     if spec.startswith("$"):
         return edge.param == spec[1:]
     node_id, _, pin = spec.partition(".")
-    source = activity.nodes[edge.source].id if edge.source != NO_NODE else None
+    source = _node_id(activity, edge.source) if edge.source != NO_NODE else None
     return source == node_id and (not pin or edge.source_pin == pin)
+
+
+def _node_id(activity: Activity, position: int) -> str:
+    nodes = activity.__dict__.get("nodes")  # the records if made, else the loader's id column
+    return nodes[position].id if nodes is not None else activity.node_column("id")[position]
 
 
 def _decision_input(activity: Activity, node: Any, incoming: list[CEdge]) -> tuple[int | None, str | None]:
@@ -221,10 +184,22 @@ def _decision_input(activity: Activity, node: Any, incoming: list[CEdge]) -> tup
 
 
 def compile_activity(activity: Activity) -> CompiledActivity:
-    """The indexed form of one activity (callees are compiled separately, when first called)."""
+    """The indexed form of one activity (callees are compiled separately, when first called):
+    from the loader's columns while its records are not made (``compile_columns``), else from
+    the records. Either way the same form."""
+    made = activity.__dict__  # (records, once made, sit there: model.elements._Lazy)
+    if "nodes" not in made or "edges" not in made:
+        from actgen.semantics.columns import compile_columns  # (it builds on this module's rules)
+
+        return compile_columns(activity)
+    return compile_records(activity)
+
+
+def compile_records(activity: Activity) -> CompiledActivity:
+    """``compile_activity`` from the node and edge records."""
     incoming: list[list[CEdge]] = [[] for _ in activity.nodes]
     outgoing: list[list[int]] = [[] for _ in activity.nodes]
-    edges = _edges(activity, incoming, outgoing)
+    edges = _record_edges(activity, incoming, outgoing)
     compiled = CompiledActivity(activity=activity, nodes=[], edges=edges)
     compiled.param_edges = [e.index for e in edges if e.param is not None]
     append = compiled.nodes.append
@@ -252,7 +227,7 @@ def compile_activity(activity: Activity) -> CompiledActivity:
             node.name or node.id, kind in ANY_INPUT_KINDS if kind is not _ACTION else False, kind is _ACCEPT,
             builtin is not None and duration == 0.0 and (lane is None or not sequential),
         ))  # fmt: skip
-    _starts(compiled)
+    starts(compiled, range(len(compiled.nodes)))
     return compiled
 
 
@@ -262,7 +237,8 @@ _NUMBER = (int, float)
 
 
 def _node(activity: Activity, number: int, node: Any, node_incoming: list[CEdge], outgoing: tuple[int, ...]) -> CNode:
-    """One node's compiled form: input groups, split arguments, duration, flags."""
+    """One node's compiled form (``node``: its record or ``_Row``): input groups, split
+    arguments, duration, flags."""
     decision_edge, decision_name = (None, None)
     kind = node.kind
     if kind is _DECISION:
@@ -308,22 +284,22 @@ def _node(activity: Activity, number: int, node: Any, node_incoming: list[CEdge]
     )
 
 
-def _starts(compiled: CompiledActivity) -> None:
+def starts(compiled: CompiledActivity, positions: Any) -> None:
     """Where tokens start (initial nodes; actions, calls and sends with no input) and whether
-    the activity is a primitive's one device operation."""
-    actions = 0
-    for cnode in compiled.nodes:
+    the activity is a primitive's one device operation. ``positions``: the nodes that may start
+    (in order; every other node has an input group)."""
+    nodes = compiled.nodes
+    for number in positions:
+        cnode = nodes[number]
         kind = cnode.kind
-        if kind is _ACTION:
-            actions += 1
         if kind is _INITIAL:
-            compiled.roots.append(cnode.index)
+            compiled.roots.append(number)
         elif not cnode.groups and cnode.decision_input is None:
             if kind is _ACCEPT:
-                compiled.root_accepts.append(cnode.index)
+                compiled.root_accepts.append(number)
             elif kind in _STARTS_ALONE:
-                compiled.roots.append(cnode.index)
-    compiled.single_action = actions == 1
+                compiled.roots.append(number)
+    compiled.single_action = len(compiled.activity.kind_positions.get(_ACTION, ())) == 1
 
 
 # Activities are immutable, so their compiled form is kept across runs. Keyed by object id; the

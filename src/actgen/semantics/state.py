@@ -16,7 +16,7 @@ from typing import Any
 
 from actgen.errors import ActgenError
 from actgen.model.expr import ExpressionError, evaluate
-from actgen.semantics.compiled import NO_NODE, CNode, CompiledActivity, InputGroup
+from actgen.semantics.form import NO_NODE, CNode, CompiledActivity, InputGroup
 
 
 class RunFailure(ActgenError):
