@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable
 from heapq import heappush
+from types import MethodType
 from typing import TYPE_CHECKING, Any
 
 from actgen.model.elements import NodeKind
@@ -104,66 +105,68 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
         and duration.__class__ is float
         and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
     )
-
-    # the constants are defaults, not a closure's cells (made for each of 100,000 nodes: half the
-    # memory and time of making the step); a step is only ever called with (run, execution)
-    def step(run: Run, execution: Execution, node=node, index=index, into=into, unasked=unasked) -> None:
-        live = execution.live
-        if execution.busy[index] or not live[into]:
-            return
-        run.steps += 1
-        if run.steps > run.max_steps:
-            raise _too_many(run, execution, node)
-        execution.counts[index] += 1
-        queues = execution.queues
-        token = queues[into].popleft()
-        if token.alive and token.edges is None:  # Execution.take, its common case inlined
-            token.alive = False
-            live[into] -= 1
-            if not queues[into]:
-                queues[into] = None
-            # the token taken and the action started: ``active`` is unchanged
-        else:
-            queues[into].appendleft(token)
-            token = execution.take(into)
-            execution.active += 1  # take counted it off; the running action counts it back
-        cause = token.cause
-        if not unasked or not run.timing_only:
-            execution.active -= 1  # start_action counts the running action itself
-            run.start_action(execution, node, {}, cause)
-        else:
-            literal = node.literal_args
-            running = Running(execution, node, dict(literal) if literal else {}, cause)  # (its outputs: {})
-            execution.busy[index] = True
-            execution.running[index] = running
-            lane = None
-            lane_name = node.lane
-            if lane_name is not None and node.sequential:
-                lane = run.lanes.get(lane_name)
-                if lane is None:
-                    lane = run.lanes[lane_name] = LaneState()
-            if lane is None or lane.holder is None:
-                events = run.events
-                if lane is not None:
-                    lane.holder = running
-                    last = lane.last_event
-                    if last is not None and events[last][1] > (events[cause][1] if cause is not None else -1.0):
-                        cause = last
-                now = run.now
-                end = now + node.duration
-                events.append((now, end, lane_name, node.id, f"{execution.path}/{node.id}",  # an event row
-                               execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
-                               node.op, execution.depth, cause, False, None))  # fmt: skip
-                running.event = len(events) - 1
-                run.seq += 1
-                heappush(run.heap, (end, run.seq, running))
-            else:
-                lane.waiting.append(running)
-        if execution.active == 0 and not execution.done:
-            run.maybe_finish(execution)
-
     node.finish = _finish(compiled, node, into)
-    return step
+    return MethodType(_timed_step, (node, index, into, unasked))
+
+
+def _timed_step(constants: tuple[CNode, int, int, bool], run: Run, execution: Execution) -> None:
+    """The step of every timed action ``_timed_action`` accepts: one function, the node's
+    constants bound to it as a tuple (a bound method: a closure per node, or a function with its
+    constants as defaults, cost three times the memory and time to make for 100,000 nodes)."""
+    node, index, into, unasked = constants
+    live = execution.live
+    if execution.busy[index] or not live[into]:
+        return
+    run.steps += 1
+    if run.steps > run.max_steps:
+        raise _too_many(run, execution, node)
+    execution.counts[index] += 1
+    queues = execution.queues
+    token = queues[into].popleft()
+    if token.alive and token.edges is None:  # Execution.take, its common case inlined
+        token.alive = False
+        live[into] -= 1
+        if not queues[into]:
+            queues[into] = None
+        # the token taken and the action started: ``active`` is unchanged
+    else:
+        queues[into].appendleft(token)
+        token = execution.take(into)
+        execution.active += 1  # take counted it off; the running action counts it back
+    cause = token.cause
+    if not unasked or not run.timing_only:
+        execution.active -= 1  # start_action counts the running action itself
+        run.start_action(execution, node, {}, cause)
+    else:
+        literal = node.literal_args
+        running = Running(execution, node, dict(literal) if literal else {}, cause)  # (its outputs: {})
+        execution.busy[index] = True
+        execution.running[index] = running
+        lane = None
+        lane_name = node.lane
+        if lane_name is not None and node.sequential:
+            lane = run.lanes.get(lane_name)
+            if lane is None:
+                lane = run.lanes[lane_name] = LaneState()
+        if lane is None or lane.holder is None:
+            events = run.events
+            if lane is not None:
+                lane.holder = running
+                last = lane.last_event
+                if last is not None and events[last][1] > (events[cause][1] if cause is not None else -1.0):
+                    cause = last
+            now = run.now
+            end = now + node.duration
+            events.append((now, end, lane_name, node.id, f"{execution.path}/{node.id}",  # an event row
+                           execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
+                           node.op, execution.depth, cause, False, None))  # fmt: skip
+            running.event = len(events) - 1
+            run.seq += 1
+            heappush(run.heap, (end, run.seq, running))
+        else:
+            lane.waiting.append(running)
+    if execution.active == 0 and not execution.done:
+        run.maybe_finish(execution)
 
 
 def _finish(compiled: CompiledActivity, node: CNode, into: int) -> tuple[int, int, int, str | None] | None:
@@ -279,8 +282,23 @@ def _instant_step(compiled: CompiledActivity, node: CNode, inputs: tuple[int, ..
                 raise RunFailure(f"{path}: {op}: {exc}") from None
         events = run.events
         now = run.now
-        events.append((now, now, lane, node_id, path, activity_name, _ACTION,
-                       execution.action_label or label, op, execution.depth, cause, False, None))
+        events.append(
+            (
+                now,
+                now,
+                lane,
+                node_id,
+                path,
+                activity_name,
+                _ACTION,
+                execution.action_label or label,
+                op,
+                execution.depth,
+                cause,
+                False,
+                None,
+            )
+        )
         cause = execution.last_cause = len(events) - 1
         if env_pins:
             env = execution.env
@@ -336,8 +354,23 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
             execution.active += 1  # take counted it off; the token put below is still one
         events = run.events
         now = run.now
-        events.append((now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
-                       execution.action_label or label, op, execution.depth, token.cause, False, None))
+        events.append(
+            (
+                now,
+                now,
+                lane,
+                node_id,
+                f"{execution.path}/{node_id}",
+                activity_name,
+                _ACTION,
+                execution.action_label or label,
+                op,
+                execution.depth,
+                token.cause,
+                False,
+                None,
+            )
+        )
         cause = execution.last_cause = len(events) - 1
         queue = queues[out]
         if queue is None:
@@ -431,7 +464,8 @@ def _decision(compiled: CompiledActivity, node: CNode) -> Offer:
         if decision_name is not None:
             has_value, value = True, execution.env.get(decision_name)
         chosen: list[int] | tuple[int, ...] = [
-            e.index for e in branches if guard_holds(run, execution, e, value, has_value)]
+            e.index for e in branches if guard_holds(run, execution, e, value, has_value)
+        ]
         chosen = chosen or otherwise
         if not chosen:
             block_token(execution, node, f"no branch guard holds (decision value {value!r})")
