@@ -26,6 +26,8 @@ _ACTION, _ACCEPT, _DECISION, _INITIAL = NodeKind.ACTION, NodeKind.ACCEPT, NodeKi
 _SOURCE, _TARGET, _PARAM = attrgetter("source"), attrgetter("target"), attrgetter("param")
 _PLAIN_DURATIONS = frozenset({float, type(None)})
 _NONE = repeat(None)
+_ANY_INPUT = {id(kind): kind in ANY_INPUT_KINDS if kind is not _ACTION else False for kind in NodeKind}
+_ACCEPT_OF = {id(kind): kind is _ACCEPT for kind in NodeKind}
 
 
 def compile_columns(activity: Activity) -> CompiledActivity:
@@ -39,28 +41,50 @@ def compile_columns(activity: Activity) -> CompiledActivity:
     column = activity.node_column
     known = {field: empty for field, empty in (("args", {}), ("outputs", ())) if activity.all_empty(field)}
     irregular = _irregular(activity, edges, incoming, known)
-    ids, kinds, lanes, ops, durations = column("id"), activity.kinds, column("lane"), column("op"), column("duration")
-    names, behaviors, signals = column("name"), column("behavior"), column("signal")
-    sequential_of = {lane.name: not lane.concurrent for lane in activity.lanes}  # as lane_map: the last of a name
-    builtin_of = BUILTINS.get if not BUILTINS.keys().isdisjoint(ops) else None
-    append = compiled.nodes.append
-    for number, (node_id, kind, lane, op, given, into) in enumerate(zip(ids, kinds, lanes, ops, durations, incoming)):
-        if number in irregular:
-            row = _Row(column, lambda: activity.nodes, number, known)
-            append(_node(activity, number, row, [edges[e] for e in into], outgoing[number]))
-            continue
-        # the common node (compiled.compile_records'): one control edge in, nothing else to split
-        sequential = sequential_of.get(lane, True) if lane else True
-        duration = 0.0 if given is None else given
-        builtin = builtin_of(op) if builtin_of is not None and kind is _ACTION and op else None
-        append(CNode(
-            number, node_id, kind, lane, sequential, op, builtin, behaviors[number], signals[number], _NO_ARGS,
-            _NO_ARGS, duration, (), (InputGroup(None, into, edges[into[0]].weight),), outgoing[number], None, None,
-            names[number] or node_id, kind in ANY_INPUT_KINDS if kind is not _ACTION else False, kind is _ACCEPT,
-            builtin is not None and duration == 0.0 and (lane is None or not sequential),
-        ))  # fmt: skip
+    nodes = compiled.nodes = _common_nodes(activity, edges, incoming, outgoing)
+    for number in irregular:  # compiled one by one, by the rules of any node
+        row = _Row(column, lambda: activity.nodes, number, known)
+        nodes[number] = _node(activity, number, row, [edges[e] for e in incoming[number]], outgoing[number])
     starts(compiled, sorted(irregular.union(activity.kind_positions.get(_INITIAL, ()))))
     return compiled
+
+
+def _common_nodes(activity: Activity, edges: list[CEdge], incoming: list, outgoing: list) -> list[CNode]:
+    """Every node compiled as the common node (``compiled.compile_records``' own: one control edge
+    in, no arguments or pins, a number of seconds or none), column by column; ``compile_columns``
+    then replaces the others."""
+    column = activity.node_column
+    ids, kinds, lanes, ops = column("id"), activity.kinds, column("lane"), column("op")
+    count = len(ids)
+    sequential_of = {lane.name: not lane.concurrent for lane in activity.lanes}  # as lane_map: the last of a name
+    sequential_of[""] = True  # (no lane: sequential)
+    sequential = list(map(sequential_of.get, lanes, repeat(True)))
+    durations = column("duration")
+    if durations.count(None) == count:
+        durations = repeat(0.0)
+    else:
+        durations = [0.0 if given is None else given for given in durations]
+    builtins, instant = repeat(None), repeat(False)
+    if not BUILTINS.keys().isdisjoint(ops):
+        get = BUILTINS.get
+        builtins = [get(op) if kind is _ACTION and op else None for kind, op in zip(kinds, ops)]
+        instant = [
+            builtin is not None and duration == 0.0 and (lane is None or not sequential)
+            for builtin, duration, lane, sequential in zip(builtins, durations, lanes, sequential)
+        ]
+    weights = repeat(1)
+    if activity.edge_column("weight").count(1) != len(edges):
+        weights = [edges[into[0]].weight if into else 1 for into in incoming]
+    names = column("name")
+    labels = ids if names.count("") == count else [name or node_id for name, node_id in zip(names, ids)]
+    any_input = map(_ANY_INPUT.__getitem__, map(id, kinds))  # by kind, without an enum's hash (in Python)
+    is_accept = map(_ACCEPT_OF.__getitem__, map(id, kinds))
+    groups = zip(map(InputGroup, _NONE, incoming, weights))  # (the 1-tuples made in C)
+    return list(map(
+        CNode, range(count), ids, kinds, lanes, sequential, ops, builtins, column("behavior"), column("signal"),
+        repeat(_NO_ARGS), repeat(_NO_ARGS), durations, repeat(()), groups, outgoing, _NONE, _NONE, labels, any_input,
+        is_accept, instant,
+    ))  # fmt: skip
 
 
 def _edges(activity: Activity) -> list[CEdge]:

@@ -33,6 +33,10 @@ if TYPE_CHECKING:
 Step = Callable[["Run", Execution], "int | None"]
 Builder = Callable[[CompiledActivity, CNode], "Step | None"]
 Offer = Callable[["Run", Execution, Token], None]  # also a merge's or decision's firing, given its token
+# A plain timed action's constants, shared by its step and its end (``finish_plain``): the node,
+# its number, its edge in, whether nothing is asked (``unasked``), its edge out, the edge's target
+# and the lane it releases (the last three None when its end is not of ``_ends``' shape).
+Constants = tuple[CNode, int, int, bool, "int | None", "int | None", "str | None"]
 _ACTION = EventKind.ACTION
 _ACTION_NODE = NodeKind.ACTION  # (an enum member's lookup costs 0.2 us: once, not per node)
 _INF = float("inf")
@@ -105,15 +109,16 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
         and duration.__class__ is float
         and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
     )
-    node.finish = _finish(compiled, node, into)
-    return MethodType(_timed_step, (node, index, into, unasked))
+    constants = (node, index, into, unasked, *_ends(compiled, node))
+    node.finish = constants if constants[4] is not None else None
+    return MethodType(_timed_step, constants)
 
 
-def _timed_step(constants: tuple[CNode, int, int, bool], run: Run, execution: Execution) -> None:
+def _timed_step(constants: Constants, run: Run, execution: Execution) -> None:
     """The step of every timed action ``_timed_action`` accepts: one function, the node's
-    constants bound to it as a tuple (a bound method: a closure per node, or a function with its
+    ``Constants`` bound to it (a bound method: a closure per node, or a function with its
     constants as defaults, cost three times the memory and time to make for 100,000 nodes)."""
-    node, index, into, unasked = constants
+    node, index, into, unasked, _out, _target, _lane = constants
     live = execution.live
     if execution.busy[index] or not live[into]:
         return
@@ -169,24 +174,23 @@ def _timed_step(constants: tuple[CNode, int, int, bool], run: Run, execution: Ex
         run.maybe_finish(execution)
 
 
-def _finish(compiled: CompiledActivity, node: CNode, into: int) -> tuple[int, int, int, str | None] | None:
-    """What ``finish_plain`` needs of a timed action with one control edge in (``into``), no
-    output pins and one unguarded edge out to a node; None for any other shape."""
+def _ends(compiled: CompiledActivity, node: CNode) -> tuple[int | None, int | None, str | None]:
+    """What ``finish_plain`` needs of a timed action with no output pins and one unguarded edge
+    out to a node (that edge, its target, the lane it releases); Nones for any other shape."""
     edge = compiled.edges[node.outgoing[0]] if len(node.outgoing) == 1 else None
     if node.pins or edge is None or edge.guard is not None or edge.source_pin is not None or edge.target == NO_NODE:
-        return None
-    return into, edge.index, edge.target, node.lane if node.sequential else None  # release_lane's lanes only
+        return None, None, None
+    return edge.index, edge.target, node.lane if node.sequential else None  # release_lane's lanes only
 
 
-def finish_plain(run: Run, running: Running, ends: tuple[int, int, int, str | None]) -> None:
-    """``Run.complete_action`` for the shape ``_finish`` accepts (its ``ends``): the lane released
-    (the next waiting action begins), one control token put on the edge out, the target and the
-    node itself queued in that order; like a step, it runs the target at once when the target
-    alone would be in the queue. One function with the node's numbers, not a closure per node
-    (a closure costs 1 us to make)."""
-    into, out, target, lane_name = ends
+def finish_plain(run: Run, running: Running, ends: Constants) -> None:
+    """``Run.complete_action`` for the shape ``_ends`` accepts (``ends``: the node's constants,
+    ``CNode.finish``): the lane released (the next waiting action begins), one control token put
+    on the edge out, the target and the node itself queued in that order; like a step, it runs
+    the target at once when the target alone would be in the queue. One function with the node's
+    numbers, not a closure per node (a closure costs 1 us to make)."""
+    _node, index, into, _unasked, out, target, lane_name = ends
     execution = running.execution
-    index = running.node.index
     running.alive = False
     execution.busy[index] = False
     del execution.running[index]
