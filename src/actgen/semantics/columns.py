@@ -34,8 +34,9 @@ def compile_columns(activity: Activity) -> CompiledActivity:
     """The compiled form of ``activity`` read from its columns (``compiled.compile_activity``)."""
     edges = _edges(activity)
     count = activity.node_count
-    incoming = _by_end(list(map(_TARGET, edges)), count)
-    outgoing = _by_end(list(map(_SOURCE, edges)), count)
+    alone = list(zip(range(len(edges))))  # each edge number as a 1-tuple (made in C), shared by both ends
+    incoming = _by_end(list(map(_TARGET, edges)), count, alone)
+    outgoing = _by_end(list(map(_SOURCE, edges)), count, alone)
     compiled = CompiledActivity(activity=activity, nodes=[], edges=edges)
     compiled.param_edges = list(compress(range(len(edges)), map(is_not, map(_PARAM, edges), _NONE)))
     column = activity.node_column
@@ -122,10 +123,11 @@ def _edges(activity: Activity) -> list[CEdge]:
     return edges
 
 
-def _by_end(ends: list[int], count: int) -> list[tuple[int, ...]]:
+def _by_end(ends: list[int], count: int, alone: list[tuple[int]]) -> list[tuple[int, ...]]:
     """Each node's edges (numbers, in model order) by one of their ends (``ends``, NO_NODE for
-    none); the 1-tuples of nodes with one edge made in C, the empty tuple shared."""
-    table = dict(zip(ends, zip(range(len(ends)))))
+    none): a node with one edge there gets its edge's tuple of ``alone``, one with none the
+    empty tuple (one object each: a chain's edge is its source's outgoing and its target's input)."""
+    table = dict(zip(ends, alone))
     if len(table) < len(ends):  # some node has several edges at that end
         several: dict[int, list[int]] = {end: [] for end, edges in Counter(ends).items() if edges > 1}
         for number, end in enumerate(ends):
