@@ -35,7 +35,7 @@ Builder = Callable[[CompiledActivity, CNode], "Step | None"]
 Offer = Callable[["Run", Execution, Token], None]  # also a merge's or decision's firing, given its token
 # A plain timed action's constants, shared by its step and its end (``finish_plain``): the node,
 # its number, its edge in, whether nothing is asked (``unasked``), its edge out, the edge's target
-# and the lane it releases (the last three None when its end is not of ``_ends``' shape).
+# and the lane it releases (the last three None when its end is not of ``_constants``' shape).
 Constants = tuple[CNode, int, int, bool, "int | None", "int | None", "str | None"]
 _ACTION = EventKind.ACTION
 _ACTION_NODE = NodeKind.ACTION  # (an enum member's lookup costs 0.2 us: once, not per node)
@@ -101,7 +101,7 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
     group = groups[0] if len(groups) == 1 else None
     if group is None or group.pin is not None or group.weight != 1 or len(group.edges) != 1:  # (_plain_inputs')
         return None
-    into, index, duration = group.edges[0], node.index, node.duration
+    into, duration = group.edges[0], node.duration
     unasked = (
         node.builtin is None
         and node.op not in CONSOLE_OPS
@@ -109,7 +109,7 @@ def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
         and duration.__class__ is float
         and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
     )
-    constants = (node, index, into, unasked, *_ends(compiled, node))
+    constants = _constants(compiled, node, into, unasked)
     node.finish = constants if constants[4] is not None else None
     return MethodType(_timed_step, constants)
 
@@ -174,17 +174,19 @@ def _timed_step(constants: Constants, run: Run, execution: Execution) -> None:
         run.maybe_finish(execution)
 
 
-def _ends(compiled: CompiledActivity, node: CNode) -> tuple[int | None, int | None, str | None]:
-    """What ``finish_plain`` needs of a timed action with no output pins and one unguarded edge
-    out to a node (that edge, its target, the lane it releases); Nones for any other shape."""
+def _constants(compiled: CompiledActivity, node: CNode, into: int, unasked: bool) -> Constants:
+    """The ``Constants`` of a timed action with one control edge in (``into``); what
+    ``finish_plain`` needs (the edge out, its target, the lane released) only when the action has
+    no output pins and one unguarded edge out to a node, else Nones."""
     edge = compiled.edges[node.outgoing[0]] if len(node.outgoing) == 1 else None
     if node.pins or edge is None or edge.guard is not None or edge.source_pin is not None or edge.target == NO_NODE:
-        return None, None, None
-    return edge.index, edge.target, node.lane if node.sequential else None  # release_lane's lanes only
+        return node, node.index, into, unasked, None, None, None
+    lane = node.lane if node.sequential else None  # release_lane's lanes only
+    return node, node.index, into, unasked, edge.index, edge.target, lane
 
 
 def finish_plain(run: Run, running: Running, ends: Constants) -> None:
-    """``Run.complete_action`` for the shape ``_ends`` accepts (``ends``: the node's constants,
+    """``Run.complete_action`` for the shape ``_constants`` accepts (``ends``: the node's constants,
     ``CNode.finish``): the lane released (the next waiting action begins), one control token put
     on the edge out, the target and the node itself queued in that order; like a step, it runs
     the target at once when the target alone would be in the queue. One function with the node's
@@ -528,6 +530,13 @@ def steps_of(compiled: CompiledActivity) -> list[Step]:
         append, specialised = steps.append, SPECIALISED
         action = specialised.get(_ACTION_NODE)  # the commonest kind's builder, not an enum hash per node
         for node in compiled.nodes:
-            builder = action if node.kind is _ACTION_NODE else specialised.get(node.kind)
-            append((builder and builder(compiled, node)) or _general(node))
+            if node.kind is _ACTION_NODE:
+                if action is _action:  # (its own choice, without the call)
+                    step = _instant_action(compiled, node) if node.instant else _timed_action(compiled, node)
+                else:
+                    step = action(compiled, node) if action is not None else None
+            else:
+                builder = specialised.get(node.kind)
+                step = builder(compiled, node) if builder is not None else None
+            append(step or _general(node))
     return steps
