@@ -1,5 +1,5 @@
 """A timed action with one control edge in, no output pins and one unguarded edge out to a node
-ends through ``steps.finish_plain`` instead of ``Run.complete_action``: the same lane release (the
+ends through ``timed.finish_plain`` instead of ``Run.complete_action``: the same lane release (the
 next waiting action begins), token, queue order and events. Each model runs with the specialised
 steps and with every node on the general rule (``SPECIALISED`` emptied, so no node has a plain
 finish), and the two runs must agree in every field of every event."""

@@ -28,7 +28,8 @@ from actgen.semantics.firing import FIRE, block_token, guard_holds
 from actgen.semantics.inputs import bind_inputs
 from actgen.semantics.report import build_result, leftovers
 from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token, check_duration
-from actgen.semantics.steps import finish_plain, steps_of
+from actgen.semantics.steps import steps_of
+from actgen.semantics.timed import finish_plain
 from actgen.semantics.trace import EventKind, ExecutionResult, Row, Status, StuckToken
 
 DEFAULT_MAX_STEPS = 1_000_000
@@ -175,7 +176,7 @@ class Run:
                 time, _seq, running = heapq.heappop(heap)
                 if running.alive:
                     self.now = time
-                    ends = running.node.finish  # a plain timed action's (steps.finish_plain)
+                    ends = running.node.finish  # a plain timed action's (timed.finish_plain)
                     if ends is None:
                         self.complete_action(running)
                     else:

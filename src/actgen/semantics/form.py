@@ -73,7 +73,7 @@ class CNode:
     is_accept: bool = False
     instant: bool = False  # a built-in with no duration outside any sequential lane: no timing needed
     fire: Any = None  # the firing rule, filled in by the executor on first use
-    finish: tuple | None = None  # a plain timed action's constants, for its end (steps.Constants, finish_plain)
+    finish: tuple | None = None  # a plain timed action's constants, for its end (timed.Constants, finish_plain)
 
 
 @dataclass

@@ -13,16 +13,14 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable
-from heapq import heappush
-from types import MethodType
 from typing import TYPE_CHECKING, Any
 
 from actgen.model.elements import NodeKind
 from actgen.semantics.builtins import Builtin, BuiltinError
 from actgen.semantics.compiled import NO_NODE, CNode, CompiledActivity
-from actgen.semantics.console import CONSOLE_OPS
 from actgen.semantics.firing import block_token, guard_holds, offer_shared
-from actgen.semantics.state import Execution, LaneState, RunFailure, Running, Token
+from actgen.semantics.state import Execution, RunFailure, Token
+from actgen.semantics.timed import timed_action, too_many
 from actgen.semantics.trace import EventKind
 
 if TYPE_CHECKING:
@@ -33,10 +31,6 @@ if TYPE_CHECKING:
 Step = Callable[["Run", Execution], "int | None"]
 Builder = Callable[[CompiledActivity, CNode], "Step | None"]
 Offer = Callable[["Run", Execution, Token], None]  # also a merge's or decision's firing, given its token
-# A plain timed action's constants, shared by its step and its end (``finish_plain``): the node,
-# its number, its edge in, whether nothing is asked (``unasked``), its edge out, the edge's target
-# and the lane it releases (the last three None when its end is not of ``_constants``' shape).
-Constants = tuple[CNode, int, int, bool, "int | None", "int | None", "str | None"]
 _ACTION = EventKind.ACTION
 _ACTION_NODE = NodeKind.ACTION  # (an enum member's lookup costs 0.2 us: once, not per node)
 _INF = float("inf")
@@ -66,14 +60,6 @@ def _unguarded(compiled: CompiledActivity, node: CNode) -> bool:
     return all(compiled.edges[e].guard is None for e in node.outgoing)
 
 
-def _too_many(run: Run, execution: Execution, node: CNode) -> RunFailure:
-    """The ``max_steps`` failure, worded as ``Run.try_fire`` words it."""
-    return RunFailure(
-        f"stopped after {run.max_steps} steps (max_steps) at {execution.node_path(node)}: the run does not end; "
-        "raise --max-steps if the model really needs more"
-    )
-
-
 def _no_outputs(builtin: Builtin) -> dict[str, Any] | None:
     """Built-ins are pure: one that takes no inputs and gives no outputs (``noop``) needs no call
     per firing. Anything else, including one that fails without inputs (in whatever way: it
@@ -87,144 +73,7 @@ def _no_outputs(builtin: Builtin) -> dict[str, Any] | None:
 
 def _action(compiled: CompiledActivity, node: CNode) -> Step | None:
     """An action: instant built-ins end as they fire; timed ones with one control edge in start."""
-    return _instant_action(compiled, node) if node.instant else _timed_action(compiled, node)
-
-
-def _timed_action(compiled: CompiledActivity, node: CNode) -> Step | None:
-    """A timed action whose one input is one control edge: ``Run.try_fire`` and ``fire_action``
-    for that shape (ready when the edge has a token and the node is not running), then
-    ``Run.start_action``, which takes its lane or waits for it. A device operation of fixed
-    duration without ``$`` arguments, when the handler is exactly ``DefaultDevices`` (its answer
-    is the nominal time and no outputs, so nothing is asked), starts here: ``start_action`` and
-    ``begin`` for that case, the same lane, event and completion."""
-    groups = node.groups if node.decision_input is None and node.kind is _ACTION_NODE else ()
-    group = groups[0] if len(groups) == 1 else None
-    if group is None or group.pin is not None or group.weight != 1 or len(group.edges) != 1:  # (_plain_inputs')
-        return None
-    into, duration = group.edges[0], node.duration
-    unasked = (
-        node.builtin is None
-        and node.op not in CONSOLE_OPS
-        and not node.param_args
-        and duration.__class__ is float
-        and 0.0 <= duration < _INF  # else the general path fails the run, naming the node
-    )
-    constants = _constants(compiled, node, into, unasked)
-    node.finish = constants if constants[4] is not None else None
-    return MethodType(_timed_step, constants)
-
-
-def _timed_step(constants: Constants, run: Run, execution: Execution) -> None:
-    """The step of every timed action ``_timed_action`` accepts: one function, the node's
-    ``Constants`` bound to it (a bound method: a closure per node, or a function with its
-    constants as defaults, cost three times the memory and time to make for 100,000 nodes)."""
-    node, index, into, unasked, _out, _target, _lane = constants
-    live = execution.live
-    if execution.busy[index] or not live[into]:
-        return
-    run.steps += 1
-    if run.steps > run.max_steps:
-        raise _too_many(run, execution, node)
-    execution.counts[index] += 1
-    queues = execution.queues
-    token = queues[into].popleft()
-    if token.alive and token.edges is None:  # Execution.take, its common case inlined
-        token.alive = False
-        live[into] -= 1
-        if not queues[into]:
-            queues[into] = None
-        # the token taken and the action started: ``active`` is unchanged
-    else:
-        queues[into].appendleft(token)
-        token = execution.take(into)
-        execution.active += 1  # take counted it off; the running action counts it back
-    cause = token.cause
-    if not unasked or not run.timing_only:
-        execution.active -= 1  # start_action counts the running action itself
-        run.start_action(execution, node, {}, cause)
-    else:
-        literal = node.literal_args
-        running = Running(execution, node, dict(literal) if literal else {}, cause)  # (its outputs: {})
-        execution.busy[index] = True
-        execution.running[index] = running
-        lane = None
-        lane_name = node.lane
-        if lane_name is not None and node.sequential:
-            lane = run.lanes.get(lane_name)
-            if lane is None:
-                lane = run.lanes[lane_name] = LaneState()
-        if lane is None or lane.holder is None:
-            events = run.events
-            if lane is not None:
-                lane.holder = running
-                last = lane.last_event
-                if last is not None and events[last][1] > (events[cause][1] if cause is not None else -1.0):
-                    cause = last
-            now = run.now
-            end = now + node.duration
-            events.append((now, end, lane_name, node.id, f"{execution.path}/{node.id}",  # an event row
-                           execution.compiled.activity.name, _ACTION, execution.action_label or node.label,
-                           node.op, execution.depth, cause, False, None))  # fmt: skip
-            running.event = len(events) - 1
-            run.seq += 1
-            heappush(run.heap, (end, run.seq, running))
-        else:
-            lane.waiting.append(running)
-    if execution.active == 0 and not execution.done:
-        run.maybe_finish(execution)
-
-
-def _constants(compiled: CompiledActivity, node: CNode, into: int, unasked: bool) -> Constants:
-    """The ``Constants`` of a timed action with one control edge in (``into``); what
-    ``finish_plain`` needs (the edge out, its target, the lane released) only when the action has
-    no output pins and one unguarded edge out to a node, else Nones."""
-    edge = compiled.edges[node.outgoing[0]] if len(node.outgoing) == 1 else None
-    if node.pins or edge is None or edge.guard is not None or edge.source_pin is not None or edge.target == NO_NODE:
-        return node, node.index, into, unasked, None, None, None
-    lane = node.lane if node.sequential else None  # release_lane's lanes only
-    return node, node.index, into, unasked, edge.index, edge.target, lane
-
-
-def finish_plain(run: Run, running: Running, ends: Constants) -> None:
-    """``Run.complete_action`` for the shape ``_constants`` accepts (``ends``: the node's constants,
-    ``CNode.finish``): the lane released (the next waiting action begins), one control token put
-    on the edge out, the target and the node itself queued in that order; like a step, it runs
-    the target at once when the target alone would be in the queue. One function with the node's
-    numbers, not a closure per node (a closure costs 1 us to make)."""
-    _node, index, into, _unasked, out, target, lane_name = ends
-    execution = running.execution
-    running.alive = False
-    execution.busy[index] = False
-    del execution.running[index]
-    event = execution.last_cause = running.event
-    if lane_name is not None:
-        lane = run.lanes[lane_name]
-        if lane.holder is running:
-            lane.last_event = event
-            lane.holder = None
-            if lane.waiting:
-                lane.holder = run.pick(lane.waiting, run.rng)
-                run.begin(lane.holder)
-    queues = execution.queues
-    queue = queues[out]
-    if queue is None:
-        queue = queues[out] = deque()
-    queue.append(Token(None, False, event))
-    live, ready = execution.live, run.ready
-    live[out] += 1
-    # the running action ended, one token was put on an edge into a node: ``active`` is unchanged
-    if not live[into] and not ready and run.chaining:  # it would be popped next: run it now
-        step, node = execution.step, target
-        while node is not None:  # a step may hand over the node to run next (Step)
-            node = step[node](run, execution)
-        return
-    queued = execution.queued
-    if not queued[target]:
-        queued[target] = True
-        ready.append((execution, target))
-    if live[into] and not queued[index]:
-        queued[index] = True
-        ready.append((execution, index))
+    return _instant_action(compiled, node) if node.instant else timed_action(compiled, node)
 
 
 def _instant_action(compiled: CompiledActivity, node: CNode) -> Step | None:
@@ -264,7 +113,7 @@ def _instant_step(compiled: CompiledActivity, node: CNode, inputs: tuple[int, ..
                 return
         run.steps += 1
         if run.steps > run.max_steps:
-            raise _too_many(run, execution, node)
+            raise too_many(run, execution, node)
         execution.counts[index] += 1
         if not rest:  # one input: a control edge or a pin
             token = execution.take(first)
@@ -288,23 +137,8 @@ def _instant_step(compiled: CompiledActivity, node: CNode, inputs: tuple[int, ..
                 raise RunFailure(f"{path}: {op}: {exc}") from None
         events = run.events
         now = run.now
-        events.append(
-            (
-                now,
-                now,
-                lane,
-                node_id,
-                path,
-                activity_name,
-                _ACTION,
-                execution.action_label or label,
-                op,
-                execution.depth,
-                cause,
-                False,
-                None,
-            )
-        )
+        events.append((now, now, lane, node_id, path, activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, cause, False, None))
         cause = execution.last_cause = len(events) - 1
         if env_pins:
             env = execution.env
@@ -345,7 +179,7 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
             return None
         run.steps += 1
         if run.steps > run.max_steps:
-            raise _too_many(run, execution, node)
+            raise too_many(run, execution, node)
         execution.counts[index] += 1
         queues = execution.queues
         token = queues[into].popleft()
@@ -360,23 +194,8 @@ def _link(compiled: CompiledActivity, node: CNode, into: int, out: int, target: 
             execution.active += 1  # take counted it off; the token put below is still one
         events = run.events
         now = run.now
-        events.append(
-            (
-                now,
-                now,
-                lane,
-                node_id,
-                f"{execution.path}/{node_id}",
-                activity_name,
-                _ACTION,
-                execution.action_label or label,
-                op,
-                execution.depth,
-                token.cause,
-                False,
-                None,
-            )
-        )
+        events.append((now, now, lane, node_id, f"{execution.path}/{node_id}", activity_name, _ACTION,
+                       execution.action_label or label, op, execution.depth, token.cause, False, None))
         cause = execution.last_cause = len(events) - 1
         queue = queues[out]
         if queue is None:
@@ -438,7 +257,7 @@ def _any_input(build: Callable[[CompiledActivity, CNode], Offer | None]) -> Buil
                 return
             run.steps += 1
             if run.steps > run.max_steps:
-                raise _too_many(run, execution, node)
+                raise too_many(run, execution, node)
             execution.counts[index] += 1
             fire(run, execution, execution.take(edge))
             for edge in inputs:
@@ -470,8 +289,7 @@ def _decision(compiled: CompiledActivity, node: CNode) -> Offer:
         if decision_name is not None:
             has_value, value = True, execution.env.get(decision_name)
         chosen: list[int] | tuple[int, ...] = [
-            e.index for e in branches if guard_holds(run, execution, e, value, has_value)
-        ]
+            e.index for e in branches if guard_holds(run, execution, e, value, has_value)]
         chosen = chosen or otherwise
         if not chosen:
             block_token(execution, node, f"no branch guard holds (decision value {value!r})")
@@ -497,7 +315,7 @@ def _join(compiled: CompiledActivity, node: CNode) -> Step | None:
                 return
         run.steps += 1
         if run.steps > run.max_steps:
-            raise _too_many(run, execution, node)
+            raise too_many(run, execution, node)
         execution.counts[index] += 1
         taken = [execution.take(edge) for edge in inputs]
         objects = [t for t in taken if t.is_object]
@@ -532,7 +350,7 @@ def steps_of(compiled: CompiledActivity) -> list[Step]:
         for node in compiled.nodes:
             if node.kind is _ACTION_NODE:
                 if action is _action:  # (its own choice, without the call)
-                    step = _instant_action(compiled, node) if node.instant else _timed_action(compiled, node)
+                    step = _instant_action(compiled, node) if node.instant else timed_action(compiled, node)
                 else:
                     step = action(compiled, node) if action is not None else None
             else:
