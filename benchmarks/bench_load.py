@@ -234,9 +234,9 @@ def _phase_round(model: Path) -> dict[str, float]:
     activity = result.activities[0]
     timed("single-activity checks", check_activity, activity)
     library = Library.from_activities(result.activities)
-    timed("step closures", steps_of, timed("compile", compiled.compile_activity, activity))
-    compiled._COMPILED.clear()  # noqa: SLF001 - the run compiles afresh, as a fresh command does
-    run = timed("run (compile and steps included)", execute, library, activity.name, devices=DefaultDevices())
+    compiled._COMPILED.clear()  # noqa: SLF001 - compiled afresh, as a fresh command does (from the columns)
+    timed("step closures", steps_of, timed("compile", compiled.compiled, activity))
+    run = timed("run (the loop and the result)", execute, library, activity.name, devices=DefaultDevices())
     payload = {**run.to_json(lazy_events=True), **judge(library, run, "timing")}
     timed("JSON output", print_json, payload, io.StringIO())
     compiled._COMPILED.clear()  # noqa: SLF001
