@@ -4,6 +4,8 @@ Nodes and edges get integer ids (model order). Each node keeps its incoming edge
 fUML fires it: an action needs one token from every control edge (implicit join) and one value on
 every input pin, where several flows into the same pin form one group any of which will do.
 Guards and durations are parsed here, once; a model that cannot be compiled is a ``ModelError``.
+The data classes of the form are in ``form.py``; an activity whose records are not made yet (a
+loader's columns) is compiled from its columns by ``columns.py``, with the rules of this module.
 """
 
 from __future__ import annotations
