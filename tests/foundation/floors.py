@@ -13,6 +13,7 @@ FLOORS: dict[str, int] = {
     "records": 0,  # the frozen records of the metamodel and the diagnostics (no dataclasses at start-up)
     "graphs": 0,
     "lazy": 0,
+    "codestamp": 0,  # the caches' hash and the stamp of the code an entry was made by
     # 1: the metamodel
     "model": 1,
     # 2: reading documents, the cell parsed once

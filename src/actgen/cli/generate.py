@@ -22,13 +22,13 @@ from actgen.cli.output import print_diagnostics, print_json
 from actgen.codegen.backends.base import GenerateConfig
 from actgen.codegen.generator import TABLE_FILE, cell_facts, config_from_cell, config_from_facts
 from actgen.codegen.writer import read_previous_table, write_files
+from actgen.codestamp import blake2b
 from actgen.errors import InputError, Severity
 from actgen.gcpause import paused_gc
 from actgen.languages import generate
 from actgen.languages import targets as known_targets
 from actgen.library import Library
 from actgen.loaders import cache
-from actgen.loaders.digest import blake2b
 from actgen.loaders.limited import max_model_bytes, read_limited
 
 CELL_FORMAT = 1  # the layout of a cached cell entry (``cell_facts``)

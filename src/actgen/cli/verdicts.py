@@ -23,11 +23,11 @@ import sys
 from pathlib import Path
 
 from actgen import __version__
+from actgen.codestamp import blake2b
 from actgen.errors import Diagnostic
 from actgen.library import Library
 from actgen.loaders import CACHEABLE, cache
 from actgen.loaders.cache_codec import Codec
-from actgen.loaders.digest import blake2b
 
 FORMAT = 1
 # the checking code: a process that has already imported it may have changed it (a registered

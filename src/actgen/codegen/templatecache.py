@@ -28,8 +28,8 @@ from pathlib import Path
 import jinja2
 import jinja2.bccache
 
+from actgen.codestamp import blake2b
 from actgen.loaders.cache import cache_dir
-from actgen.loaders.digest import blake2b
 
 FORMAT = "1 trim_blocks lstrip_blocks keep_trailing_newline StrictUndefined"  # bump when environment() changes
 FOLDER = "templates"

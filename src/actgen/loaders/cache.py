@@ -24,10 +24,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 from actgen import __version__
+from actgen.codestamp import blake2b, code_stamp
 from actgen.errors import Diagnostic
 from actgen.loaders.base import LoadResult
 from actgen.loaders.cache_codec import Codec
-from actgen.loaders.digest import blake2b
 from actgen.loaders.limited import max_model_bytes
 
 TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
@@ -64,13 +64,9 @@ def _code_fingerprint() -> str:
     edit to the code that builds an entry misses, even at the same version."""
     global _fingerprint
     if _fingerprint is None:
-        here = Path(__file__).resolve().parent
-        parts = [__version__, str(FORMAT)]
-        for folder in (here, here.parent / "model"):
-            for path in sorted(folder.glob("*.py")):
-                info = path.stat()
-                parts.append(f"{path.name}:{info.st_size}:{info.st_mtime_ns}")
-        _fingerprint = blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
+        package = Path(__file__).resolve().parents[1]
+        modules = [*package.glob("loaders/*.py"), *package.glob("model/*.py")]
+        _fingerprint = code_stamp([__version__, str(FORMAT)], modules, package)
     return _fingerprint
 
 

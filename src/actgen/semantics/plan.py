@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from actgen import __version__
-from actgen.loaders.digest import blake2b
+from actgen.codestamp import blake2b, code_stamp
 from actgen.model.elements import NODE_KINDS, Activity, NodeKind
 from actgen.model.expr import compile_expr, parse
 from actgen.semantics.builtins import BUILTINS
@@ -101,14 +101,10 @@ def _code_fingerprint() -> str:
     global _fingerprint
     if _fingerprint is None:
         package = Path(__file__).resolve().parents[1]
-        parts = [__version__, str(FORM)]
         modules = [*package.glob("*.py"), package / "cli" / "simulate.py", package / "cli" / "simulate_plan.py"]
         for folder in ("loaders", "model", "semantics"):
             modules += package.glob(f"{folder}/*.py")
-        for path in sorted(modules):
-            info = path.stat()
-            parts.append(f"{path.relative_to(package)}:{info.st_size}:{info.st_mtime_ns}")
-        _fingerprint = blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
+        _fingerprint = code_stamp([__version__, str(FORM)], modules, package)
     return _fingerprint
 
 

@@ -33,8 +33,8 @@ from pathlib import Path
 
 from asyncua import Server
 
+from actgen.codestamp import blake2b
 from actgen.loaders.cache import cache_dir
-from actgen.loaders.digest import blake2b
 
 FORMAT = 1
 NAME = "nodes"  # asyncua's shelf path in the folder: dbm adds its suffixes (.dat/.dir/.bak for dbm.dumb)
