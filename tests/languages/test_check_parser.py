@@ -116,3 +116,32 @@ def test_the_check_uses_the_compiled_parser_where_it_is_installed():
 
     for language, module in ((KRL, krl), (RAPID, rapid), (URSCRIPT, urscript)):
         assert type(_inline_parser(language, module._Builder)[0].parser.parser).__module__ == "lark_cython.lark_cython"
+
+
+@pytest.mark.parametrize(
+    "suffix, text",
+    [
+        (".src", "DEF a()\n  x = 1.5\n  y = 1.5\n  z = 15\n  x = y\nEND\n"),
+        (
+            ".mod",
+            "MODULE m\n  PROC a()\n    x := 1.5;\n    y := 1.5;\n    z := 15;\n    x := y;\n  ENDPROC\nENDMODULE\n",
+        ),
+        (".script", "def a():\n  x = 1.5\n  y = 1.5\n  z = 15\n  x = y\nend\n"),
+    ],
+    ids=["krl", "rapid", "urscript"],
+)
+def test_the_check_makes_a_leaf_once_per_text_and_parse(suffix, text):
+    """Equal token texts share one frozen node within a parse (``Builder.LEAVES``), other texts
+    do not, and the next parse makes its own: the tree equals the interpreter's either way."""
+    module = LANGUAGES[suffix][1]
+
+    def assigns() -> list:
+        unit = module.parse_units_fast(text, "x")[0]
+        routine = unit[2][0] if isinstance(unit, tuple) else unit  # RAPID: (module, data, routines)
+        return [s for s in routine.body if hasattr(s, "value")]
+
+    body, again = assigns(), assigns()
+    assert body[0].value is body[1].value and body[0].value != body[2].value  # 1.5 twice, then 15
+    assert body[3].value is body[1].target and body[0].target is body[3].target  # y read, x written
+    assert body[0].value is not again[0].value and body == again
+    same(tree_path(Path("x" + suffix), text), module.parse_units_fast(text, "x" + suffix))

@@ -27,12 +27,14 @@ from actgen.wire.lark_reduce import RuleKey, streamline
 ROOT = Path(__file__).resolve().parents[2]
 
 # every shape the rewrite reads: a ?rule of one symbol, of one kept symbol among tokens, of several
-# children; an aliased ?rule alternative; an inlined _rule; [optional] placeholders; a plain rule
+# children; an aliased ?rule alternative; an inlined _rule; [optional] placeholders; a plain rule;
+# a repetition (its steps extend one tree) with a dropped token among its items, empty or not
 GRAMMAR = r"""
 start: stmt+
 ?stmt: expr ";"
      | "let" NAME "=" expr ";"       -> let
      | "call" NAME "(" [args] ")" ";" -> call
+     | "{" (stmt | ",")* "}"           -> block
 _args: expr ("," expr)*
 args: _args
 ?expr: term
@@ -48,7 +50,8 @@ NUMBER: /[0-9]+/
 %ignore " "
 """
 TEXTS = ["1;", "let a = (((2)));", "call f(1, -a, (b + 3));", "call g();", "[];[4 + x];", "- - 5 + (6);"]
-BROKEN = ["let = 1;", "call f(1,);", "(1;", "1 + ;", "[1 2];"]
+TEXTS += ["{}", "{ 1; , 2; { x; } ,, }", "{,} { let b = 3; call h(b); }"]
+BROKEN = ["let = 1;", "call f(1,);", "(1;", "1 + ;", "[1 2];", "{ 1; ", "{ 1 }", "{ , 2; } }"]
 
 
 class Build(Transformer):
@@ -107,6 +110,11 @@ def test_a_rule_that_can_return_more_than_one_child_keeps_its_wrappers(tmp_path,
     assert filters["let"] == filters["add"] == "function"  # children picked by one closure, then built
     assert filters["call"] == filters["box"] == "ChildFilterLALR"  # a placeholder: lark's own filter
     assert parser.parse("(7);") == ("start", ("number", "7"))  # the kept child, not the parenthesis
+    steps = [cb for rule, cb in keyed if rule.origin.name.startswith("__") and rule.expansion[0] == rule.origin]
+    assert steps and all(type(cb).__name__ == "function" for cb in steps)  # extend the tree, no new one
+    blocks = [cb for rule, cb in keyed if rule.alias == "block" and len(rule.expansion) == 3]
+    assert blocks and type(blocks[0]).__name__ == "function"  # the inlined repetition's children, built
+    assert parser.parse("{ 1; , { } 2; }") == ("start", ("block", ("number", "1"), ("block",), ("number", "2")))
 
 
 def test_streamline_is_applied_once_and_leaves_an_unknown_object_alone(tmp_path, monkeypatch):

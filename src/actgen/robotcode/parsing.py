@@ -66,6 +66,8 @@ def parse_built(language: LanguageDescription, builder: type[Builder], text: str
             return parser.parse(text)
         except UnexpectedInput as exc:
             raise ProgramRefused(_describe(exc, text), file, _line(exc, text), "syntax") from None
+        finally:
+            inline.forget()
 
 
 _INLINE_LOCK = threading.Lock()
@@ -73,12 +75,37 @@ _INLINE_LOCK = threading.Lock()
 
 class _Inline:
     """A builder's rules as lark's reduce callbacks: ``rule(children)`` -> ``rule(meta, children)``
-    with no meta (``meta_line`` reads it as line 0, as when positions are off)."""
+    with no meta (``meta_line`` reads it as line 0, as when positions are off). A leaf rule's node
+    (``Builder.LEAVES``) is made once per token text and parse: without positions, equal texts
+    build equal nodes, and the nodes are frozen (a big selector has some 30,000 leaves and a few
+    hundred distinct ones)."""
 
     def __init__(self, target: Builder):
         self.target = target
+        self.memos: list[dict[str, Any]] = []
         for name in _rules(type(target)):
-            setattr(self, name, partial(getattr(target, name).base_func, None))
+            build = partial(getattr(target, name).base_func, None)
+            setattr(self, name, self._remembered(build) if name in target.LEAVES else build)
+
+    def _remembered(self, build: Callable[[list], Any]) -> Callable[[list], Any]:
+        memo: dict[str, Any] = {}
+        self.memos.append(memo)
+
+        def leaf(children: list) -> Any:
+            if len(children) != 1 or not isinstance(children[0], _TOKENS):
+                return build(children)  # not the one token a leaf rule has
+            text = str(children[0])
+            node = memo.get(text)
+            if node is None:
+                node = memo[text] = build(children)
+            return node
+
+        return leaf
+
+    def forget(self) -> None:
+        """Drop the leaves of the last parse (a parse's nodes are not shared with the next's)."""
+        for memo in self.memos:
+            memo.clear()
 
 
 _INLINE: dict[tuple[Path, type], tuple[Any, _Inline]] = {}
@@ -182,6 +209,10 @@ def _rules(builder: type) -> tuple[str, ...]:
 class Builder(Transformer):
     """Lark tree -> ``ast`` nodes for the rules that build the same node in every grammar that has
     them (a rule a grammar lacks is never called); a language's builder subclasses this."""
+
+    # rules whose node is a function of their one token's text alone (the check shares such nodes
+    # within a parse, ``_Inline``): a language's builder that overrides one keeps it so
+    LEAVES = frozenset({"number", "string", "boolean", "enum", "bits", "var"})
 
     def __init__(self, file: str):
         super().__init__()

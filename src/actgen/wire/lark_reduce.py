@@ -14,6 +14,10 @@ For 45,000 tokens that is some 250,000 lookups and 150,000 unit calls per file.
   ``operator.itemgetter(i)`` of that child, a C call;
 - a child filter that keeps some children in place (drops the rule's tokens, adds no placeholder
   and inlines no ``_rule``) is one closure over ``operator.itemgetter`` in front of the builder;
+- a step of a repetition (``stmt*`` becomes ``__body_star: item | __body_star item``, a plain tree
+  its parent inlines) appends to the tree the step before made instead of making a new one (lark
+  makes one per item, some 10,000 per big selector, and keeps only the last); a parent that
+  inlines one such tree and keeps nothing else hands its children to the builder directly;
 - the parse table's reduce entries name a stand-in per rule that hashes and compares by identity
   (C) and carries what the LALR loop reads of a rule: its ``expansion`` and ``origin``.
 
@@ -26,6 +30,7 @@ tests read.
 from __future__ import annotations
 
 import operator
+from functools import partial
 from typing import Any
 
 
@@ -53,13 +58,14 @@ def streamline(parser: Any) -> tuple[int, int]:
         return 0, 0  # streamlined already
     keys: dict[Any, RuleKey] = {}
     shortened = 0
-    for rule, callback in list(callbacks.items()):
-        if isinstance(rule, str) or not hasattr(rule, "expansion"):
-            continue  # a terminal's callback (token -> value)
+    rules = [(rule, cb) for rule, cb in callbacks.items() if not isinstance(rule, str) and hasattr(rule, "expansion")]
+    plain = _plain_trees(rules)
+    for rule, callback in rules:  # not a terminal's callback (token -> value)
         single = _single_child(rule, callback)
         shortened += single is not None
         keys[rule] = RuleKey(rule)
-        callbacks[keys[rule]] = single or _filtered(callback)  # the rule's own key stays: both lookups work
+        quick = single or _repetition_step(rule, callback, plain) or _filtered(callback)
+        callbacks[keys[rule]] = quick  # the rule's own key stays: both lookups work
     repointed = 0
     for actions in states.values():
         for token, (action, argument) in actions.items():
@@ -105,3 +111,61 @@ def _filtered(callback: Any) -> Any:
         return lambda children: build([children[pick]])
     getter = operator.itemgetter(*picked)
     return lambda children: build(list(getter(children)))
+
+
+def _tree_name(callback: Any) -> Any:
+    """The rule name when ``callback`` (its child filter's builder) makes a plain lark ``Tree``."""
+    from lark import Tree
+
+    build = getattr(callback, "node_builder", callback)
+    if type(build) is partial and isinstance(build.func, type) and issubclass(build.func, Tree):
+        if len(build.args) == 1 and not build.keywords:
+            return build.args[0]
+    return None
+
+
+def _plain_trees(rules: list[tuple[Any, Any]]) -> set[str]:
+    """The rules every alternative of which makes a new plain ``Tree`` of the rule's name (lark's
+    repetitions and ``_rules`` when the builder has no method for them): only their trees may be
+    extended in place, as no other node holds them (LALR builds every node once)."""
+    made: dict[str, bool] = {}
+    for rule, callback in rules:
+        name = rule.origin.name
+        made[name] = made.get(name, True) and _tree_name(callback) == name and not rule.alias
+    return {name for name, plain in made.items() if plain}
+
+
+def _repetition_step(rule: Any, callback: Any, plain: set[str]) -> Any:
+    """For ``rep: rep kept...`` of a plain-tree rule (``plain``): append the kept children to the
+    tree ``rep`` made the step before and hand it on, which is what lark's filter and new ``Tree``
+    amount to (it extends that tree's list of children too). For a parent that only inlines one
+    plain tree: its children, built directly. Any other rule: None."""
+    from lark.parse_tree_builder import ChildFilterLALR_NoPlaceholders
+
+    if type(callback) is not ChildFilterLALR_NoPlaceholders:
+        return None
+    entries, expansion = [tuple(e) for e in callback.to_include], rule.expansion
+    inlined = [i for i, expand in entries if expand]
+    if any(expansion[i].is_term or expansion[i].name not in plain for i in inlined):
+        return None
+    if rule.origin.name in plain and inlined == [0] and entries[0] == (0, True) and expansion[0] == rule.origin:
+        kept = [i for i, _ in entries[1:]]
+        if len(kept) == 1:
+            pick = kept[0]
+            return lambda children: _appended(children[0], children[pick])
+        getter = operator.itemgetter(*kept) if kept else None
+        return lambda children: _extended(children[0], getter(children) if getter else ())
+    if len(entries) == 1 and inlined == [entries[0][0]]:
+        build, pick = callback.node_builder, entries[0][0]
+        return lambda children: build(children[pick].children)
+    return None
+
+
+def _appended(tree: Any, child: Any) -> Any:
+    tree.children.append(child)
+    return tree
+
+
+def _extended(tree: Any, children: Any) -> Any:
+    tree.children.extend(children)
+    return tree
