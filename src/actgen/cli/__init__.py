@@ -16,9 +16,14 @@ from collections.abc import Sequence
 
 from actgen import __version__
 from actgen.cli.output import set_pretty
+from actgen.cli.process_end import end_process
 from actgen.errors import ActgenError, ModelError, printable
 from actgen.loaders import cache
 from actgen.loaders.limited import set_max_model_bytes
+
+TYPE_CHECKING = False  # (typing.TYPE_CHECKING without importing typing: start-up time)
+if TYPE_CHECKING:
+    from typing import NoReturn
 
 COMMANDS: dict[str, tuple[str, str]] = {
     "validate": ("actgen.cli.validate", "load models and check them (well-formedness, calls, layers)"),
@@ -135,6 +140,12 @@ def _add_everywhere(parser: argparse.ArgumentParser) -> None:
 
 def _command_of(argv: Sequence[str]) -> str | None:
     return next((a for a in argv if not a.startswith("-")), None)
+
+
+def entry() -> NoReturn:
+    """The ``actgen`` console script and ``python -m actgen``: ``main`` on the process's
+    arguments, then the process ends (``process_end``: quickly where nothing is left to do)."""
+    end_process(main(), _command_of(sys.argv[1:]))
 
 
 def main(argv: Sequence[str] | None = None) -> int:

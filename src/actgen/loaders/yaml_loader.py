@@ -20,9 +20,11 @@ from actgen.loaders.yaml_columns import (
     chain_edges,
     is_node_id,
     joined_edges,
+    listed,
     plain_edges,
     plain_nodes,
 )
+from actgen.loaders.yaml_json import json_tree
 from actgen.loaders.yaml_keys import (
     ACTIVITY_KEYS,
     EDGE_KEYS,
@@ -230,11 +232,10 @@ class _Shape:
         """The nodes: as columns when every one is plain (``plain_nodes``); else one of text values
         only is built here, any other by ``checked_node``, with every check and its message."""
         items = self.sequence(data.get("nodes"), "nodes", data.line_of("nodes"), element)
-        if all_plain(items):  # one-line items only (a big model): column by column when all are plain
-            built = plain_nodes(items, items.item_lines, self.path)
-            if built is not None:
-                items.clear()  # the tree is read once
-                return built
+        built = plain_nodes(items, self.path) if all_plain(items) else None  # one-line items only: columns
+        if built is not None:
+            return built
+        items = listed(items)  # (a big run's columns the column path refused: its dicts)
         found: list[Node] = []
         append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):
@@ -398,11 +399,10 @@ class _Shape:
 
     def edges(self, data: YMap, element: str | None) -> list[Edge] | PlainEdges:
         items = self.sequence(data.get("edges"), "edges", data.line_of("edges"), element)
-        if all_plain(items):
-            built = plain_edges(items, items.item_lines, self.path)
-            if built is not None:
-                items.clear()
-                return built
+        built = plain_edges(items, self.path) if all_plain(items) else None
+        if built is not None:
+            return built
+        items = listed(items)
         found: list[Edge] = []
         append, locations, path, lines = found.append, self.locations, self.path, items.item_lines
         for index, entry in enumerate(items):
@@ -459,11 +459,19 @@ class _Shape:
 
 
 def load_yaml(path: str, data: bytes) -> LoadResult:
-    """Load every activity in one YAML file; all problems come back as diagnostics."""
+    """Load every activity in one YAML file; all problems come back as diagnostics. Indented JSON:
+    by the C decoder (``yaml_json``), a file with a problem again the full way (each key's line)."""
     try:
-        tree = load_tree(path, read_text(path, data), plain_items=True)
+        text = read_text(path, data)
+        if (tree := json_tree(text)) is not None and not (result := _activities(path, tree)).diagnostics:
+            return result
+        tree = load_tree(path, text, plain_items=True)
     except YamlTreeError as exc:
         return LoadResult(activities=[], diagnostics=[exc.diagnostic])
+    return _activities(path, tree)
+
+
+def _activities(path: str, tree: Any) -> LoadResult:
     shape = _Shape(path)
     activities: list[Activity] = []
     if isinstance(tree, YMap) and "activities" in tree:
@@ -478,13 +486,9 @@ def load_yaml(path: str, data: bytes) -> LoadResult:
         for index, item in enumerate(items):
             entry = shape.mapping(item, "an activity", items.line_of(index))
             if entry is not None:
-                activity = shape.activity(entry)
-                if activity is not None:
-                    activities.append(activity)
+                activities.extend(filter(None, [shape.activity(entry)]))  # (None for a refused one)
     elif isinstance(tree, YMap):
-        activity = shape.activity(tree)
-        if activity is not None:
-            activities.append(activity)
+        activities.extend(filter(None, [shape.activity(tree)]))
     else:
         shape.error(
             "bad-value",
