@@ -196,3 +196,21 @@ def test_a_run_of_a_plain_model_makes_no_record(tmp_path, monkeypatch):
     _assert_same(compile_activity(activity), compile_activity(records))
     again = run_compiled(compile_activity(records), {"plain": records}, bind_inputs(records, {}), DefaultDevices())
     assert json.dumps(again.to_json()) == json.dumps(result.to_json())
+
+
+def test_of_two_nodes_that_cannot_be_compiled_the_first_is_reported_from_columns():
+    """The nodes of other shapes are compiled in node order: the first bad one is named, as from
+    the records (they had been taken in a set's order: {3, 8} iterates 8 first)."""
+    durations = {3: "bogus ((", 8: "also bad (("}
+    nodes = (
+        Node("s", "initial", loc=_at(1)),
+        *(Node(f"a{i}", "action", op="w", duration=durations.get(i, 1.0), loc=_at(1 + i)) for i in range(1, 12)),
+        Node("f", "final", loc=_at(13)),
+    )
+    ids = [n.id for n in nodes]
+    edges = tuple(Edge(a, b, loc=_at(20 + k)) for k, (a, b) in enumerate(zip(ids, ids[1:])))
+    activity = Activity("two_bad", "primitive", nodes=nodes, edges=edges, loc=_at(0))
+    expected = _compiled(_rebuilt(activity, False, False))
+    assert expected[0][:4] == ("duration-syntax", expected[0][1], "broken.yaml:4", "a3")
+    for nodes_as_columns, edges_as_columns in ((False, True), (True, True), (True, False)):
+        assert _compiled(_rebuilt(activity, nodes_as_columns, edges_as_columns)) == expected

@@ -5,8 +5,8 @@ that is a tenth of a second of CPU spent on memory the kernel takes back at once
 commands that only read models and write closed files or standard output, the process ends with
 ``os._exit`` once everything a normal exit would still do has been done: the ``atexit`` handlers
 (logging, multiprocessing, weakref finalizers) have run and both standard streams are flushed.
-Anything else (another thread still running, a stream that cannot be flushed, a handler that
-fails) takes the normal exit, which reports it as it always has.
+Anything else (another thread still running, a stream that cannot be flushed) takes the normal
+exit, which reports it as it always has.
 """
 
 from __future__ import annotations
@@ -40,12 +40,10 @@ def _other_threads() -> bool:
 
 
 def _finished() -> bool:
-    """Run what a normal exit runs before the teardown; False if any of it failed (then the
-    normal exit runs what is left and reports the failure in its usual way)."""
-    try:
-        atexit._run_exitfuncs()  # noqa: SLF001 - the interpreter's own exit step, run once here
-    except BaseException:  # noqa: BLE001 - a handler's failure: let the normal exit show it
-        return False
+    """Run what a normal exit runs before the teardown: the ``atexit`` handlers (a failing one is
+    printed and the others still run, as at a normal exit), then the flush of both streams; False
+    when a stream cannot be flushed (the normal exit then reports it in its usual way)."""
+    atexit._run_exitfuncs()  # noqa: SLF001 - the interpreter's own exit step, run once here (it clears them)
     for stream in (sys.stdout, sys.stderr):
         try:
             if stream is not None:

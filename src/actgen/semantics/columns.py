@@ -43,7 +43,7 @@ def compile_columns(activity: Activity) -> CompiledActivity:
     known = {field: empty for field, empty in (("args", {}), ("outputs", ())) if activity.all_empty(field)}
     irregular = _irregular(activity, edges, incoming, known)
     nodes = compiled.nodes = _common_nodes(activity, edges, incoming, outgoing)
-    for number in irregular:  # compiled one by one, by the rules of any node
+    for number in sorted(irregular):  # compiled one by one, in node order (the first bad one is reported)
         row = _Row(column, lambda: activity.nodes, number, known)
         nodes[number] = _node(activity, number, row, [edges[e] for e in incoming[number]], outgoing[number])
     starts(compiled, sorted(irregular.union(activity.kind_positions.get(_INITIAL, ()))))
