@@ -23,8 +23,8 @@ from actgen.model.elements import NODE_KINDS, Columns, Edge, EdgeKind, Node
 _DURATION_TYPES = frozenset({float, type(None)})
 _STR = frozenset({str})
 _EDGE_KEYS = frozenset({"from", "to"})
-_ID = ID_PATTERN.pattern.removeprefix("^").removesuffix("$")
-_IDS = re.compile(rf"{_ID}(?:\n{_ID})*")  # ID_PATTERN over ids joined by newlines (a bulk-read value holds none)
+_ID = ID_PATTERN.pattern.removeprefix("^").removesuffix(r"\Z")
+_IDS = re.compile(rf"{_ID}(?:\n{_ID})*")  # ID_PATTERN over ids joined by newlines (see _valid_ids)
 _NODE, _EDGE, _LOCATION = Node.build, Edge.build, SourceLocation.build
 _CONTROL = EdgeKind.CONTROL
 _GET = dict.get
@@ -72,7 +72,7 @@ def plain_nodes(items: YList, path: str) -> Columns | None:
         return None
     ids = column("id")
     kinds = list(map(NODE_KINDS.get, column("kind")))
-    if None in kinds or not _STR.issuperset(map(type, ids)) or not _IDS.fullmatch("\n".join(ids)):
+    if None in kinds or not _STR.issuperset(map(type, ids)) or not _valid_ids(ids):
         return None
     name, lane, behavior, op, signal, decision_input, doc = map(column, TEXT_NODE_KEYS)
     if not all(map(_texts, (name, lane, behavior, op, signal, decision_input, doc))):
@@ -87,6 +87,14 @@ def plain_nodes(items: YList, path: str) -> Columns | None:
         _or_empty(doc), locations,
     )  # fmt: skip
     return Columns(_NODE, Node.FIELDS, dict(zip(Node.FIELDS, values)), count, _EMPTY)
+
+
+def _valid_ids(ids: list[str]) -> bool:
+    """Whether every id matches ``ID_PATTERN``: one pattern over the ids joined by line breaks. A
+    decoded value may hold a line break itself (``"s\\nx"`` in JSON): then the joined text has
+    more of them than separators, and the per-item path names the id."""
+    joined = "\n".join(ids)
+    return joined.count("\n") == len(ids) - 1 and _IDS.fullmatch(joined) is not None
 
 
 class PlainEdges:

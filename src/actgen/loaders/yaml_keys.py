@@ -27,8 +27,8 @@ PARAMETER_KEYS = ("name", "type", "default", "unit", "range", "doc")
 PIN_KEYS = ("name", "type", "range")
 LANE_KEYS = ("name", "concurrent", "doc")
 
-ID_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*$")
-NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+ID_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*\Z")
+NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\Z")
 # A node of text values only (most of a big model), built without the per-field checks: the
 # loader's per-item fast path and yaml_columns' per-column one read these same rules.
 PLAIN_NODE_KEYS = frozenset(NODE_KEYS) - {"args", "outputs"}
