@@ -87,12 +87,21 @@ def test_an_id_or_a_name_ending_in_a_line_break_is_refused():
     assert (5, "'name' value 'p\\n'") in found and (7, "'id' value 's\\n'") in found, found
 
 
-@pytest.mark.parametrize("count", [171, 900])
-def test_a_key_whose_escapes_make_it_longer_than_libyamls_limit_goes_the_full_way(count, monkeypatch):
-    key = "\\u00e9" * count  # 6 characters written for 1 decoded: more than 1024 written
+@pytest.mark.parametrize("key,spaces", [("\\u00e9" * 171, 0), ("\\u00e9" * 900, 0), ("k" * 1000, 30)])
+def test_a_key_written_longer_than_libyamls_limit_goes_the_full_way(key, spaces, monkeypatch):
+    """libyaml counts the written characters up to the ':': an escape is six, spaces before the ':' count."""
     text = '{\n  "activity": "a",\n  "parameters": [\n    {\n      "name": "p",\n      "default": {\n        "'
-    text += key + '": 1\n      }\n    }\n  ],' + _TAIL
+    text += key + '"' + " " * spaces + ": 1\n      }\n    }\n  ]," + _TAIL
     assert json_tree(text) is None
     _activities, diagnostics, _checks = _load(text, monkeypatch, fast=True)
     assert [d.code for d in diagnostics] == ["yaml-syntax"], diagnostics  # libyaml's limit, its line
+    _same(text, monkeypatch)
+
+
+@pytest.mark.parametrize("key,spaces", [("\\u00e9" * 160, 0), ("k" * 1000, 0), ("k" * 980, 10)])
+def test_a_key_within_libyamls_limit_is_taken(key, spaces, monkeypatch):
+    text = '{\n  "activity": "a",\n  "parameters": [\n    {\n      "name": "p",\n      "default": {\n        "'
+    text += key + '"' + " " * spaces + ": 1\n      }\n    }\n  ]," + _TAIL
+    assert json_tree(text) is not None
+    assert load_yaml("m.json", text.encode()).diagnostics == []
     _same(text, monkeypatch)

@@ -14,7 +14,8 @@ bulk read leaves its one-line items), their lines summed in C.
 Only what both readers take the same way is admitted: printable characters (no tab, CR, NEL, LS,
 PS or BOM), escapes but a surrogate's, numbers without an exponent (YAML 1.1 reads ``1e5`` as
 text), ``true``, ``false``, ``null``, keys of at most 1000 characters (libyaml's limit on a key is
-1024 written characters: with an escape in the text, 166 decoded ones, ``\\u00e9`` being six),
+1024 written characters up to its ``:``, spaces before it too: with an escape in the text, 166
+decoded ones, ``\\u00e9`` being six),
 nesting within ``yaml_events.MAX_DEPTH``. A key written twice goes the full way too, whose message
 names it: the keys decoded are counted against the keys written (each ``":`` of the text when no
 quote is escaped; otherwise the decoder refuses a mapping with fewer keys than pairs), since a
@@ -42,6 +43,7 @@ if TYPE_CHECKING:
 _UNLIKE_CHARACTER = re.compile("[^\n\x20-\x7e\xa0-\u2027\u202a-\ud7ff\ue000-\ufefe\uff00-\ufffd\U00010000-\U0010ffff]")
 _SURROGATE = re.compile(r"\\u[dD][89a-fA-F]")  # libyaml refuses a surrogate pair's escapes; json joins them
 _MAX_KEY = 1000  # characters: libyaml takes a key of at most 1024 from its start to its ':'
+_GAP = re.compile(r'" +:')  # what libyaml counts too: the spaces between a key and its ':'
 _SCALARS = frozenset({str, int, float, bool, type(None)})
 
 
@@ -56,7 +58,8 @@ def json_tree(text: str) -> Any:
     if written is None:
         return None
     quoted = written < 0  # a quote escaped: keys are not counted in the text but while decoding
-    walk = _Walk(_MAX_KEY // 6 if "\\" in text else _MAX_KEY)  # "\u00e9": 6 written for 1 decoded
+    gap = max(map(len, _GAP.findall(text)), default=2) - 2 if '" ' in text else 0  # spaces before a key's ':'
+    walk = _Walk((_MAX_KEY - gap) // (6 if "\\" in text else 1))  # "\u00e9": 6 written for 1 decoded
     try:
         data = json.loads(
             text, parse_float=_float, parse_constant=_refuse, object_pairs_hook=_unique if quoted else None
