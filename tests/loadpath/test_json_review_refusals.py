@@ -27,7 +27,7 @@ TWICE = [
 ]
 
 
-@pytest.mark.parametrize("text", TWICE)
+@pytest.mark.parametrize("text", TWICE, ids=["top", "quoted", "flat", "nested"])
 def test_a_key_written_twice_on_a_line_with_two_values_goes_the_full_way(text, monkeypatch):
     assert json_tree(text) is None
     _activities, diagnostics, _checks = _load(text, monkeypatch, fast=True)
@@ -87,10 +87,14 @@ def test_an_id_or_a_name_ending_in_a_line_break_is_refused():
     assert (5, "'name' value 'p\\n'") in found and (7, "'id' value 's\\n'") in found, found
 
 
-@pytest.mark.parametrize("key,spaces", [("\\u00e9" * 171, 0), ("\\u00e9" * 900, 0), ("k" * 1000, 30)])
-def test_a_key_written_longer_than_libyamls_limit_goes_the_full_way(key, spaces, monkeypatch):
+LONG = [("\\u00e9" * 171, 0, ""), ("\\u00e9" * 900, 0, ""), ("k" * 1000, 30, ""), ("k" * 100, 950, 'say \\"hi\\"')]
+
+
+@pytest.mark.parametrize("key,spaces,doc", LONG, ids=["escapes-171", "escapes-900", "spaces-30", "quoted-spaces-950"])
+def test_a_key_written_longer_than_libyamls_limit_goes_the_full_way(key, spaces, doc, monkeypatch):
     """libyaml counts the written characters up to the ':': an escape is six, spaces before the ':' count."""
-    text = '{\n  "activity": "a",\n  "parameters": [\n    {\n      "name": "p",\n      "default": {\n        "'
+    text = '{\n  "activity": "a",\n  "doc": "' + doc + '",\n  "parameters": [\n    {\n      "name": "p",\n'
+    text += '      "default": {\n        "'
     text += key + '"' + " " * spaces + ": 1\n      }\n    }\n  ]," + _TAIL
     assert json_tree(text) is None
     _activities, diagnostics, _checks = _load(text, monkeypatch, fast=True)
@@ -98,7 +102,9 @@ def test_a_key_written_longer_than_libyamls_limit_goes_the_full_way(key, spaces,
     _same(text, monkeypatch)
 
 
-@pytest.mark.parametrize("key,spaces", [("\\u00e9" * 160, 0), ("k" * 1000, 0), ("k" * 980, 10)])
+@pytest.mark.parametrize(
+    "key,spaces", [("\\u00e9" * 160, 0), ("k" * 1000, 0), ("k" * 980, 10)], ids=["escapes", "plain", "spaces"]
+)
 def test_a_key_within_libyamls_limit_is_taken(key, spaces, monkeypatch):
     text = '{\n  "activity": "a",\n  "parameters": [\n    {\n      "name": "p",\n      "default": {\n        "'
     text += key + '"' + " " * spaces + ": 1\n      }\n    }\n  ]," + _TAIL

@@ -58,7 +58,9 @@ def json_tree(text: str) -> Any:
     if written is None:
         return None
     quoted = written < 0  # a quote escaped: keys are not counted in the text but while decoding
-    gap = max(map(len, _GAP.findall(text)), default=2) - 2 if '" ' in text else 0  # spaces before a key's ':'
+    gap = 0  # the most spaces between a key and its ':' (each '":' of the text less than unspaced: some)
+    if not quoted and text.count('":') != written or quoted and '" ' in text:
+        gap = max(map(len, _GAP.findall(text)), default=2) - 2
     walk = _Walk((_MAX_KEY - gap) // (6 if "\\" in text else 1))  # "\u00e9": 6 written for 1 decoded
     try:
         data = json.loads(
@@ -91,7 +93,7 @@ def _keys_written(text: str) -> int | None:
     if "\n," in unspaced or "\n:" in unspaced:  # a comma alone, or a key left on the line above
         return None
     # with no quote escaped every '"' opens or closes a string: each '":' ends a key, each key ends so
-    return -1 if '\\"' in text else unspaced.count('":')
+    return -1 if "\\" in text and '\\"' in text else unspaced.count('":')
 
 
 def _unique(pairs: list[tuple[str, Any]]) -> dict:
