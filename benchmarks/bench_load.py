@@ -305,14 +305,18 @@ def bench_big_json(tmp: Path, env: dict) -> None:
     # simulate, not validate: validate's code-generation preflight refuses 100,000 items on its own
     _wall, cpu, peak, done = actgen("simulate", str(model), "--json", "--max-bytes", "16M", env=cold)
     assert done.returncode == 0, done.stderr[-2000:]
-    print(f"indented JSON model, {size / 1e6:.1f} MB: refused by the default limit with the hint, then")
-    line("simulate --json --max-bytes 16M (CPU)", f"{cpu:.2f} s", f"{f_cpu:.2f} s", cpu / f_cpu, "", None)
-    line("  peak memory", f"{peak:.0f} MiB", f"{f_peak:.0f} MiB", peak / f_peak, "", None)
     # a tool's JSON export is read as fast as the same model written as block YAML (loaders/yaml_json.py)
     as_yaml = tmp / "seq100k_nolane.yaml"
     as_yaml.write_text(flow_yaml(document))
     _w, y_cpu, y_peak, same = actgen("simulate", str(as_yaml), "--json", env=cold)
     assert same.returncode == 0 and same.stdout.replace(str(as_yaml), str(model)) == done.stdout, same.stderr[-2000:]
+    for _ in range(2):  # least of 3 interleaved pairs: one pair may straddle the machine's speed change
+        _w, again, _p, _d = actgen("simulate", str(model), "--json", "--max-bytes", "16M", env=cold)
+        _w, y_again, _p, _d = actgen("simulate", str(as_yaml), "--json", env=cold)
+        cpu, y_cpu = min(cpu, again), min(y_cpu, y_again)
+    print(f"indented JSON model, {size / 1e6:.1f} MB: refused by the default limit with the hint, then (least of 3)")
+    line("simulate --json --max-bytes 16M (CPU)", f"{cpu:.2f} s", f"{f_cpu:.2f} s", cpu / f_cpu, "", None)
+    line("  peak memory", f"{peak:.0f} MiB", f"{f_peak:.0f} MiB", peak / f_peak, "", None)
     line("  against the same model as YAML (CPU)", f"{cpu:.2f} s", f"YAML {y_cpu:.2f} s", cpu / y_cpu, "< x1.25",
          cpu / y_cpu < GOAL_JSON_RATIO)
     line("  against the same model as YAML (peak)", f"{peak:.0f} MiB", f"YAML {y_peak:.0f} MiB", peak / y_peak, "< x1.25",
