@@ -34,7 +34,7 @@ import forked_cli
 
 JOBS: dict[str, Callable[[Path], Any]] = {}
 RESULT = "result.pickle"
-WAIT = 1800.0  # seconds a reader waits for its job at most: "does not hang", never a timing
+WAIT = 540.0  # seconds a reader waits for its job at most (within CI's budget): "does not hang", never a timing
 
 
 def job(name: str) -> Callable[[Callable[[Path], Any]], Callable[[Path], Any]]:
@@ -55,13 +55,17 @@ class _Lane:
 
     def __init__(self, order: list[str], folders: dict[str, Path], cache: Path):
         self.order, self.folders, self.finished, self._heard = order, folders, set(), b""
+        parent = os.getpid()
 
         def target() -> int:
             os.setsid()  # a group of its own: stop() ends it with whatever its jobs started
+            _end_with_the_test_process(parent)
             os.environ["ACTGEN_CACHE_DIR"] = str(cache)
             report = os.dup(1)  # the readers' pipe: only job names; whatever the jobs print goes to stderr
             os.dup2(2, 1)
             for name in order:
+                if os.getppid() != parent:  # the test process died during a job that caught the signal
+                    os.killpg(0, signal.SIGKILL)
                 _run_job(name, folders[name])
                 _done_here[name] = folders[name]
                 os.write(report, f"{name}\n".encode())  # its result is written whole (renamed) by now
@@ -70,31 +74,72 @@ class _Lane:
         self.child = forked_cli.Forked(["background-lane", *order], target, forked_cli.ROOT, None, None)
 
     def wait_for(self, name: str) -> None:
-        """Until the lane has reported ``name`` (a job hanging past ``WAIT`` seconds fails its reader)."""
+        """Until the lane has reported ``name``. A lane that ended without reaching it fails the
+        reader at once (its exit is seen by ``waitpid``, not only by the pipe, which a process the
+        lane forked may still hold open); a job hanging past ``WAIT`` seconds fails it too."""
         fd, deadline = self.child.stdout.fileno(), time.monotonic() + WAIT
         while name not in self.finished:
-            readable, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
-            chunk = os.read(fd, 4096) if readable else b""
-            if not chunk:  # the lane ended without reaching it, or it hangs
-                self.stop()
-                raise AssertionError(f"the background lane stopped before {name}:\n{self.child.stderr_text()[-5000:]}")
-            *lines, self._heard = (self._heard + chunk).split(b"\n")
-            self.finished.update(line.decode() for line in lines)
+            readable, _, _ = select.select([fd], [], [], min(1.0, max(0.0, deadline - time.monotonic())))
+            chunk = os.read(fd, 4096) if readable else None
+            if chunk:
+                *lines, self._heard = (self._heard + chunk).split(b"\n")
+                self.finished.update(line.decode() for line in lines)
+                continue
+            if chunk == b"":  # every holder closed the pipe: the lane itself has exited
+                self._reap(0)
+            elif self._reap(os.WNOHANG) is None and time.monotonic() < deadline:
+                continue  # nothing yet, the lane still running
+            how = "hangs" if self.child.returncode is None else f"ended (exit {self.child.returncode})"
+            self.stop()
+            raise AssertionError(f"the background lane {how} before {name}:\n{self.child.stderr_text()[-5000:]}")
+
+    def _reap(self, options: int) -> int | None:
+        """The lane's exit code once it has exited (reaped here, ``options`` as ``waitpid``'s),
+        else None."""
+        if self.child.returncode is None:
+            pid, status = os.waitpid(self.child.pid, options)
+            if pid == 0:
+                return None
+            self.child.returncode = os.waitstatus_to_exitcode(status)
+            os.close(self.child._done_r)  # noqa: SLF001 - Forked.wait's own step, as it would after its waitpid
+        return self.child.returncode
 
     def stop(self) -> None:
-        if self.child.poll() is None:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(self.child.pid, signal.SIGKILL)
-            self.child.wait()
+        """End the lane and everything it started (its process group, which outlives a lane that
+        ended first), and reap it."""
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(self.child.pid, signal.SIGKILL)
+        self._reap(0)
+
+
+def _end_with_the_test_process(parent: int) -> None:
+    """In the lane: when the test process dies (killed by CI's timeout, say), end the lane's whole
+    group at once, instead of its jobs running on and starting commands for minutes (Linux's
+    parent-death signal; elsewhere the lane ends at its next report, on the closed pipe)."""
+    lane = os.getpid()
+
+    def parent_gone(signum: int, _frame: object) -> None:
+        if os.getpid() == lane:  # (a process the lane forked inherits the handler: the default for it)
+            os.killpg(0, signal.SIGKILL)
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
+
+    signal.signal(signal.SIGTERM, parent_gone)
+    with contextlib.suppress(OSError, AttributeError):
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    if os.getppid() != parent:  # it died before the signal was asked for
+        os.killpg(0, signal.SIGKILL)
 
 
 def _run_job(name: str, folder: Path) -> None:
     try:
-        outcome = ("ok", JOBS[name](folder))
+        outcome = pickle.dumps(("ok", JOBS[name](folder)))  # (a result that cannot be pickled fails its job only)
     except BaseException:  # noqa: BLE001 - handed to the readers, who fail with it
-        outcome = ("error", traceback.format_exc())
+        outcome = pickle.dumps(("error", traceback.format_exc()))
     partial = folder / (RESULT + ".part")
-    partial.write_bytes(pickle.dumps(outcome))
+    partial.write_bytes(outcome)
     partial.rename(folder / RESULT)
 
 

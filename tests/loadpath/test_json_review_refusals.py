@@ -111,3 +111,18 @@ def test_a_key_within_libyamls_limit_is_taken(key, spaces, monkeypatch):
     assert json_tree(text) is not None
     assert load_yaml("m.json", text.encode()).diagnostics == []
     _same(text, monkeypatch)
+
+
+SPLIT_EMPTY = [  # an empty container over two lines (a line with no value) and a line with two values
+    '{\n  "activity": "a", "layer": "primitive",\n  "outputs": [\n  ],\n  "lanes": [\n    "robot"\n  ]\n}',
+    '{\n  "activity": "a", "layer": "primitive",\n  "doc": {\n  },\n  "lanes": [\n    "robot"\n  ]\n}',
+]
+
+
+@pytest.mark.parametrize("text", SPLIT_EMPTY, ids=["list", "mapping"])
+def test_an_empty_container_split_over_two_lines_goes_the_full_way(text, monkeypatch):
+    """Its closing line holds no value, so one line holding two values elsewhere evened the count
+    of lines: every later element's line was one off."""
+    assert json_tree(text) is None
+    _same(text, monkeypatch)
+    assert json_tree(json.dumps(json.loads(text), indent=2)) is not None  # (json.dump writes [] and {})

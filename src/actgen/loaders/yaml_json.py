@@ -92,6 +92,8 @@ def _keys_written(text: str) -> int | None:
     unspaced = text.replace(" ", "")  # (no line break inside a string: a line's start stays one)
     if "\n," in unspaced or "\n:" in unspaced:  # a comma alone, or a key left on the line above
         return None
+    if "[\n]" in unspaced or "{\n}" in unspaced:  # an empty container over two lines: its second holds no value
+        return None
     # with no quote escaped every '"' opens or closes a string: each '":' ends a key, each key ends so
     return -1 if "\\" in text and '\\"' in text else unspaced.count('":')
 
