@@ -21,10 +21,9 @@ import json
 import re
 from typing import Any, Protocol
 
-from actgen.loaders.yaml_rows import MIN_ROWS, Columned, admitted, decode_rows
+from actgen.loaders.yaml_rows import MIN_ROWS, Columned, admitted, decode_rows, plain_keys
 
 MARK = "\ue000"  # a private-use character: a file that holds one is read the full way
-_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _BODY = r"[A-Za-z0-9_.$+\-,: ]+"
 # a run: lines that are all one-line mappings (or all one-line lists) at the same indentation
 RUN = re.compile(
@@ -142,7 +141,7 @@ def _maps(bodies: list[str], ymap: type, typed: Typing) -> list[Any] | None:
     items = json.loads(text, object_pairs_hook=ymap) if ymap is not dict else json.loads(text)
     if sum(map(len, items)) != pairs:
         return None  # a key twice in one item: the full way names it
-    if not all(_KEY.fullmatch(key) and typed.is_name(key) for key in set().union(*items)):
+    if not plain_keys(set().union(*items), typed):
         return None
     if retyped:  # what JSON cannot write (a date): put in place item by item
         unchanged = retyped.keys().isdisjoint

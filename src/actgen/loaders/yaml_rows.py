@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 
 _VALUE = re.compile(r"(?:[A-Za-z0-9_$]|[-+.][A-Za-z0-9_])[A-Za-z0-9_.$+\-]*")  # a value the bulk read admits
 MIN_ROWS = 256  # smaller runs: the dict way (the columns' patterns cost more than they save)
-_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")  # a key the bulk read admits (and then the event pass's typing)
 _TYPED = re.compile(r": ([-0-9+.nNtTfFyYoO][^,\n]*)")  # yaml_lines' _MAP_TYPED over bodies joined by "\n"
 
 
@@ -109,13 +109,19 @@ def admitted(values: set[str]) -> bool:
     return all(_VALUE.fullmatch(value) for value in values if value[0] in "-+.")
 
 
+def plain_keys(keys: Any, typed: Any) -> bool:
+    """Whether every key of ``keys`` is one the bulk read may take: a plain name (``_KEY``) that
+    the event pass also types as a name (``typed.is_name``)."""
+    return all(_KEY.fullmatch(key) and typed.is_name(key) for key in keys)
+
+
 def decode_rows(bodies: list[str], typed: Any, dicts: Callable[[list[str]], list | None]) -> Columned | None:
     """The run of ``bodies`` (mapping bodies, ``yaml_lines``' counts of separators already
     confirmed) as columns, or None: the caller decodes it the dict way. ``typed``: the event pass's
     typing (``yaml_lines.Typing``); ``dicts``: the dict way, for the items of other keys."""
     middle = bodies[len(bodies) // 2]
     order = [pair.partition(": ")[0] for pair in middle.split(", ")]
-    if len(set(order)) != len(order) or not all(_KEY.fullmatch(key) and typed.is_name(key) for key in order):
+    if len(set(order)) != len(order) or not plain_keys(order, typed):
         return None
     joined = "\n".join(bodies)
     indexes = _odd(joined, order, len(bodies) // 8)

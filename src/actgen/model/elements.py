@@ -246,12 +246,17 @@ class Edge(Record):
 
     @property
     def is_else(self) -> bool:
-        return self.guard is not None and self.guard.strip() == ELSE_GUARD
+        return is_else_guard(self.guard)
 
     def describe(self) -> str:
         source = f"{self.source}.{self.source_pin}" if self.source_pin else self.source
         target = f"{self.target}.{self.target_pin}" if self.target_pin else self.target
         return f"{source} -> {target}"
+
+
+def is_else_guard(guard: str | None) -> bool:
+    """Whether an edge's ``guard`` is the ``else`` branch (read from a record or a column)."""
+    return guard is not None and guard.strip() == ELSE_GUARD
 
 
 class Columns:

@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Any
 
 from actgen.errors import Diagnostic, ModelError
-from actgen.model.elements import ELSE_GUARD, Activity, NodeKind
+from actgen.model.elements import Activity, NodeKind, is_else_guard
 from actgen.model.expr import Expr, ExpressionError, Literal, compile_expr, parse
 from actgen.semantics.builtins import BUILTINS
 from actgen.semantics.form import _NO_ARGS, ANY_INPUT_KINDS, NO_NODE, CEdge, CNode, CompiledActivity, InputGroup
@@ -35,7 +35,7 @@ def _error(activity: Activity, code: str, message: str, loc: Any, element: str |
 
 
 def _guard(activity: Activity, edge: Any) -> Expr | None:
-    if edge.guard is None or edge.guard.strip() == ELSE_GUARD:
+    if edge.guard is None or is_else_guard(edge.guard):
         return None
     try:
         return parse(edge.guard)
@@ -102,7 +102,7 @@ def _edge(activity: Activity, number: int, edge: Any, source: int | None, target
         source_pin=edge.source_pin,
         target_pin=edge.target_pin,
         guard=guard,
-        is_else=edge.guard is not None and edge.guard.strip() == ELSE_GUARD,
+        is_else=is_else_guard(edge.guard),
         weight=edge.weight,
         param=edge.source[1:] if source == NO_NODE else None,
         output=edge.target[1:] if target == NO_NODE else None,

@@ -348,13 +348,6 @@ def steps_of(compiled: CompiledActivity) -> list[Step]:
         append, specialised = steps.append, SPECIALISED
         action = specialised.get(_ACTION_NODE)  # the commonest kind's builder, not an enum hash per node
         for node in compiled.nodes:
-            if node.kind is _ACTION_NODE:
-                if action is _action:  # (its own choice, without the call)
-                    step = _instant_action(compiled, node) if node.instant else timed_action(compiled, node)
-                else:
-                    step = action(compiled, node) if action is not None else None
-            else:
-                builder = specialised.get(node.kind)
-                step = builder(compiled, node) if builder is not None else None
-            append(step or _general(node))
+            builder = action if node.kind is _ACTION_NODE else specialised.get(node.kind)
+            append((builder and builder(compiled, node)) or _general(node))
     return steps
